@@ -1,0 +1,56 @@
+# Thin wrapper over CMake presets. `make test` and `make demo` work on a fresh
+# Debian 12 machine: each installs what is missing and builds first.
+
+# Debian packages FarSight builds and runs with (DESIGN.md "Dependencies").
+# cyclonedds-tools carries idlc and ddsperf; it is only a *recommended*
+# package of cyclonedds-dev, so it is named here.
+DEB_PACKAGES := cmake ninja-build g++ make pkg-config git \
+  cyclonedds-dev cyclonedds-tools \
+  libeigen3-dev libopencv-dev libopencv-contrib-dev \
+  libprotobuf-dev protobuf-compiler \
+  liboctomap-dev octomap-tools \
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev libcpp-httplib-dev libzstd-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev
+
+# CI sets CI=true: warnings become errors there.
+PRESET ?= $(if $(filter true,$(CI)),ci,default)
+BUILD_DIR := build/$(PRESET)
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+JOBS ?= $(shell nproc)
+
+.PHONY: deps build test test-debug demo bench clean
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; \
+	  done); \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$(echo $$missing | sed 's/^/ /')"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	else \
+	  echo "make deps: all $(words $(DEB_PACKAGES)) Debian packages present"; \
+	fi
+
+$(BUILD_DIR)/build.ninja:
+	$(MAKE) deps
+	cmake --preset $(PRESET)
+
+build: $(BUILD_DIR)/build.ninja
+	cmake --build --preset $(PRESET) -j $(JOBS)
+
+test: deps build
+	ctest --preset $(PRESET)
+
+# The same suite under AddressSanitizer and UBSan.
+test-debug:
+	$(MAKE) PRESET=debug test
+
+demo: deps build
+	$(BUILD_DIR)/bin/farsight demo
+
+bench: deps build
+	tests/bench/bus_vs_ddsperf.sh $(BUILD_DIR)/bin
+
+clean:
+	rm -rf build

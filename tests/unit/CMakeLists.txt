@@ -1,0 +1,7 @@
+# Unit tests, one folder per library or service core.
+set(FARSIGHT_UNIT_TEST_DIRS core bus runtime sim stereo)
+foreach(dir IN LISTS FARSIGHT_UNIT_TEST_DIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,16 @@
+#pragma once
+// Subcommands of the `farsight` command-line tool. Each lives in its own
+// cmd_<name>.cpp and adds itself to the parent CLI11 app; main.cpp only calls
+// these functions, so a new subcommand never edits another one's file.
+
+#include <CLI/CLI.hpp>
+
+namespace farsight::cli {
+
+// Parent subcommands ("eval", "train", ...) are created once in main.cpp and
+// passed to the functions that add children to them.
+struct CommandGroups {
+  CLI::App* eval = nullptr;  // farsight eval <what>
+};
+
+}  // namespace farsight::cli
