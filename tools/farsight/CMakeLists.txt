@@ -1,1 +1,6 @@
-# farsight CLI
+farsight_add_executable(farsight
+  SOURCES
+    main.cpp
+    cmd_demo.cpp
+    cmd_health.cpp
+  DEPS farsight::runtime)

@@ -13,4 +13,7 @@ struct CommandGroups {
   CLI::App* eval = nullptr;  // farsight eval <what>
 };
 
+void addHealthCommand(CLI::App& app);  // farsight health
+void addDemoCommand(CLI::App& app);    // farsight demo
+
 }  // namespace farsight::cli

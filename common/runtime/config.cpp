@@ -1,0 +1,85 @@
+#include "common/runtime/config.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace farsight::runtime {
+
+ConfigReader::ConfigReader() : ConfigReader(std::make_shared<State>(), YAML::Node(YAML::NodeType::Map), "") {
+  state_->origin = "<defaults>";
+  state_->root = node_;
+}
+
+ConfigReader::ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string prefix)
+    : state_(std::move(state)), node_(std::move(node)), prefix_(std::move(prefix)) {}
+
+Result<ConfigReader> ConfigReader::fromString(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    return makeError(origin + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file means all defaults
+  if (!root.IsMap()) return makeError(origin + ": the top level must be a mapping of keys to values");
+  auto state = std::make_shared<State>();
+  state->origin = origin;
+  state->root = root;
+  return ConfigReader(std::move(state), root, "");
+}
+
+Result<ConfigReader> ConfigReader::fromFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return makeError(path + ": cannot open config file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return fromString(text.str(), path);
+}
+
+std::string ConfigReader::path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+bool ConfigReader::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+ConfigReader ConfigReader::section(const std::string& key) const {
+  const std::string full = path(key);
+  YAML::Node child = node_.IsMap() ? node_[key] : YAML::Node();
+  if (!child.IsDefined() || child.IsNull()) {
+    if (child.IsDefined()) state_->visited.insert(full);
+    return ConfigReader(state_, YAML::Node(YAML::NodeType::Map), full);
+  }
+  state_->visited.insert(full);
+  if (!child.IsMap()) {
+    state_->errors.push_back(full + ": expected a mapping of keys to values");
+    return ConfigReader(state_, YAML::Node(YAML::NodeType::Map), full);
+  }
+  return ConfigReader(state_, child, full);
+}
+
+void ConfigReader::fail(const std::string& key, const std::string& message) const {
+  state_->errors.push_back(path(key) + ": " + message);
+}
+
+void ConfigReader::collectUnknown(const YAML::Node& node, const std::string& prefix,
+                                  std::vector<std::string>& out) const {
+  if (!node.IsMap()) return;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.as<std::string>();
+    const std::string full = prefix.empty() ? key : prefix + "." + key;
+    if (!state_->visited.count(full)) {
+      out.push_back(full + ": unknown key");
+      continue;
+    }
+    collectUnknown(entry.second, full, out);
+  }
+}
+
+Status ConfigReader::finish() const {
+  std::vector<std::string> problems = state_->errors;
+  collectUnknown(state_->root, "", problems);
+  if (problems.empty()) return okStatus();
+  std::string message = state_->origin + ": invalid configuration";
+  for (const auto& p : problems) message += "\n  " + p;
+  return makeError(message);
+}
+
+}  // namespace farsight::runtime

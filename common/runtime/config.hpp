@@ -1,0 +1,164 @@
+#pragma once
+// ConfigReader: a service's YAML file read into Config structs whose
+// defaults live in the code (STYLE.md §2). Reading a key that is present
+// overwrites the default; a value of the wrong type, and any key in the file
+// that nothing read (a typo), is an error that names the key's full path:
+//   "stereo.sgbm.block_size: expected an integer, got 'five'"
+//   "stereo.sgbm.blok_size: unknown key"
+//
+// Usage:
+//   auto config = ConfigReader::fromFile(path);          // Result<ConfigReader>
+//   auto sgbm = config->section("sgbm");
+//   sgbm.read("block_size", cfg.block_size);
+//   if (Status s = config->finish(); !s) ...               // all errors at once
+//
+// Not thread safe; used during configure only.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "common/core/result.hpp"
+
+namespace farsight::runtime {
+
+class ConfigReader {
+ public:
+  // An empty configuration: every value keeps its default.
+  ConfigReader();
+
+  // Missing file, unreadable file or invalid YAML: an error with the path
+  // (and line) of the problem. The top level must be a mapping.
+  static Result<ConfigReader> fromFile(const std::string& path);
+  static Result<ConfigReader> fromString(const std::string& yaml, const std::string& origin = "<string>");
+
+  // The mapping under `key` (an empty one if absent; an error if not a mapping).
+  ConfigReader section(const std::string& key) const;
+  bool has(const std::string& key) const;
+
+  // Overwrites `value` with the key's value if present. Supported: bool,
+  // integers, floating point, std::string, std::vector of those, std::optional.
+  template <typename T>
+  void read(const std::string& key, T& value) const;
+
+  // Records a validation error for `key` (relative to this section), e.g. from
+  // a Config::validate(): "stereo.baseline_m: must be > 0".
+  void fail(const std::string& key, const std::string& message) const;
+
+  // All type errors, validation errors and unknown keys, one per line; ok if none.
+  Status finish() const;
+
+  // Full dotted path of `key` in this section ("stereo.sgbm.block_size").
+  std::string path(const std::string& key) const;
+
+ private:
+  struct State {
+    std::string origin;
+    std::vector<std::string> errors;
+    std::set<std::string> visited;  // full paths of keys read or sections entered
+    YAML::Node root;
+  };
+  ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string prefix);
+
+  template <typename T>
+  static bool convert(const YAML::Node& node, T& out, std::string& expected);
+  void collectUnknown(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) const;
+
+  std::shared_ptr<State> state_;
+  YAML::Node node_;
+  std::string prefix_;
+};
+
+namespace detail {
+template <typename T>
+struct IsVector : std::false_type {};
+template <typename T>
+struct IsVector<std::vector<T>> : std::true_type {};
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+}  // namespace detail
+
+template <typename T>
+bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& expected) {
+  if constexpr (detail::IsOptional<T>::value) {
+    typename T::value_type inner{};
+    if (node.IsNull()) {
+      out.reset();
+      return true;
+    }
+    if (!convert(node, inner, expected)) return false;
+    out = inner;
+    return true;
+  } else if constexpr (detail::IsVector<T>::value) {
+    if (!node.IsSequence()) {
+      expected = "a list";
+      return false;
+    }
+    T values;
+    for (const auto& item : node) {
+      typename T::value_type v{};
+      if (!convert(item, v, expected)) {
+        expected = "a list of " + expected;
+        return false;
+      }
+      values.push_back(v);
+    }
+    out = std::move(values);
+    return true;
+  } else {
+    if (!node.IsScalar()) {
+      expected = std::is_same_v<T, std::string> ? "a string" : "a scalar";
+      return false;
+    }
+    if constexpr (std::is_same_v<T, bool>) {
+      expected = "true or false";
+    } else if constexpr (std::is_integral_v<T>) {
+      expected = std::is_unsigned_v<T> ? "a non-negative integer" : "an integer";
+    } else if constexpr (std::is_floating_point_v<T>) {
+      expected = "a number";
+    } else {
+      expected = "a string";
+    }
+    try {
+      if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+        // yaml-cpp accepts "1.5" for int by truncation in some versions; be strict.
+        const auto text = node.Scalar();
+        if (text.find_first_of(".eE") != std::string::npos) return false;
+        if (std::is_unsigned_v<T> && !text.empty() && text[0] == '-') return false;
+      }
+      out = node.as<T>();
+      return true;
+    } catch (const YAML::Exception&) {
+      return false;
+    }
+  }
+}
+
+template <typename T>
+void ConfigReader::read(const std::string& key, T& value) const {
+  const std::string full = path(key);
+  if (!node_.IsMap()) return;
+  const YAML::Node child = node_[key];
+  if (!child.IsDefined()) return;
+  state_->visited.insert(full);
+  std::string expected;
+  if (!convert(child, value, expected)) {
+    std::string got;
+    if (child.IsScalar()) got = "'" + child.Scalar() + "'";
+    else if (child.IsSequence()) got = "a list";
+    else if (child.IsMap()) got = "a mapping";
+    else got = "nothing";
+    state_->errors.push_back(full + ": expected " + expected + ", got " + got);
+  }
+}
+
+}  // namespace farsight::runtime
