@@ -87,51 +87,54 @@ template <typename T>
 struct IsOptional<std::optional<T>> : std::true_type {};
 }  // namespace detail
 
+// What a value of type T looks like, for error messages.
+template <typename T>
+std::string describeType() {
+  if constexpr (detail::IsOptional<T>::value) {
+    return describeType<typename T::value_type>() + " or null";
+  } else if constexpr (detail::IsVector<T>::value) {
+    return "a list, each item " + describeType<typename T::value_type>();
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return "true or false";
+  } else if constexpr (std::is_integral_v<T>) {
+    return std::is_unsigned_v<T> ? "a non-negative integer" : "an integer";
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return "a number";
+  } else {
+    return "a string";
+  }
+}
+
 template <typename T>
 bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& expected) {
+  expected = describeType<T>();
   if constexpr (detail::IsOptional<T>::value) {
-    typename T::value_type inner{};
     if (node.IsNull()) {
       out.reset();
       return true;
     }
-    if (!convert(node, inner, expected)) return false;
+    typename T::value_type inner{};
+    std::string ignored;
+    if (!convert(node, inner, ignored)) return false;
     out = inner;
     return true;
   } else if constexpr (detail::IsVector<T>::value) {
-    if (!node.IsSequence()) {
-      expected = "a list";
-      return false;
-    }
+    if (!node.IsSequence()) return false;
     T values;
     for (const auto& item : node) {
       typename T::value_type v{};
-      if (!convert(item, v, expected)) {
-        expected = "a list of " + expected;
-        return false;
-      }
+      std::string ignored;
+      if (!convert(item, v, ignored)) return false;
       values.push_back(v);
     }
     out = std::move(values);
     return true;
   } else {
-    if (!node.IsScalar()) {
-      expected = std::is_same_v<T, std::string> ? "a string" : "a scalar";
-      return false;
-    }
-    if constexpr (std::is_same_v<T, bool>) {
-      expected = "true or false";
-    } else if constexpr (std::is_integral_v<T>) {
-      expected = std::is_unsigned_v<T> ? "a non-negative integer" : "an integer";
-    } else if constexpr (std::is_floating_point_v<T>) {
-      expected = "a number";
-    } else {
-      expected = "a string";
-    }
+    if (!node.IsScalar()) return false;
     try {
       if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-        // yaml-cpp accepts "1.5" for int by truncation in some versions; be strict.
-        const auto text = node.Scalar();
+        // Be strict: "1.5" or "-3" must not silently become an integer or wrap around.
+        const auto& text = node.Scalar();
         if (text.find_first_of(".eE") != std::string::npos) return false;
         if (std::is_unsigned_v<T> && !text.empty() && text[0] == '-') return false;
       }

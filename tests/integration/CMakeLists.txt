@@ -1,1 +1,7 @@
-# filled in by the foundation
+# Integration tests: real service processes talking over loopback DDS.
+farsight_add_test(echo_process_tests
+  SOURCES echo_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::test_support
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(echo_process_tests farsight-echo)

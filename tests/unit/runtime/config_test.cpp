@@ -1,0 +1,131 @@
+// ConfigReader: defaults stay, present keys overwrite, and every mistake is
+// reported with the full path of the key.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <optional>
+
+#include "common/runtime/config.hpp"
+
+namespace farsight::runtime {
+namespace {
+
+struct SgbmConfig {
+  int block_size = 5;
+  double baseline_m = 0.11;
+  bool wls = true;
+  std::string mode = "3way";
+  std::vector<int> sizes{1, 2};
+  std::optional<double> max_range_m;
+
+  void read(const ConfigReader& c) {
+    c.read("block_size", block_size);
+    c.read("baseline_m", baseline_m);
+    c.read("wls", wls);
+    c.read("mode", mode);
+    c.read("sizes", sizes);
+    c.read("max_range_m", max_range_m);
+    if (block_size % 2 == 0) c.fail("block_size", "must be odd");
+  }
+};
+
+TEST(ConfigReader, AbsentKeysKeepTheirDefaults) {
+  auto config = ConfigReader::fromString("other: {}\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  config->section("other");
+  EXPECT_EQ(sgbm.block_size, 5);
+  EXPECT_EQ(sgbm.mode, "3way");
+  EXPECT_FALSE(sgbm.max_range_m.has_value());
+  EXPECT_TRUE(config->finish().ok());
+}
+
+TEST(ConfigReader, PresentKeysOverwrite) {
+  auto config = ConfigReader::fromString(
+      "sgbm:\n  block_size: 7\n  baseline_m: 0.12\n  wls: false\n  mode: hh\n  sizes: [3, 4, 5]\n  max_range_m: 12\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  EXPECT_EQ(sgbm.block_size, 7);
+  EXPECT_DOUBLE_EQ(sgbm.baseline_m, 0.12);
+  EXPECT_FALSE(sgbm.wls);
+  EXPECT_EQ(sgbm.mode, "hh");
+  EXPECT_EQ(sgbm.sizes, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(sgbm.max_range_m, 12.0);
+  EXPECT_TRUE(config->finish().ok());
+}
+
+TEST(ConfigReader, EveryMistakeNamesItsKey) {
+  auto config = ConfigReader::fromString(
+      "sgbm:\n  block_size: five\n  baseline_m: [1]\n  wls: maybe\n  sizes: [1, x]\n  blok_size: 3\n"
+      "unknown_section:\n  a: 1\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  const std::string& m = s.error().message;
+  EXPECT_NE(m.find("sgbm.block_size: expected an integer, got 'five'"), std::string::npos) << m;
+  EXPECT_NE(m.find("sgbm.baseline_m: expected a number"), std::string::npos) << m;
+  EXPECT_NE(m.find("sgbm.wls: expected true or false, got 'maybe'"), std::string::npos) << m;
+  EXPECT_NE(m.find("sgbm.sizes: expected a list, each item an integer"), std::string::npos) << m;
+  EXPECT_NE(m.find("sgbm.blok_size: unknown key"), std::string::npos) << m;
+  EXPECT_NE(m.find("unknown_section: unknown key"), std::string::npos) << m;
+  // A value that failed to parse keeps its default.
+  EXPECT_EQ(sgbm.block_size, 5);
+}
+
+TEST(ConfigReader, ValidationFailuresNameTheKey) {
+  auto config = ConfigReader::fromString("sgbm:\n  block_size: 4\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("sgbm.block_size: must be odd"), std::string::npos);
+}
+
+TEST(ConfigReader, IntegersAreStrict) {
+  auto config = ConfigReader::fromString("a: 1.5\nb: -3\n");
+  ASSERT_TRUE(config.ok());
+  int a = 0;
+  unsigned b = 0;
+  config->read("a", a);
+  config->read("b", b);
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("a: expected an integer, got '1.5'"), std::string::npos);
+  EXPECT_NE(s.error().message.find("b: expected a non-negative integer, got '-3'"), std::string::npos);
+}
+
+TEST(ConfigReader, FileProblemsNameTheFile) {
+  auto missing = ConfigReader::fromFile("/nonexistent/farsight.yaml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("/nonexistent/farsight.yaml: cannot open"), std::string::npos);
+
+  const std::string path = ::testing::TempDir() + "/bad.yaml";
+  std::ofstream(path) << "a: 1\nb: [1, 2\n";
+  auto invalid = ConfigReader::fromFile(path);
+  ASSERT_FALSE(invalid.ok());
+  EXPECT_NE(invalid.error().message.find(path + ":"), std::string::npos) << invalid.error().message;
+  EXPECT_NE(invalid.error().message.find("invalid YAML"), std::string::npos);
+
+  auto list = ConfigReader::fromString("- 1\n- 2\n", "list.yaml");
+  ASSERT_FALSE(list.ok());
+  EXPECT_NE(list.error().message.find("list.yaml: the top level must be a mapping"), std::string::npos);
+}
+
+TEST(ConfigReader, SectionThatIsNotAMappingIsAnError) {
+  auto config = ConfigReader::fromString("sgbm: 3\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("sgbm: expected a mapping"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace farsight::runtime
