@@ -24,6 +24,8 @@ std::optional<dds_domainid_t> domainFromVariable(const char* variable) {
 
 }  // namespace
 
+void enableWriteBatching(bool enabled) { dds_write_set_batch(enabled); }
+
 dds_domainid_t domainIdFromEnvironment() {
   if (auto id = domainFromVariable("FARSIGHT_DOMAIN_ID")) return *id;
   if (auto id = domainFromVariable("ROS_DOMAIN_ID")) return *id;

@@ -29,6 +29,11 @@ struct ParticipantOptions {
 // std::invalid_argument naming the variable if it is set but not 0..232.
 dds_domainid_t domainIdFromEnvironment();
 
+// Process-wide: pack written samples into as few packets as possible until a
+// writer's flush() or a full packet, as Cyclone's ddsperf does for
+// throughput. Only for bulk streams whose writers flush; off by default.
+void enableWriteBatching(bool enabled);
+
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& options = {});

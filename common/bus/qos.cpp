@@ -23,7 +23,13 @@ QosPtr makeQos(const QosOptions& options) {
   const bool best_effort = options.best_effort && options.profile == QosProfile::kSensor;
   dds_qset_reliability(qos.get(), best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE,
                        DDS_SECS(1));
-  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+  if (options.keep_all) {
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(qos.get(), options.depth > 0 ? options.depth : 10000, DDS_LENGTH_UNLIMITED,
+                             DDS_LENGTH_UNLIMITED);
+  } else {
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, depth);
+  }
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos.get(), 1, &xcdr1);
   return qos;

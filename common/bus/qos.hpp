@@ -25,6 +25,10 @@ struct QosOptions {
   // Best effort instead of reliable (sensor profile only): for high-rate data
   // where a stale sample is worth less than a fresh one.
   bool best_effort = false;
+  // Keep all samples until delivered (bounded by `depth`, default 10000
+  // samples) instead of the last `depth`: a writer then blocks rather than
+  // overwrite, for bulk streams that must lose nothing (recording, replay).
+  bool keep_all = false;
 };
 
 struct QosDeleter {

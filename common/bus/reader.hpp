@@ -39,7 +39,7 @@ struct ReaderOptions {
 template <typename T>
 class Reader {
  public:
-  static constexpr std::int32_t kBatch = 16;
+  static constexpr std::int32_t kBatch = 64;  // samples per loaned take: bulk streams drain in few calls
 
   Reader(Participant& participant, std::string_view topic, const ReaderOptions& options = {})
       : topic_(topicName(topic)),

@@ -50,6 +50,9 @@ class Writer {
     return okStatus();
   }
 
+  // Sends what write batching (enableWriteBatching) still holds back.
+  void flush() { dds_write_flush(writer_.get()); }
+
   // Readers currently matched (same topic, type and compatible QoS).
   std::uint32_t matchedReaders() const {
     dds_publication_matched_status_t status{};

@@ -1,1 +1,5 @@
-# filled in by the foundation
+# Benchmarks: binaries and scripts that print figures next to their baseline.
+# They are built with the project but not run by ctest (see `make bench`).
+farsight_add_executable(farsight-bench-bus
+  SOURCES bus_bench.cpp
+  DEPS farsight::runtime)
