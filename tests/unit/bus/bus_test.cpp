@@ -131,7 +131,7 @@ TEST_F(BusTest, TransientLocalLateJoinerGetsOnlyTheLastSample) {
 
 TEST_F(BusTest, LoanIsReturnedOnEveryPath) {
   // Deep enough that a burst spans several takes of kBatch samples.
-  const QosOptions deep{QosProfile::kSensor, 64};
+  const QosOptions deep{QosProfile::kSensor, 4 * Reader<msg::Image>::kBatch};
   Writer<msg::Image> writer(participant_, "test/loans", deep);
   ReaderOptions options{deep};
   options.max_payload_bytes = 5000;
