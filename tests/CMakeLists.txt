@@ -2,3 +2,6 @@ add_subdirectory(support)
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(bench)
+
+add_test(NAME lint.no_direct_dds_outside_bus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/no_direct_dds.sh)
+set_tests_properties(lint.no_direct_dds_outside_bus PROPERTIES LABELS lint)
