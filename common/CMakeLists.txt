@@ -2,8 +2,10 @@
 #   core     - Result<T>, version; no third-party dependencies
 #   bus      - RAII C++ layer over the Cyclone DDS C API (the only code that calls dds_*)
 #   runtime  - config, logging, lifecycle, signals, health: what every service binary runs on
+#   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
 add_subdirectory(bus)
 add_subdirectory(runtime)
+add_subdirectory(convert)
