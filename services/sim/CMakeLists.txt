@@ -1,0 +1,8 @@
+# Simulator service: core/ is the pure world, robot, sensor and renderer
+# library (no DDS); the DDS adapter and app are added by their own folders.
+add_subdirectory(core)
+foreach(part dds app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -1,0 +1,29 @@
+# farsight::sim_core - procedural off-road world with closed-form ground truth,
+# LAGR-like robot, sensors and a ray-cast stereo renderer. No DDS headers.
+farsight_add_library(sim_core
+  SOURCES
+    noise.cpp
+    scenario.cpp
+    world.cpp
+    camera.cpp
+    renderer.cpp
+    robot.cpp
+    sensors.cpp
+    simulator.cpp
+    snapshot.cpp
+  PUBLIC_DEPS
+    farsight::core
+    Eigen3::Eigen
+    opencv_core
+  PRIVATE_DEPS
+    opencv_imgproc
+    opencv_imgcodecs
+    yaml-cpp)
+target_include_directories(farsight_sim_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(farsight_sim_core PUBLIC
+  FARSIGHT_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../scenarios")
+
+# Developer tool: writes <name>_left.png and <name>_ground_truth.png.
+farsight_add_executable(farsight-sim-snapshot
+  SOURCES snapshot_main.cpp
+  DEPS farsight::sim_core)

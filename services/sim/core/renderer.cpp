@@ -1,0 +1,316 @@
+#include "services/sim/core/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace farsight::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+
+using Vec3 = Eigen::Vector3d;
+
+inline double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
+
+// Weight of a texture octave of feature size s [m] at a pixel footprint fp [m]:
+// 1 when the feature spans >= 3 pixels, 0 at <= 1 pixel (poor man's mip-map).
+inline double octaveWeight(double s, double fp) { return clamp01((s / fp - 1.0) * 0.5); }
+
+// An octave faded towards its mean (0.5) where it would alias.
+inline double fadedSample(const NoiseTable& n, double u, double v, double s, double fp) {
+  const double w = octaveWeight(s, fp);
+  return w <= 0.0 ? 0.5 : 0.5 + w * (n.sample(u / s, v / s) - 0.5);
+}
+
+inline Vec3 mix(const Vec3& a, const Vec3& b, double t) { return a + (b - a) * t; }
+
+inline double smoothstep(double e0, double e1, double x) {
+  const double t = clamp01((x - e0) / (e1 - e0));
+  return t * t * (3.0 - 2.0 * t);
+}
+
+}  // namespace
+
+Status RenderConfig::validate() const {
+  if (noise_sigma_dn < 0.0 || noise_sigma_dn > 50.0) return makeError("render.noise_sigma_dn: must be within [0, 50]");
+  if (!(max_range_m > 1.0)) return makeError("render.max_range_m: must be > 1");
+  if (!(shadow_range_m > 0.0)) return makeError("render.shadow_range_m: must be > 0");
+  return okStatus();
+}
+
+Renderer::Renderer(std::shared_ptr<const World> world, const RenderConfig& config)
+    : world_(std::move(world)), config_(config), gamma_lut_(4096) {
+  // Display gamma with a gentle shoulder so bright hay and sky do not clip hard.
+  for (int i = 0; i < 4096; ++i) {
+    const double v = 2.0 * i / 4095.0;
+    const double toned = v / (1.0 + 0.25 * v) * 1.25;
+    gamma_lut_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(clamp01(toned), 1.0 / 2.2)));
+  }
+}
+
+void Renderer::ensureRayTable(const CameraModel& camera) {
+  if (table_w_ == camera.width && table_h_ == camera.height && table_fx_ == camera.fx && table_cx_ == camera.cx &&
+      table_cy_ == camera.cy) {
+    return;
+  }
+  ray_table_.resize(static_cast<std::size_t>(camera.width) * camera.height);
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      ray_table_[static_cast<std::size_t>(v) * camera.width + u] = camera.pixelRay(u, v).cast<float>();
+    }
+  }
+  table_w_ = camera.width;
+  table_h_ = camera.height;
+  table_fx_ = camera.fx;
+  table_cx_ = camera.cx;
+  table_cy_ = camera.cy;
+}
+
+Renderer::Light Renderer::makeLight(const LightingKey& key) const {
+  Light l;
+  const double el = key.sun_elevation_deg * kDegToRad;
+  const double az = key.sun_azimuth_deg * kDegToRad;
+  l.sun_dir_map = Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  // Low sun: dimmer and warmer, the sky relatively bluer.
+  const double warm = 1.0 - smoothstep(5.0, 35.0, key.sun_elevation_deg);
+  const double strength = smoothstep(-4.0, 12.0, key.sun_elevation_deg);
+  l.sun_rgb = 1.35 * strength * Vec3(1.0, 0.95 - 0.2 * warm, 0.86 - 0.4 * warm);
+  l.ambient_rgb = (0.22 + 0.18 * strength) * Vec3(0.88, 0.94, 1.08);
+  l.horizon_rgb = Vec3(0.78, 0.80, 0.82) * (0.55 + 0.5 * strength) + Vec3(0.15, 0.06, -0.05) * warm;
+  l.zenith_rgb = Vec3(0.25, 0.40, 0.72) * (0.45 + 0.55 * strength);
+  return l;
+}
+
+Vec3 Renderer::sky(const Vec3& d, const Light& light) const {
+  const double up = std::max(d.z(), 0.0);
+  Vec3 c = mix(light.horizon_rgb, light.zenith_rgb, std::pow(up, 0.45));
+  const double cos_sun = std::max(0.0, d.dot(light.sun_dir_map));
+  c += light.sun_rgb * (0.25 * std::pow(cos_sun, 8.0) + 3.0 * std::pow(cos_sun, 600.0));
+  if (d.z() > 0.01) {
+    // Clouds on a plane 1 km up, thinning towards the horizon.
+    const double s = 1000.0 / d.z();
+    const double u = d.x() * s / 900.0;
+    const double v = d.y() * s / 900.0;
+    const NoiseTable& n = world_->noise(5);
+    const double dens = smoothstep(0.52, 0.78, n.fbm(u, v, 4)) * smoothstep(0.01, 0.12, d.z());
+    const Vec3 cloud = (light.ambient_rgb * 1.9 + light.sun_rgb * 0.35) * (0.8 + 0.3 * n.sample(u * 5.0, v * 5.0));
+    c = mix(c, cloud, 0.85 * dens);
+  }
+  return c;
+}
+
+Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
+  const World& w = *world_;
+  const double x = p.x();
+  const double y = p.y();
+  const NoiseTable& n0 = w.noise(0);
+  const NoiseTable& n1 = w.noise(1);
+  const NoiseTable& n2 = w.noise(2);
+  const NoiseTable& n4 = w.noise(4);
+  // Jitter the class lookup by a few cm so raster cells never show as blocks.
+  const double jx = 0.09 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
+  const double jy = 0.09 * (n4.sample(x / 0.05 + 11.0, y / 0.05 + 7.0) - 0.5);
+  const int region = w.regionAt(x + jx, y + jy);
+  const Scenario& sc = w.scenario();
+  const TerrainType type = region < 0 ? sc.base_terrain : sc.regions[static_cast<std::size_t>(region)].terrain;
+  const int variant = region < 0 ? sc.base_variant : sc.regions[static_cast<std::size_t>(region)].variant;
+  const double large = n0.fbm(x / 4.0, y / 4.0, 2);
+  const double mid = n1.sample(x / 0.5, y / 0.5);
+  const double fine = fadedSample(n2, x, y, 0.07, fp);
+  const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
+  Vec3 c;
+  double bump = 0.0;
+  switch (type) {
+    case TerrainType::Grass: {
+      const Vec3 a = variant == 0 ? Vec3(0.13, 0.27, 0.06) : Vec3(0.40, 0.36, 0.16);
+      const Vec3 b = variant == 0 ? Vec3(0.26, 0.33, 0.10) : Vec3(0.30, 0.27, 0.11);
+      c = mix(a, b, smoothstep(0.3, 0.7, large));
+      c *= 0.62 + 0.55 * fine + 0.35 * (micro - 0.5);
+      // Bare soil showing through here and there.
+      c = mix(c, Vec3(0.30, 0.22, 0.14), 0.7 * smoothstep(0.70, 0.82, mid));
+      bump = 0.3 * (micro - 0.5);
+      break;
+    }
+    case TerrainType::Soil: {
+      c = mix(Vec3(0.34, 0.25, 0.16), Vec3(0.23, 0.16, 0.10), smoothstep(0.3, 0.7, large));
+      c *= 0.80 + 0.35 * fine + 0.25 * (micro - 0.5);
+      c = mix(c, Vec3(0.45, 0.40, 0.34), 0.6 * smoothstep(0.74, 0.8, micro));  // pebbles
+      c = mix(c, Vec3(0.18, 0.26, 0.08), 0.5 * smoothstep(0.72, 0.85, mid));  // weeds
+      bump = 0.4 * (fine - 0.5);
+      break;
+    }
+    case TerrainType::Gravel: {
+      c = mix(Vec3(0.47, 0.45, 0.41), Vec3(0.52, 0.46, 0.38), large);
+      c *= 0.55 + 0.55 * micro + 0.3 * (fine - 0.5);
+      bump = 0.6 * (micro - 0.5);
+      break;
+    }
+    case TerrainType::Sand: {
+      const double ripple = 0.5 + 0.5 * std::sin(x / 0.09 + 6.0 * mid + 2.0 * y / 0.5);
+      const double rw = octaveWeight(0.09, fp);
+      c = mix(Vec3(0.68, 0.59, 0.42), Vec3(0.60, 0.50, 0.34), large);
+      c *= 0.86 + 0.14 * (0.5 + rw * (ripple - 0.5)) + 0.25 * (micro - 0.5) + 0.1 * (fine - 0.5);
+      bump = 0.2 * rw * (ripple - 0.5);
+      break;
+    }
+    case TerrainType::Mud: {
+      const double wet = smoothstep(0.45, 0.6, n0.fbm(x / 1.2, y / 1.2, 2));
+      c = mix(Vec3(0.25, 0.19, 0.13), Vec3(0.13, 0.10, 0.07), wet);
+      c *= 0.78 + 0.35 * fine + 0.25 * (micro - 0.5);
+      bump = 0.3 * (fine - 0.5) * (1.0 - wet);
+      break;
+    }
+    case TerrainType::TallGrass: {
+      const Vec3 a = variant == 0 ? Vec3(0.36, 0.40, 0.15) : Vec3(0.18, 0.30, 0.09);
+      c = mix(a, Vec3(0.46, 0.42, 0.22), 0.5 * smoothstep(0.4, 0.8, large));
+      // Blades: strong, fine, high-contrast streaks with dark gaps between clumps.
+      const double blades = fadedSample(n2, x * 1.0 + 0.3 * y, y * 1.0, 0.03, fp);
+      c *= 0.35 + 0.95 * blades + 0.3 * (fine - 0.5);
+      bump = 0.9 * (blades - 0.5);
+      break;
+    }
+  }
+  if (bump != 0.0) {
+    // Micro-relief: tilt the normal with the texture so lighting varies too.
+    normal = (normal + Vec3(bump * (mid - 0.5) * 2.0, bump * (fine - 0.5) * 2.0, 0.0)).normalized();
+  }
+  return c;
+}
+
+Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec3& normal) const {
+  const World& w = *world_;
+  const NoiseTable& n1 = w.noise(1);
+  const NoiseTable& n2 = w.noise(2);
+  const NoiseTable& n4 = w.noise(4);
+  const Vec3 q = prim.R_map_local.transpose() * (p - prim.center_map);
+  const double seed_off = 13.7 * prim.object_id;
+  Vec3 c;
+  switch (prim.cls) {
+    case SemanticClass::Rock: {
+      const double a = n1.fbm(q.x() / 0.25 + seed_off, (q.y() + q.z()) / 0.25, 3);
+      const double f = fadedSample(n4, q.x() + q.z(), q.y() - q.z(), 0.03, fp);
+      c = mix(Vec3(0.40, 0.39, 0.37), Vec3(0.30, 0.28, 0.25), a) * (0.7 + 0.5 * f);
+      c = mix(c, Vec3(0.45, 0.45, 0.30), 0.5 * smoothstep(0.68, 0.8, a));  // lichen
+      normal = (normal + 0.5 * Vec3(a - 0.5, f - 0.5, 0.0)).normalized();
+      break;
+    }
+    case SemanticClass::HayBale: {
+      // Straw wraps around the bale: streaks run along the circumference.
+      const double r = prim.half_m.x();
+      const double rr = std::sqrt(q.x() * q.x() + q.y() * q.y());
+      const bool cap = std::abs(std::abs(q.z()) - prim.half_m.z()) < 1e-3;
+      double streak;
+      if (cap) {
+        streak = fadedSample(n2, rr * 1.0 + seed_off, 0.3 * std::atan2(q.y(), q.x()), 0.02, fp);  // rolled spiral
+      } else {
+        const double arc = std::atan2(q.y(), q.x()) * r;
+        streak = fadedSample(n2, arc / 8.0 + seed_off, q.z(), 0.025, fp);
+      }
+      const double weather = n1.fbm(q.x() / 0.4 + seed_off, q.z() / 0.4 + q.y(), 2);
+      c = mix(Vec3(0.74, 0.61, 0.31), Vec3(0.56, 0.50, 0.36), smoothstep(0.4, 0.75, weather));
+      c *= 0.55 + 0.75 * streak;
+      if (cap) c *= 0.9;
+      break;
+    }
+    case SemanticClass::TreeTrunk: {
+      const double ang = std::atan2(q.y(), q.x()) * prim.half_m.x();
+      const double bark = fadedSample(n2, ang / 0.6 + seed_off, q.z() / 6.0, 0.04, fp);
+      c = Vec3(0.26, 0.20, 0.15) * (0.45 + 1.0 * bark);
+      break;
+    }
+    case SemanticClass::Canopy: {
+      const double x = p.x(), y = p.y(), z = p.z();
+      const double clump = n1.fbm(x / 0.6 + z * 0.8, y / 0.6 - z * 0.5, 3);
+      const double leaves = fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp);
+      c = mix(Vec3(0.07, 0.17, 0.04), Vec3(0.17, 0.28, 0.07), clump) * (0.35 + 1.1 * leaves);
+      normal = (normal + 1.2 * Vec3(clump - 0.5, leaves - 0.5, 0.3 * (clump - 0.5))).normalized();
+      break;
+    }
+    case SemanticClass::Bush: {
+      const double x = p.x(), y = p.y(), z = p.z();
+      const double twig = fadedSample(n4, x + 0.6 * z, y - 0.8 * z, 0.03, fp);
+      const double clump = n1.fbm(x / 0.3 + z, y / 0.3 - z, 2);
+      const Vec3 base = prim.variant == 0 ? Vec3(0.12, 0.21, 0.06) : Vec3(0.31, 0.22, 0.14);
+      c = base * (0.4 + 1.0 * twig) * (0.8 + 0.4 * clump);
+      normal = (normal + Vec3(twig - 0.5, clump - 0.5, 0.0)).normalized();
+      break;
+    }
+    case SemanticClass::Fence: {
+      const double grain = fadedSample(n2, q.x() / 6.0 + seed_off, q.y() + q.z(), 0.02, fp);
+      c = Vec3(0.50, 0.45, 0.38) * (0.6 + 0.6 * grain);
+      break;
+    }
+    default:
+      c = Vec3(0.5, 0.5, 0.5);
+      break;
+  }
+  return c;
+}
+
+Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const Light& light) const {
+  const World& w = *world_;
+  const RayHit hit = w.castRay(o, d, config_.max_range_m);
+  const double vis = w.scenario().haze_visibility_m;
+  if (hit.kind == RayHit::Kind::Sky) {
+    // Below the horizon with no hit: far haze.
+    return d.z() < 0.0 ? light.horizon_rgb : sky(d, light);
+  }
+  Vec3 n = hit.normal_map;
+  const double cos_view = std::max(std::abs(n.dot(d)), 0.15);
+  const double fp = hit.t * pixel_angle_rad / cos_view;
+  Vec3 albedo = hit.kind == RayHit::Kind::Terrain
+                    ? terrainAlbedo(hit.point_map, fp, n)
+                    : objectAlbedo(w.primitives()[static_cast<std::size_t>(hit.primitive)], hit.point_map, fp, n);
+  const Vec3& s = light.sun_dir_map;
+  double lit = std::max(0.0, n.dot(s));
+  if (lit > 0.0 && config_.shadows && s.z() > 0.0) {
+    const Vec3 start = hit.point_map + hit.normal_map * 0.02;
+    if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
+  }
+  // Sky light from above, a little bounce from below.
+  const double sky_vis = 0.55 + 0.45 * n.z();
+  Vec3 radiance = albedo.cwiseProduct(light.sun_rgb * lit + light.ambient_rgb * sky_vis);
+  const double haze = 1.0 - std::exp(-hit.t / vis);
+  return mix(radiance, light.horizon_rgb, haze);
+}
+
+Vec3 Renderer::shadeRay(const Vec3& o_map, const Vec3& d_map, double pixel_angle_rad, const LightingKey& lighting) const {
+  return shade(o_map, d_map, pixel_angle_rad, makeLight(lighting));
+}
+
+void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_camera, const LightingKey& lighting,
+                      std::uint64_t noise_key, cv::Mat& out_rgb) {
+  ensureRayTable(camera);
+  out_rgb.create(camera.height, camera.width, CV_8UC3);
+  const Light light = makeLight(lighting);
+  const Eigen::Matrix3d R = T_map_camera.linear();
+  const Vec3 o = T_map_camera.translation();
+  const double pixel_angle = 1.0 / camera.fx;
+  const double exposure = lighting.exposure;
+  const double sigma = config_.noise_sigma_dn;
+  const std::uint64_t frame_seed = mix64(noise_key);
+  for (int v = 0; v < camera.height; ++v) {
+    std::uint8_t* row = out_rgb.ptr<std::uint8_t>(v);
+    for (int u = 0; u < camera.width; ++u) {
+      const std::size_t idx = static_cast<std::size_t>(v) * camera.width + u;
+      const Vec3 d = R * ray_table_[idx].cast<double>();
+      const Vec3 radiance = shade(o, d, pixel_angle, light) * exposure;
+      std::uint64_t h = sigma > 0.0 ? mix64(frame_seed ^ (idx * 0x9e3779b97f4a7c15ULL)) : 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        const int li = std::clamp(static_cast<int>(radiance[ch] * (4095.0 / 2.0)), 0, 4095);
+        double value = gamma_lut_[static_cast<std::size_t>(li)];
+        if (sigma > 0.0) {
+          // Sum of three 7-bit uniforms ~ Gaussian; std of the sum is 0.5.
+          const double u3 = static_cast<double>((h & 0x7f) + ((h >> 7) & 0x7f) + ((h >> 14) & 0x7f)) / 127.0;
+          value += (u3 - 1.5) * 2.0 * sigma;
+          h >>= 21;
+        }
+        row[3 * u + ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+      }
+    }
+  }
+}
+
+}  // namespace farsight::sim

@@ -1,0 +1,24 @@
+#pragma once
+// Snapshot images of a scenario for humans: what the left head sees at the
+// start pose and the top-down ground-truth cost map.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "common/core/result.hpp"
+#include "services/sim/core/scenario.hpp"
+#include "services/sim/core/world.hpp"
+
+namespace farsight::sim {
+
+// Writes <out_dir>/<name>_left.png (left camera of head 0 at the start pose,
+// 640x480) and <out_dir>/<name>_ground_truth.png (cost map over the whole
+// scenario, coloured, start in blue, goal in magenta, 0.2 m cells).
+// out_dir must exist. Errors name the file that could not be written.
+Status writeSnapshot(const Scenario& scenario, const std::string& out_dir);
+
+// The coloured top-down map (BGR, north = +y up), scaled to ~px_per_m.
+cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per_cell);
+
+}  // namespace farsight::sim
