@@ -20,6 +20,9 @@ farsight_add_library(sim_core
     opencv_imgcodecs
     yaml-cpp)
 target_include_directories(farsight_sim_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+# The renderer is the hot path (>= 15 Hz per head on one core): let sqrt and
+# friends inline (no errno) and optimise fully even in RelWithDebInfo.
+target_compile_options(farsight_sim_core PRIVATE -fno-math-errno $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
 target_compile_definitions(farsight_sim_core PUBLIC
   FARSIGHT_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../scenarios")
 

@@ -36,25 +36,6 @@ NoiseTable::NoiseTable(std::uint64_t seed) : table_(static_cast<std::size_t>(kSi
   }
 }
 
-float NoiseTable::sample(double u, double v) const {
-  const double x = u * kFeatureTexels;
-  const double y = v * kFeatureTexels;
-  const double xf = std::floor(x);
-  const double yf = std::floor(y);
-  const float tx = static_cast<float>(x - xf);
-  const float ty = static_cast<float>(y - yf);
-  // kSize is a power of two, so masking wraps negative coordinates too.
-  const int x0 = static_cast<int>(static_cast<long long>(xf) & (kSize - 1));
-  const int y0 = static_cast<int>(static_cast<long long>(yf) & (kSize - 1));
-  const int x1 = (x0 + 1) & (kSize - 1);
-  const int y1 = (y0 + 1) & (kSize - 1);
-  const float* r0 = &table_[static_cast<std::size_t>(y0 * kSize)];
-  const float* r1 = &table_[static_cast<std::size_t>(y1 * kSize)];
-  const float a = r0[x0] + (r0[x1] - r0[x0]) * tx;
-  const float b = r1[x0] + (r1[x1] - r1[x0]) * tx;
-  return a + (b - a) * ty;
-}
-
 float NoiseTable::fbm(double u, double v, int octaves) const {
   float sum = 0.0F;
   float amp = 0.5F;

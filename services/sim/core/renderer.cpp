@@ -85,16 +85,19 @@ Renderer::Light Renderer::makeLight(const LightingKey& key) const {
 
 Vec3 Renderer::sky(const Vec3& d, const Light& light) const {
   const double up = std::max(d.z(), 0.0);
-  Vec3 c = mix(light.horizon_rgb, light.zenith_rgb, std::pow(up, 0.45));
+  Vec3 c = mix(light.horizon_rgb, light.zenith_rgb, std::sqrt(up));
   const double cos_sun = std::max(0.0, d.dot(light.sun_dir_map));
-  c += light.sun_rgb * (0.25 * std::pow(cos_sun, 8.0) + 3.0 * std::pow(cos_sun, 600.0));
+  const double c2 = cos_sun * cos_sun;
+  const double c8 = c2 * c2 * c2 * c2;
+  // Wide glow ~cos^8 and a sun disc ~cos^600 (only evaluated near the sun).
+  c += light.sun_rgb * (0.25 * c8 + (cos_sun > 0.99 ? 3.0 * std::exp(600.0 * std::log(cos_sun)) : 0.0));
   if (d.z() > 0.01) {
     // Clouds on a plane 1 km up, thinning towards the horizon.
     const double s = 1000.0 / d.z();
     const double u = d.x() * s / 900.0;
     const double v = d.y() * s / 900.0;
     const NoiseTable& n = world_->noise(5);
-    const double dens = smoothstep(0.52, 0.78, n.fbm(u, v, 4)) * smoothstep(0.01, 0.12, d.z());
+    const double dens = smoothstep(0.52, 0.78, n.fbm(u, v, 3)) * smoothstep(0.01, 0.12, d.z());
     const Vec3 cloud = (light.ambient_rgb * 1.9 + light.sun_rgb * 0.35) * (0.8 + 0.3 * n.sample(u * 5.0, v * 5.0));
     c = mix(c, cloud, 0.85 * dens);
   }
@@ -116,7 +119,7 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   const Scenario& sc = w.scenario();
   const TerrainType type = region < 0 ? sc.base_terrain : sc.regions[static_cast<std::size_t>(region)].terrain;
   const int variant = region < 0 ? sc.base_variant : sc.regions[static_cast<std::size_t>(region)].variant;
-  const double large = n0.fbm(x / 4.0, y / 4.0, 2);
+  const double large = n0.sample(x / 4.0, y / 4.0);
   const double mid = n1.sample(x / 0.5, y / 0.5);
   const double fine = fadedSample(n2, x, y, 0.07, fp);
   const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
@@ -307,7 +310,7 @@ void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_
           value += (u3 - 1.5) * 2.0 * sigma;
           h >>= 21;
         }
-        row[3 * u + ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        row[3 * u + ch] = static_cast<std::uint8_t>(std::clamp(static_cast<int>(value + 0.5), 0, 255));
       }
     }
   }

@@ -278,6 +278,11 @@ void World::buildRasters() {
   nx_ = static_cast<int>(std::floor(size.x() / res)) + 1;
   ny_ = static_cast<int>(std::floor(size.y() / res)) + 1;
   const std::size_t n = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  min_x_ = mn.x();
+  min_y_ = mn.y();
+  inv_res_ = 1.0 / res;
+  max_fx_ = nx_ - 1;
+  max_fy_ = ny_ - 1;
   ground_.assign(n, 0.0F);
   surface_.assign(n, 0.0F);
   region_.assign(n, -1);
@@ -351,6 +356,41 @@ void World::buildRasters() {
       min_surface_m_ = std::min(min_surface_m_, top);
     }
   }
+  levels_.clear();
+  for (int cell_nodes = kCoarseNodes; ; cell_nodes *= 8) {
+    MaxLevel lv;
+    lv.cell_nodes = cell_nodes;
+    lv.cell_m = cell_nodes * res;
+    lv.inv_cell_m = 1.0 / lv.cell_m;
+    lv.nx = (nx_ - 1 + cell_nodes - 1) / cell_nodes;
+    lv.ny = (ny_ - 1 + cell_nodes - 1) / cell_nodes;
+    lv.max.assign(static_cast<std::size_t>(lv.nx) * static_cast<std::size_t>(lv.ny), -1e30F);
+    for (int j = 0; j < ny_; ++j) {
+      for (int i = 0; i < nx_; ++i) {
+        const float hgt = surface_[static_cast<std::size_t>(j) * nx_ + i];
+        // A node on a cell border belongs to both cells.
+        for (int cj = std::max(0, (j - 1) / cell_nodes); cj <= std::min(lv.ny - 1, j / cell_nodes); ++cj)
+          for (int ci = std::max(0, (i - 1) / cell_nodes); ci <= std::min(lv.nx - 1, i / cell_nodes); ++ci) {
+            float& m = lv.max[static_cast<std::size_t>(cj) * lv.nx + ci];
+            m = std::max(m, hgt);
+          }
+      }
+    }
+    const bool last = lv.nx <= 2 && lv.ny <= 2;
+    levels_.push_back(std::move(lv));
+    if (last || levels_.size() >= 4) break;
+  }
+  double border = 0.0;
+  int count = 0;
+  for (int i = 0; i < nx_; ++i) {
+    border += ground_[static_cast<std::size_t>(i)] + ground_[static_cast<std::size_t>(ny_ - 1) * nx_ + i];
+    count += 2;
+  }
+  for (int j = 0; j < ny_; ++j) {
+    border += ground_[static_cast<std::size_t>(j) * nx_] + ground_[static_cast<std::size_t>(j) * nx_ + nx_ - 1];
+    count += 2;
+  }
+  far_height_m_ = border / count;
 }
 
 void World::placeScatter() {
@@ -579,21 +619,6 @@ void World::buildHash() {
 
 // ------------------------------------------------------------------- queries
 
-double World::bilinear(const std::vector<float>& grid, double x, double y) const {
-  const double res = config_.grid_resolution_m;
-  const double fx = std::clamp((x - scenario_.bounds_min_map.x()) / res, 0.0, static_cast<double>(nx_ - 1));
-  const double fy = std::clamp((y - scenario_.bounds_min_map.y()) / res, 0.0, static_cast<double>(ny_ - 1));
-  const int i = std::min(static_cast<int>(fx), nx_ - 2);
-  const int j = std::min(static_cast<int>(fy), ny_ - 2);
-  const double tx = fx - i;
-  const double ty = fy - j;
-  const float* r0 = &grid[static_cast<std::size_t>(j) * nx_ + i];
-  const float* r1 = r0 + nx_;
-  const double a = r0[0] + (r0[1] - r0[0]) * tx;
-  const double b = r1[0] + (r1[1] - r1[0]) * tx;
-  return a + (b - a) * ty;
-}
-
 Eigen::Vector2d World::groundGradient(double x, double y) const {
   const double e = config_.grid_resolution_m;
   return {(groundHeight(x + e, y) - groundHeight(x - e, y)) / (2.0 * e),
@@ -607,9 +632,9 @@ Eigen::Vector2d World::surfaceGradient(double x, double y) const {
 }
 
 int World::regionAt(double x, double y) const {
-  const double res = config_.grid_resolution_m;
-  const int i = std::clamp(static_cast<int>(std::lround((x - scenario_.bounds_min_map.x()) / res)), 0, nx_ - 1);
-  const int j = std::clamp(static_cast<int>(std::lround((y - scenario_.bounds_min_map.y()) / res)), 0, ny_ - 1);
+  // Nearest node; coordinates below the bounds clamp to node 0.
+  const int i = std::clamp(static_cast<int>((x - min_x_) * inv_res_ + 0.5), 0, nx_ - 1);
+  const int j = std::clamp(static_cast<int>((y - min_y_) * inv_res_ + 0.5), 0, ny_ - 1);
   return region_[static_cast<std::size_t>(j) * nx_ + i];
 }
 
@@ -696,32 +721,106 @@ CostGrid World::groundTruthCostGrid(const Eigen::Vector2d& center_map, double ex
 // --------------------------------------------------------------- ray casting
 
 bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit) const {
-  // Adaptive steps: the step is the height gap divided by a (relaxed) bound on
-  // how fast the gap can close, never below a floor that grows with range
-  // (the pixel footprint); a sign change is refined by bisection + secant.
+  // Inside the bounds: adaptive steps, where the step is the height gap
+  // divided by a (relaxed) bound on how fast the gap can close, never below a
+  // floor that grows with range (the pixel footprint), and coarse cells whose
+  // max height is below the ray are skipped in one jump. A sign change is
+  // refined by bisection and a final secant step. Beyond the bounds the
+  // ground is the plane z = far_height_m_ (analytic).
   constexpr double kSlopeBound = 0.45;
+  const double res = config_.grid_resolution_m;
+  const double max_x = min_x_ + (nx_ - 1) * res;
+  const double max_y = min_y_ + (ny_ - 1) * res;
+  // Ray span inside the bounds (xy slab test).
+  double t_in = 0.0, t_out = t_max;
+  {
+    const double lo[2] = {min_x_, min_y_};
+    const double hi[2] = {max_x, max_y};
+    for (int a = 0; a < 2; ++a) {
+      if (std::abs(d[a]) < 1e-12) {
+        if (o[a] < lo[a] || o[a] > hi[a]) t_out = -1.0;
+        continue;
+      }
+      double ta = (lo[a] - o[a]) / d[a];
+      double tb = (hi[a] - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t_in = std::max(t_in, ta);
+      t_out = std::min(t_out, tb);
+    }
+  }
+  auto farPlane = [&](double t_from) {
+    if (d.z() >= -1e-9) return false;
+    const double t = (far_height_m_ - o.z()) / d.z();
+    if (t < t_from || t > t_max) return false;
+    t_hit = t;
+    return true;
+  };
+  if (t_in > 0.0 || t_out <= t_in) {
+    // Origin outside the bounds: only the far plane is handled.
+    return farPlane(0.0);
+  }
   const double dxy = std::sqrt(d.x() * d.x() + d.y() * d.y());
   const double closing = kSlopeBound * dxy + std::max(-d.z(), 0.0);
   const double inv_closing = 1.0 / std::max(closing, 1e-3);
+  const double inv_dx = std::abs(d.x()) > 1e-12 ? 1.0 / d.x() : 0.0;
+  const double inv_dy = std::abs(d.y()) > 1e-12 ? 1.0 / d.y() : 0.0;
   double t = 0.02;
   double g = o.z() + t * d.z() - surfaceHeight(o.x() + t * d.x(), o.y() + t * d.y());
   if (g <= 0.0) {
     t_hit = t;
     return true;
   }
-  for (int it = 0; it < 400; ++it) {
+  bool g_valid = true;
+  const int top = static_cast<int>(levels_.size()) - 1;
+  int lvl = top;
+  for (int it = 0; it < 800; ++it) {
+    // Max-pyramid descent: try to skip the cell of the current level; on
+    // success climb a level, on failure descend; at level 0 take a fine step.
+    if (lvl >= 0) {
+      const MaxLevel& lv = levels_[static_cast<std::size_t>(lvl)];
+      const double tp = t + 1e-4;
+      const int ci = std::clamp(static_cast<int>((o.x() + tp * d.x() - min_x_) * lv.inv_cell_m), 0, lv.nx - 1);
+      const int cj = std::clamp(static_cast<int>((o.y() + tp * d.y() - min_y_) * lv.inv_cell_m), 0, lv.ny - 1);
+      double t_cell = t_out;
+      if (inv_dx != 0.0) t_cell = std::min(t_cell, (min_x_ + (ci + (d.x() > 0.0 ? 1 : 0)) * lv.cell_m - o.x()) * inv_dx);
+      if (inv_dy != 0.0) t_cell = std::min(t_cell, (min_y_ + (cj + (d.y() > 0.0 ? 1 : 0)) * lv.cell_m - o.y()) * inv_dy);
+      t_cell = std::max(t_cell, tp);
+      const double cmax = lv.max[static_cast<std::size_t>(cj) * static_cast<std::size_t>(lv.nx) + static_cast<std::size_t>(ci)];
+      if (std::min(o.z() + t * d.z(), o.z() + t_cell * d.z()) > cmax) {
+        if (t_cell >= t_out) return t_out < t_max && farPlane(t_out);
+        t = t_cell;
+        g_valid = false;
+        lvl = std::min(lvl + 1, top);
+        continue;
+      }
+      // The ray cannot meet the ground in this cell before it has dropped to
+      // the cell's max height: jump there (exact and safe).
+      const double z_now = o.z() + t * d.z();
+      if (d.z() < 0.0 && z_now > cmax) {
+        t += (z_now - cmax) / -d.z();
+        g_valid = false;
+      }
+      if (lvl > 0) {
+        --lvl;
+        continue;
+      }
+    }
+    if (!g_valid) {
+      g = o.z() + t * d.z() - surfaceHeight(o.x() + t * d.x(), o.y() + t * d.y());
+      g_valid = true;
+    }
     const double step = std::max(g * inv_closing, 0.02 + 0.004 * t);
     double tn = t + step;
     bool last = false;
-    if (tn >= t_max) {
-      tn = t_max;
+    if (tn >= t_out) {
+      tn = t_out;
       last = true;
     }
     const double zn = o.z() + tn * d.z();
     const double gn = zn - surfaceHeight(o.x() + tn * d.x(), o.y() + tn * d.y());
     if (gn <= 0.0) {
       double lo = t, hi = tn, glo = g, ghi = gn;
-      for (int b = 0; b < 8; ++b) {
+      for (int b = 0; b < 5; ++b) {
         const double mid = 0.5 * (lo + hi);
         const double gm = o.z() + mid * d.z() - surfaceHeight(o.x() + mid * d.x(), o.y() + mid * d.y());
         if (gm > 0.0) {
@@ -736,7 +835,7 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
       t_hit = lo + (hi - lo) * glo / (glo - ghi);
       return true;
     }
-    if (last) return false;
+    if (last) return t_out < t_max && farPlane(t_out);
     if (d.z() >= 0.0 && zn > max_surface_m_) return false;
     t = tn;
     g = gn;

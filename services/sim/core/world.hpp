@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -161,7 +162,19 @@ class World {
   void buildPrimitives();
   void buildHash();
   double closedFormGround(double x, double y) const;
-  double bilinear(const std::vector<float>& grid, double x, double y) const;
+  double bilinear(const std::vector<float>& grid, double x, double y) const {
+    const double fx = std::clamp((x - min_x_) * inv_res_, 0.0, max_fx_);
+    const double fy = std::clamp((y - min_y_) * inv_res_, 0.0, max_fy_);
+    const int i = std::min(static_cast<int>(fx), nx_ - 2);
+    const int j = std::min(static_cast<int>(fy), ny_ - 2);
+    const double tx = fx - i;
+    const double ty = fy - j;
+    const float* r0 = &grid[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)];
+    const float* r1 = r0 + nx_;
+    const double a = r0[0] + (r0[1] - r0[0]) * tx;
+    const double b = r1[0] + (r1[1] - r1[0]) * tx;
+    return a + (b - a) * ty;
+  }
   bool marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit) const;
   template <typename Fn>
   void traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, Fn&& visit) const;
@@ -171,6 +184,20 @@ class World {
   WorldConfig config_;
   std::vector<NoiseTable> noise_;
   int nx_ = 0, ny_ = 0;  // raster nodes
+  double min_x_ = 0.0, min_y_ = 0.0, inv_res_ = 1.0, max_fx_ = 0.0, max_fy_ = 0.0;
+  // Max-height pyramid over surface_: level k has cells of
+  // kCoarseNodes * 8^k raster cells (borders included). A ray above a cell's
+  // max skips the cell in one jump; the largest such cell is used.
+  static constexpr int kCoarseNodes = 16;
+  struct MaxLevel {
+    int cell_nodes = 0;
+    int nx = 0, ny = 0;
+    double cell_m = 0.0;
+    double inv_cell_m = 0.0;
+    std::vector<float> max;
+  };
+  std::vector<MaxLevel> levels_;
+  double far_height_m_ = 0.0;  // ground plane assumed beyond the bounds
   std::vector<float> ground_;
   std::vector<float> surface_;
   std::vector<std::int16_t> region_;
