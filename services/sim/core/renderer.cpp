@@ -18,10 +18,15 @@ inline double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 // 1 when the feature spans >= 3 pixels, 0 at <= 1 pixel (poor man's mip-map).
 inline double octaveWeight(double s, double fp) { return clamp01((s / fp - 1.0) * 0.5); }
 
-// An octave faded towards its mean (0.5) where it would alias.
+// An octave faded towards its mean (0.5) where it would alias. Two rotated
+// reads are averaged (and re-stretched) to hide value noise's axis-aligned
+// lattice, which otherwise shows as a maze once the texture is sharpened.
 inline double fadedSample(const NoiseTable& n, double u, double v, double s, double fp) {
   const double w = octaveWeight(s, fp);
-  return w <= 0.0 ? 0.5 : 0.5 + w * (n.sample(u / s, v / s) - 0.5);
+  if (w <= 0.0) return 0.5;
+  const double a = n.sample(u / s, v / s);
+  const double b = n.sample((0.8 * u - 0.6 * v) / s + 19.1, (0.6 * u + 0.8 * v) / s - 7.3);
+  return 0.5 + w * 1.6 * (0.5 * (a + b) - 0.5);
 }
 
 inline Vec3 mix(const Vec3& a, const Vec3& b, double t) { return a + (b - a) * t; }
@@ -46,7 +51,11 @@ Renderer::Renderer(std::shared_ptr<const World> world, const RenderConfig& confi
   for (int i = 0; i < 4096; ++i) {
     const double v = 2.0 * i / 4095.0;
     const double toned = v / (1.0 + 0.25 * v) * 1.25;
-    gamma_lut_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * std::pow(clamp01(toned), 1.0 / 2.2)));
+    // sRGB-like gamma followed by a mild S-curve (camera response: deeper
+    // shadows, less washed-out mid-tones).
+    const double g = std::pow(clamp01(toned), 1.0 / 2.2);
+    const double sc = g * g * (3.0 - 2.0 * g);
+    gamma_lut_[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(std::lround(255.0 * (0.55 * g + 0.45 * sc)));
   }
 }
 
@@ -76,8 +85,8 @@ Renderer::Light Renderer::makeLight(const LightingKey& key) const {
   // Low sun: dimmer and warmer, the sky relatively bluer.
   const double warm = 1.0 - smoothstep(5.0, 35.0, key.sun_elevation_deg);
   const double strength = smoothstep(-4.0, 12.0, key.sun_elevation_deg);
-  l.sun_rgb = 1.35 * strength * Vec3(1.0, 0.95 - 0.2 * warm, 0.86 - 0.4 * warm);
-  l.ambient_rgb = (0.22 + 0.18 * strength) * Vec3(0.88, 0.94, 1.08);
+  l.sun_rgb = 1.25 * strength * Vec3(1.0, 0.95 - 0.2 * warm, 0.86 - 0.4 * warm);
+  l.ambient_rgb = (0.20 + 0.14 * strength) * Vec3(0.88, 0.94, 1.08);
   l.horizon_rgb = Vec3(0.78, 0.80, 0.82) * (0.55 + 0.5 * strength) + Vec3(0.15, 0.06, -0.05) * warm;
   l.zenith_rgb = Vec3(0.25, 0.40, 0.72) * (0.45 + 0.55 * strength);
   return l;
@@ -120,26 +129,31 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   const TerrainType type = region < 0 ? sc.base_terrain : sc.regions[static_cast<std::size_t>(region)].terrain;
   const int variant = region < 0 ? sc.base_variant : sc.regions[static_cast<std::size_t>(region)].variant;
   const double large = n0.sample(x / 4.0, y / 4.0);
-  const double mid = n1.sample(x / 0.5, y / 0.5);
+  const double mid = 0.5 * (n1.sample(x / 0.5, y / 0.5) + n1.sample((0.8 * x - 0.6 * y) / 0.37, (0.6 * x + 0.8 * y) / 0.37));
   const double fine = fadedSample(n2, x, y, 0.07, fp);
   const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
   Vec3 c;
   double bump = 0.0;
   switch (type) {
     case TerrainType::Grass: {
-      const Vec3 a = variant == 0 ? Vec3(0.13, 0.27, 0.06) : Vec3(0.40, 0.36, 0.16);
-      const Vec3 b = variant == 0 ? Vec3(0.26, 0.33, 0.10) : Vec3(0.30, 0.27, 0.11);
-      c = mix(a, b, smoothstep(0.3, 0.7, large));
-      c *= 0.62 + 0.55 * fine + 0.35 * (micro - 0.5);
-      // Bare soil showing through here and there.
-      c = mix(c, Vec3(0.30, 0.22, 0.14), 0.7 * smoothstep(0.70, 0.82, mid));
-      bump = 0.3 * (micro - 0.5);
+      const Vec3 a = variant == 0 ? Vec3(0.09, 0.19, 0.045) : Vec3(0.33, 0.29, 0.13);
+      const Vec3 b = variant == 0 ? Vec3(0.20, 0.25, 0.075) : Vec3(0.24, 0.21, 0.09);
+      c = mix(a, b, smoothstep(0.25, 0.75, large));
+      // Blades seen from above: sharpened fine noise (bright tips, dark gaps).
+      const double blade = smoothstep(0.15, 0.85, 0.6 * fadedSample(n4, x, y, 0.018, fp) +
+                                                       0.4 * fadedSample(n2, y + 5.0, x - 3.0, 0.007, fp));
+      const double tuft = smoothstep(0.25, 0.75, fine);
+      c *= 0.50 + 0.45 * tuft + 0.45 * blade;
+      // Dry tufts and bare soil showing through here and there.
+      c = mix(c, Vec3(0.36, 0.32, 0.16), 0.35 * smoothstep(0.6, 0.8, mid) * blade);
+      c = mix(c, Vec3(0.28, 0.20, 0.13), 0.75 * smoothstep(0.78, 0.86, mid));
+      bump = 0.4 * (blade - 0.5);
       break;
     }
     case TerrainType::Soil: {
       c = mix(Vec3(0.34, 0.25, 0.16), Vec3(0.23, 0.16, 0.10), smoothstep(0.3, 0.7, large));
       c *= 0.80 + 0.35 * fine + 0.25 * (micro - 0.5);
-      c = mix(c, Vec3(0.45, 0.40, 0.34), 0.6 * smoothstep(0.74, 0.8, micro));  // pebbles
+      c = mix(c, Vec3(0.40, 0.35, 0.29), 0.5 * smoothstep(0.72, 0.8, micro));  // pebbles
       c = mix(c, Vec3(0.18, 0.26, 0.08), 0.5 * smoothstep(0.72, 0.85, mid));  // weeds
       bump = 0.4 * (fine - 0.5);
       break;
@@ -169,7 +183,10 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
       const Vec3 a = variant == 0 ? Vec3(0.36, 0.40, 0.15) : Vec3(0.18, 0.30, 0.09);
       c = mix(a, Vec3(0.46, 0.42, 0.22), 0.5 * smoothstep(0.4, 0.8, large));
       // Blades: strong, fine, high-contrast streaks with dark gaps between clumps.
-      const double blades = fadedSample(n2, x * 1.0 + 0.3 * y, y * 1.0, 0.03, fp);
+      // Blades stand up: on the canopy's sides the texture is stretched
+      // vertically (streaks), on its top it is fine speckle.
+      const double side = 1.0 - std::abs(normal.z());
+      const double blades = fadedSample(n2, (x + 0.7 * y) * (1.0 + side), p.z() * (1.0 - 0.8 * side) + y * (1.0 - side), 0.02, fp);
       c *= 0.35 + 0.95 * blades + 0.3 * (fine - 0.5);
       bump = 0.9 * (blades - 0.5);
       break;
@@ -220,15 +237,18 @@ Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec
     case SemanticClass::TreeTrunk: {
       const double ang = std::atan2(q.y(), q.x()) * prim.half_m.x();
       const double bark = fadedSample(n2, ang / 0.6 + seed_off, q.z() / 6.0, 0.04, fp);
-      c = Vec3(0.26, 0.20, 0.15) * (0.45 + 1.0 * bark);
+      const double moss = n1.sample(ang / 0.3 + seed_off, q.z() / 0.8);
+      c = mix(Vec3(0.19, 0.14, 0.10), Vec3(0.16, 0.19, 0.09), 0.6 * smoothstep(0.55, 0.8, moss));
+      c *= 0.35 + 1.2 * smoothstep(0.2, 0.8, bark);
       break;
     }
     case SemanticClass::Canopy: {
       const double x = p.x(), y = p.y(), z = p.z();
       const double clump = n1.fbm(x / 0.6 + z * 0.8, y / 0.6 - z * 0.5, 3);
       const double leaves = fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp);
-      c = mix(Vec3(0.07, 0.17, 0.04), Vec3(0.17, 0.28, 0.07), clump) * (0.35 + 1.1 * leaves);
-      normal = (normal + 1.2 * Vec3(clump - 0.5, leaves - 0.5, 0.3 * (clump - 0.5))).normalized();
+      c = mix(Vec3(0.05, 0.13, 0.03), Vec3(0.16, 0.26, 0.06), clump) * (0.25 + 1.3 * smoothstep(0.25, 0.75, leaves));
+      // Leaf clumps: strongly perturbed normals so the crown is lumpy in light.
+      normal = (normal + 1.6 * Vec3(clump - 0.5, leaves - 0.5, 0.5 * (clump - 0.5))).normalized();
       break;
     }
     case SemanticClass::Bush: {

@@ -134,10 +134,12 @@ void Robot::step(double dt_s, const VelocityCommand& cmd_in, double stamp_s, std
     const double keep = (1.0 - s.slip) * (1.0 - gt.drag);
     const double v = s.wheel_linear_mps * keep;
     const double w = s.wheel_angular_rps * (1.0 - gt.drag);
-    // Midpoint integration of the unicycle model.
+    // v is along the ground surface; its horizontal part moves the planar
+    // pose. Midpoint integration of the unicycle model.
+    const double v_xy = v * std::cos(std::atan(grad.dot(heading)));
     const double yaw_mid = s.yaw_rad + 0.5 * w * h;
-    const double nx = s.x_m + v * std::cos(yaw_mid) * h;
-    const double ny = s.y_m + v * std::sin(yaw_mid) * h;
+    const double nx = s.x_m + v_xy * std::cos(yaw_mid) * h;
+    const double ny = s.y_m + v_xy * std::sin(yaw_mid) * h;
     const double nyaw = wrapAngle(s.yaw_rad + w * h);
     int prim = -1;
     if (firstContact(nx, ny, nyaw, 0.0, prim) >= 0) {
