@@ -11,6 +11,7 @@ set(FARSIGHT_IDL_FILES
   nav2_msgs.idl
   octomap_msgs.idl
   stereo_msgs.idl
+  tf2_msgs.idl
   farsight.idl)
 
 idlc_generate(TARGET farsight_idl_generated

@@ -18,6 +18,7 @@
 #include "sensor_msgs.h"
 #include "std_msgs.h"
 #include "stereo_msgs.h"
+#include "tf2_msgs.h"
 
 namespace farsight::msg {
 
@@ -31,6 +32,9 @@ using Pose = geometry_msgs_msg_dds__Pose_;
 using PoseStamped = geometry_msgs_msg_dds__PoseStamped_;
 using Twist = geometry_msgs_msg_dds__Twist_;
 using TwistStamped = geometry_msgs_msg_dds__TwistStamped_;
+using Transform = geometry_msgs_msg_dds__Transform_;
+using TransformStamped = geometry_msgs_msg_dds__TransformStamped_;
+using TFMessage = tf2_msgs_msg_dds__TFMessage_;
 using Image = sensor_msgs_msg_dds__Image_;
 using CameraInfo = sensor_msgs_msg_dds__CameraInfo_;
 using PointField = sensor_msgs_msg_dds__PointField_;
@@ -50,6 +54,7 @@ using CellFeatures = farsight_msg_dds__CellFeatures_;
 using CostGrid = farsight_msg_dds__CostGrid_;
 using BumperEvent = farsight_msg_dds__BumperEvent_;
 using SlipSample = farsight_msg_dds__SlipSample_;
+using SimStep = farsight_msg_dds__SimStep_;
 using TopicHealth = farsight_msg_dds__TopicHealth_;
 using Health = farsight_msg_dds__Health_;
 
@@ -100,11 +105,13 @@ FARSIGHT_BUS_MESSAGE(nav_msgs_msg_dds__OccupancyGrid_);
 FARSIGHT_BUS_MESSAGE(nav2_msgs_msg_dds__Costmap_);
 FARSIGHT_BUS_MESSAGE(octomap_msgs_msg_dds__Octomap_);
 FARSIGHT_BUS_MESSAGE(stereo_msgs_msg_dds__DisparityImage_);
+FARSIGHT_BUS_MESSAGE(tf2_msgs_msg_dds__TFMessage_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__GroundPlane_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__CellFeatures_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__CostGrid_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__BumperEvent_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__SlipSample_);
+FARSIGHT_BUS_MESSAGE(farsight_msg_dds__SimStep_);
 FARSIGHT_BUS_MESSAGE(farsight_msg_dds__Health_);
 
 #undef FARSIGHT_BUS_MESSAGE

@@ -5,3 +5,10 @@ farsight_add_test(echo_process_tests
   LABELS integration
   TIMEOUT 120)
 add_dependencies(echo_process_tests farsight-echo)
+
+farsight_add_test(sim_process_tests
+  SOURCES sim_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::test_support
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(sim_process_tests farsight-sim)

@@ -1,0 +1,32 @@
+#pragma once
+// Topic names every service agrees on (ROS style; the bus adds "rt/").
+// One place, so a rename cannot leave a subscriber listening to nothing.
+
+#include <string>
+
+namespace farsight::topics {
+
+inline constexpr const char* kCmdVel = "cmd_vel";                 // geometry_msgs/Twist
+inline constexpr const char* kOdom = "odom";                      // nav_msgs/Odometry, odom -> base_link
+inline constexpr const char* kImu = "imu/data";                   // sensor_msgs/Imu
+inline constexpr const char* kPose = "pose";                      // geometry_msgs/PoseStamped, estimated, in map
+inline constexpr const char* kGroundTruthPose = "ground_truth/pose";  // simulator only, evaluation
+inline constexpr const char* kBumper = "bumper";                  // farsight BumperEvent
+inline constexpr const char* kTfStatic = "tf_static";             // tf2_msgs/TFMessage, state QoS
+inline constexpr const char* kSimGroundTruth = "farsight/sim/ground_truth";  // CostGrid, evaluation tools only
+inline constexpr const char* kSimTick = "farsight/sim/tick";      // SimStep, sim -> consumer (stepped mode)
+inline constexpr const char* kSimStep = "farsight/sim/step";      // SimStep, consumer -> sim (stepped mode)
+
+// A stereo head's topics, as stereo_image_proc names them under its namespace.
+inline std::string stereoImage(const std::string& head, const std::string& side) {
+  return "stereo/" + head + "/" + side + "/image_rect_color";
+}
+inline std::string stereoCameraInfo(const std::string& head, const std::string& side) {
+  return "stereo/" + head + "/" + side + "/camera_info";
+}
+// Optical frame of one camera of a head (x right, y down, z forward).
+inline std::string opticalFrame(const std::string& head, const std::string& side) {
+  return "stereo_" + head + "_" + side + "_optical_frame";
+}
+
+}  // namespace farsight::topics

@@ -1,0 +1,115 @@
+#include "services/sim/dds/sim_messages.hpp"
+
+#include <cmath>
+
+#include "common/bus/sequence.hpp"
+#include "common/convert/pose.hpp"
+#include "common/runtime/clock.hpp"
+
+namespace farsight::sim {
+
+msg::CameraInfo toCameraInfo(const CameraModel& camera, bool right, const std::string& frame_id, double stamp_s,
+                             std::vector<double>& distortion_storage) {
+  static const std::string kPlumbBob = "plumb_bob";
+  msg::CameraInfo info{};
+  info.header.stamp = runtime::toTime(stamp_s);
+  info.header.frame_id = bus::borrow(frame_id);
+  info.width = static_cast<std::uint32_t>(camera.width);
+  info.height = static_cast<std::uint32_t>(camera.height);
+  info.distortion_model = bus::borrow(kPlumbBob);
+  distortion_storage.assign(5, 0.0);  // rectified: no distortion
+  bus::borrow(info.d, distortion_storage);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      info.k[3 * r + c] = camera.K(r, c);
+      info.r[3 * r + c] = r == c ? 1.0 : 0.0;
+    }
+  }
+  const auto& P = right ? camera.P_right : camera.P_left;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) info.p[4 * r + c] = P(r, c);
+  }
+  return info;
+}
+
+msg::Odometry toMsg(const Odometry& odom, const std::string& odom_frame, const std::string& base_frame) {
+  msg::Odometry m{};
+  m.header.stamp = runtime::toTime(odom.stamp_s);
+  m.header.frame_id = bus::borrow(odom_frame);
+  m.child_frame_id = bus::borrow(base_frame);
+  m.pose.pose = convert::toMsg(odom.T_odom_base);
+  m.twist.twist.linear.x = odom.linear_mps;
+  m.twist.twist.angular.z = odom.angular_rps;
+  return m;
+}
+
+msg::Imu toMsg(const ImuSample& imu, const std::string& base_frame) {
+  msg::Imu m{};
+  m.header.stamp = runtime::toTime(imu.stamp_s);
+  m.header.frame_id = bus::borrow(base_frame);
+  m.orientation.x = imu.q_map_base.x();
+  m.orientation.y = imu.q_map_base.y();
+  m.orientation.z = imu.q_map_base.z();
+  m.orientation.w = imu.q_map_base.w();
+  m.angular_velocity = convert::toVectorMsg(imu.angular_velocity_base_rps);
+  m.linear_acceleration = convert::toVectorMsg(imu.linear_acceleration_base_mps2);
+  return m;
+}
+
+msg::PoseStamped toMsg(const PoseStamped& pose, const std::string& map_frame) {
+  msg::PoseStamped m{};
+  m.header.stamp = runtime::toTime(pose.stamp_s);
+  m.header.frame_id = bus::borrow(map_frame);
+  m.pose = convert::toMsg(pose.T_map_base);
+  return m;
+}
+
+msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, const std::string& base_frame) {
+  msg::BumperEvent m{};
+  m.header.stamp = runtime::toTime(event.stamp_s);
+  m.header.frame_id = bus::borrow(base_frame);
+  m.pressed = true;
+  m.contact_point = convert::toPointMsg(event.contact_base);
+  m.robot_pose = convert::toMsg(odom_at_event.T_odom_base);
+  return m;
+}
+
+VelocityCommand fromMsg(const msg::Twist& twist) { return VelocityCommand{twist.linear.x, twist.angular.z}; }
+
+msg::TransformStamped toTransform(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
+                                  const std::string& child, double stamp_s) {
+  msg::TransformStamped t{};
+  t.header.stamp = runtime::toTime(stamp_s);
+  t.header.frame_id = bus::borrow(parent);
+  t.child_frame_id = bus::borrow(child);
+  const msg::Pose pose = convert::toMsg(T_parent_child);
+  t.transform.translation = msg::Vector3{pose.position.x, pose.position.y, pose.position.z};
+  t.transform.rotation = pose.orientation;
+  return t;
+}
+
+msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage) {
+  storage.layer = "ground_truth";
+  storage.frame = kMapFrame;
+  const int w = grid.cost.cols, h = grid.cost.rows;
+  storage.cost.assign(grid.cost.begin<std::uint8_t>(), grid.cost.end<std::uint8_t>());
+  storage.flags.resize(storage.cost.size());
+  for (std::size_t i = 0; i < storage.cost.size(); ++i) {
+    storage.flags[i] = static_cast<std::uint8_t>(farsight_msg_CostGrid_Constants_FLAG_KNOWN |
+                                                 (storage.cost[i] >= 255 ? farsight_msg_CostGrid_Constants_FLAG_LETHAL : 0));
+  }
+  msg::CostGrid m{};
+  m.header.stamp = runtime::toTime(stamp_s);
+  m.header.frame_id = bus::borrow(storage.frame);
+  m.layer = bus::borrow(storage.layer);
+  m.resolution_m = static_cast<float>(grid.resolution_m);
+  m.origin_ix = static_cast<std::int32_t>(std::lround(grid.origin_map.x() / grid.resolution_m));
+  m.origin_iy = static_cast<std::int32_t>(std::lround(grid.origin_map.y() / grid.resolution_m));
+  m.width = static_cast<std::uint32_t>(w);
+  m.height = static_cast<std::uint32_t>(h);
+  bus::borrow(m.cost, storage.cost);
+  bus::borrow(m.flags, storage.flags);
+  return m;
+}
+
+}  // namespace farsight::sim
