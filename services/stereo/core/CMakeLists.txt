@@ -1,0 +1,18 @@
+# farsight::stereo_core: disparity, point cloud and ground plane for one
+# stereo head. Pure algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ximgproc)
+
+farsight_add_library(stereo_core
+  SOURCES
+    stereo_pipeline.cpp
+    pfm_io.cpp
+    middlebury_eval.cpp
+  PUBLIC_DEPS
+    farsight::core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d yaml-cpp
+  PRIVATE_DEPS
+    opencv_imgcodecs opencv_ximgproc)
+
+# Development stand-in for `farsight eval stereo*` (tools/farsight/cmd_eval_stereo.cpp).
+farsight_add_executable(farsight-stereo-eval
+  SOURCES tools/stereo_eval_main.cpp ${PROJECT_SOURCE_DIR}/tools/farsight/cmd_eval_stereo.cpp
+  DEPS farsight::stereo_core opencv_imgcodecs CLI11::CLI11 yaml-cpp)

@@ -1,0 +1,520 @@
+#include "services/stereo/core/stereo_pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc.hpp>
+#include <yaml-cpp/yaml.h>
+
+namespace farsight::stereo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// OpenCV marks "no disparity" in CV_16S output as (minDisparity - 1) * 16.
+constexpr std::int16_t kInvalid16 = std::numeric_limits<std::int16_t>::min();
+
+int cvMode(SgbmMode mode) {
+  switch (mode) {
+    case SgbmMode::kSgbm: return cv::StereoSGBM::MODE_SGBM;
+    case SgbmMode::kHh: return cv::StereoSGBM::MODE_HH;
+    case SgbmMode::kSgbm3Way: return cv::StereoSGBM::MODE_SGBM_3WAY;
+    case SgbmMode::kHh4: return cv::StereoSGBM::MODE_HH4;
+  }
+  return cv::StereoSGBM::MODE_SGBM;
+}
+
+// Checks the pair and converts it to the matcher's input (colour or grey) and
+// a 3-channel guide for the edge-aware filters.
+Status prepareImages(const cv::Mat& left, const cv::Mat& right, bool use_colour, cv::Mat& match_left,
+                     cv::Mat& match_right, cv::Mat& guide_left, cv::Mat& guide_right) {
+  if (left.empty() || right.empty()) return makeError("stereo input: empty image");
+  if (left.size() != right.size()) {
+    return makeError("stereo input: left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                     " and right " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                     " differ in size");
+  }
+  if (left.type() != right.type()) return makeError("stereo input: left and right differ in pixel type");
+  const int type = left.type();
+  if (type != CV_8UC1 && type != CV_8UC3 && type != CV_8UC4) {
+    return makeError("stereo input: unsupported pixel type " + cv::typeToString(type) +
+                     " (want CV_8UC1, CV_8UC3 or CV_8UC4)");
+  }
+  auto toColour = [](const cv::Mat& in, cv::Mat& out) {
+    if (in.channels() == 3) {
+      out = in;
+    } else if (in.channels() == 4) {
+      cv::cvtColor(in, out, cv::COLOR_BGRA2BGR);
+    } else {
+      cv::cvtColor(in, out, cv::COLOR_GRAY2BGR);
+    }
+  };
+  toColour(left, guide_left);
+  toColour(right, guide_right);
+  if (use_colour && left.channels() != 1) {
+    match_left = guide_left;
+    match_right = guide_right;
+  } else if (left.channels() == 1) {
+    match_left = left;
+    match_right = right;
+  } else {
+    cv::cvtColor(guide_left, match_left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(guide_right, match_right, cv::COLOR_BGR2GRAY);
+  }
+  return okStatus();
+}
+
+// Hole filling along scanlines with the background (smaller) of the two
+// nearest valid neighbours: holes left by the LR check are mostly occlusions,
+// which belong to the farther surface.
+void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
+  for (int y = 0; y < disp16.rows; ++y) {
+    auto* row = disp16.ptr<std::int16_t>(y);
+    int x = 0;
+    const int width = disp16.cols;
+    while (x < width) {
+      if (row[x] >= invalid_below) {
+        ++x;
+        continue;
+      }
+      const int start = x;
+      while (x < width && row[x] < invalid_below) ++x;
+      const bool has_left = start > 0;
+      const bool has_right = x < width;
+      if (!has_left && !has_right) break;  // an empty row stays empty
+      std::int16_t fill = 0;
+      if (has_left && has_right) {
+        fill = std::min(row[start - 1], row[x]);
+      } else {
+        fill = has_left ? row[start - 1] : row[x];
+      }
+      std::fill(row + start, row + x, fill);
+    }
+  }
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- validation
+
+Status StereoCalibration::validate() const {
+  if (!finite(fx_px) || fx_px <= 0.0) return makeError("calibration.fx: must be finite and > 0");
+  if (!finite(fy_px) || fy_px <= 0.0) return makeError("calibration.fy: must be finite and > 0");
+  if (!finite(cx_px)) return makeError("calibration.cx: must be finite");
+  if (!finite(cy_px)) return makeError("calibration.cy: must be finite");
+  if (!finite(baseline_m) || baseline_m <= 0.0) return makeError("calibration.baseline: must be finite and > 0 [m]");
+  if (!finite(doffs_px)) return makeError("calibration.doffs: must be finite");
+  if (max_disparity_px <= min_disparity_px) {
+    return makeError("calibration.max_disparity: must exceed min_disparity");
+  }
+  if (max_disparity_px - min_disparity_px > 1024) {
+    return makeError("calibration.max_disparity: range above 1024 px is not supported");
+  }
+  return okStatus();
+}
+
+Status StereoPipelineConfig::validate() const {
+  if (sgbm.block_size < 1 || sgbm.block_size > 11 || sgbm.block_size % 2 == 0) {
+    return makeError("sgbm.block_size: must be odd and in [1, 11]");
+  }
+  if (!finite(sgbm.p1_per_pixel) || sgbm.p1_per_pixel <= 0.0) return makeError("sgbm.p1_per_pixel: must be > 0");
+  if (!finite(sgbm.p2_per_pixel) || sgbm.p2_per_pixel <= sgbm.p1_per_pixel) {
+    return makeError("sgbm.p2_per_pixel: must exceed sgbm.p1_per_pixel");
+  }
+  if (sgbm.uniqueness_ratio < 0 || sgbm.uniqueness_ratio > 100) {
+    return makeError("sgbm.uniqueness_ratio: must be in [0, 100]");
+  }
+  if (sgbm.speckle_window_size < 0) return makeError("sgbm.speckle_window_size: must be >= 0");
+  if (sgbm.speckle_range < 0) return makeError("sgbm.speckle_range: must be >= 0");
+  if (sgbm.pre_filter_cap < 1 || sgbm.pre_filter_cap > 63) return makeError("sgbm.pre_filter_cap: must be in [1, 63]");
+  if (!finite(lr_check.max_diff_px) || lr_check.max_diff_px < 0.0) {
+    return makeError("lr_check.max_diff_px: must be >= 0");
+  }
+  if (speckle.max_size_px < 1) return makeError("speckle.max_size_px: must be >= 1");
+  if (!finite(speckle.max_diff_px) || speckle.max_diff_px < 0.0) return makeError("speckle.max_diff_px: must be >= 0");
+  if (!finite(hole_fill.wls_lambda) || hole_fill.wls_lambda <= 0.0) return makeError("hole_fill.wls_lambda: must be > 0");
+  if (!finite(hole_fill.wls_sigma_color) || hole_fill.wls_sigma_color <= 0.0) {
+    return makeError("hole_fill.wls_sigma_color: must be > 0");
+  }
+  if (median.method == MedianMethod::kMedian && (median.radius_px < 1 || median.radius_px > 2)) {
+    return makeError("median.radius_px: must be 1 or 2 for method median (3x3 or 5x5)");
+  }
+  if (median.method == MedianMethod::kWeighted && (median.radius_px < 1 || median.radius_px > 20)) {
+    return makeError("median.radius_px: must be in [1, 20] for method weighted");
+  }
+  if (!finite(median.sigma) || median.sigma <= 0.0) return makeError("median.sigma: must be > 0");
+  return okStatus();
+}
+
+// ---------------------------------------------------------------- YAML
+
+namespace {
+
+// Reads one scalar `key` of `node` into `out` if present; the error names the
+// dotted path.
+template <typename T>
+Status readScalar(const YAML::Node& node, const std::string& key, const std::string& path, T& out) {
+  const YAML::Node value = node[key];
+  if (!value) return okStatus();
+  try {
+    out = value.as<T>();
+  } catch (const YAML::Exception&) {
+    return makeError(path + key + ": cannot read '" + (value.IsScalar() ? value.Scalar() : std::string("<map>")) +
+                     "' as the expected type");
+  }
+  return okStatus();
+}
+
+template <typename Enum>
+Status readEnum(const YAML::Node& node, const std::string& key, const std::string& path,
+                const std::map<std::string, Enum>& names, Enum& out) {
+  std::string text;
+  if (!node[key]) return okStatus();
+  if (auto st = readScalar(node, key, path, text); !st) return st;
+  auto it = names.find(text);
+  if (it == names.end()) {
+    std::string choices;
+    for (const auto& [name, unused] : names) choices += (choices.empty() ? "" : ", ") + name;
+    return makeError(path + key + ": unknown value '" + text + "' (one of " + choices + ")");
+  }
+  out = it->second;
+  return okStatus();
+}
+
+Status checkKeys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> keys) {
+  if (!node.IsMap()) return makeError((path.empty() ? std::string("stereo config") : path.substr(0, path.size() - 1)) +
+                                      ": must be a map");
+  for (const auto& item : node) {
+    const auto key = item.first.as<std::string>();
+    if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) == keys.end()) {
+      return makeError(path + key + ": unknown key");
+    }
+  }
+  return okStatus();
+}
+
+#define FARSIGHT_TRY(expr)        \
+  do {                            \
+    if (auto st_ = (expr); !st_) { \
+      return st_.error();         \
+    }                             \
+  } while (false)
+
+}  // namespace
+
+Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node) {
+  StereoCalibration c;
+  FARSIGHT_TRY(checkKeys(node, "", {"fx", "fy", "cx", "cy", "baseline", "doffs", "min_disparity", "max_disparity"}));
+  for (const char* required : {"fx", "fy", "cx", "cy", "baseline", "max_disparity"}) {
+    if (!node[required]) return makeError(std::string(required) + ": missing");
+  }
+  FARSIGHT_TRY(readScalar(node, "fx", "", c.fx_px));
+  FARSIGHT_TRY(readScalar(node, "fy", "", c.fy_px));
+  FARSIGHT_TRY(readScalar(node, "cx", "", c.cx_px));
+  FARSIGHT_TRY(readScalar(node, "cy", "", c.cy_px));
+  FARSIGHT_TRY(readScalar(node, "baseline", "", c.baseline_m));
+  FARSIGHT_TRY(readScalar(node, "doffs", "", c.doffs_px));
+  FARSIGHT_TRY(readScalar(node, "min_disparity", "", c.min_disparity_px));
+  FARSIGHT_TRY(readScalar(node, "max_disparity", "", c.max_disparity_px));
+  FARSIGHT_TRY(c.validate());
+  return c;
+}
+
+Result<StereoCalibration> loadCalibrationFile(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return makeError("calibration file '" + path + "': " + e.what());
+  }
+  auto calib = calibrationFromYaml(node);
+  if (!calib) return makeError("calibration file '" + path + "': " + calib.error().message);
+  return calib;
+}
+
+Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, StereoPipelineConfig c) {
+  if (!root || root.IsNull()) return c;
+  FARSIGHT_TRY(checkKeys(root, "", {"sgbm", "lr_check", "speckle", "hole_fill", "median"}));
+  if (const YAML::Node n = root["sgbm"]) {
+    const std::string p = "sgbm.";
+    FARSIGHT_TRY(checkKeys(n, p, {"mode", "block_size", "p1_per_pixel", "p2_per_pixel", "uniqueness_ratio",
+                                  "speckle_window_size", "speckle_range", "disp12_max_diff", "pre_filter_cap",
+                                  "use_colour"}));
+    FARSIGHT_TRY(readEnum(n, "mode", p,
+                          std::map<std::string, SgbmMode>{{"sgbm", SgbmMode::kSgbm},
+                                                          {"hh", SgbmMode::kHh},
+                                                          {"sgbm_3way", SgbmMode::kSgbm3Way},
+                                                          {"hh4", SgbmMode::kHh4}},
+                          c.sgbm.mode));
+    FARSIGHT_TRY(readScalar(n, "block_size", p, c.sgbm.block_size));
+    FARSIGHT_TRY(readScalar(n, "p1_per_pixel", p, c.sgbm.p1_per_pixel));
+    FARSIGHT_TRY(readScalar(n, "p2_per_pixel", p, c.sgbm.p2_per_pixel));
+    FARSIGHT_TRY(readScalar(n, "uniqueness_ratio", p, c.sgbm.uniqueness_ratio));
+    FARSIGHT_TRY(readScalar(n, "speckle_window_size", p, c.sgbm.speckle_window_size));
+    FARSIGHT_TRY(readScalar(n, "speckle_range", p, c.sgbm.speckle_range));
+    FARSIGHT_TRY(readScalar(n, "disp12_max_diff", p, c.sgbm.disp12_max_diff));
+    FARSIGHT_TRY(readScalar(n, "pre_filter_cap", p, c.sgbm.pre_filter_cap));
+    FARSIGHT_TRY(readScalar(n, "use_colour", p, c.sgbm.use_colour));
+  }
+  if (const YAML::Node n = root["lr_check"]) {
+    const std::string p = "lr_check.";
+    FARSIGHT_TRY(checkKeys(n, p, {"enabled", "max_diff_px"}));
+    FARSIGHT_TRY(readScalar(n, "enabled", p, c.lr_check.enabled));
+    FARSIGHT_TRY(readScalar(n, "max_diff_px", p, c.lr_check.max_diff_px));
+  }
+  if (const YAML::Node n = root["speckle"]) {
+    const std::string p = "speckle.";
+    FARSIGHT_TRY(checkKeys(n, p, {"enabled", "max_size_px", "max_diff_px"}));
+    FARSIGHT_TRY(readScalar(n, "enabled", p, c.speckle.enabled));
+    FARSIGHT_TRY(readScalar(n, "max_size_px", p, c.speckle.max_size_px));
+    FARSIGHT_TRY(readScalar(n, "max_diff_px", p, c.speckle.max_diff_px));
+  }
+  if (const YAML::Node n = root["hole_fill"]) {
+    const std::string p = "hole_fill.";
+    FARSIGHT_TRY(checkKeys(n, p, {"method", "wls_lambda", "wls_sigma_color"}));
+    FARSIGHT_TRY(readEnum(n, "method", p,
+                          std::map<std::string, HoleFillMethod>{{"none", HoleFillMethod::kNone},
+                                                                {"background", HoleFillMethod::kBackground},
+                                                                {"wls", HoleFillMethod::kWls}},
+                          c.hole_fill.method));
+    FARSIGHT_TRY(readScalar(n, "wls_lambda", p, c.hole_fill.wls_lambda));
+    FARSIGHT_TRY(readScalar(n, "wls_sigma_color", p, c.hole_fill.wls_sigma_color));
+  }
+  if (const YAML::Node n = root["median"]) {
+    const std::string p = "median.";
+    FARSIGHT_TRY(checkKeys(n, p, {"method", "radius_px", "sigma", "only_filled"}));
+    FARSIGHT_TRY(readEnum(n, "method", p,
+                          std::map<std::string, MedianMethod>{{"none", MedianMethod::kNone},
+                                                              {"median", MedianMethod::kMedian},
+                                                              {"weighted", MedianMethod::kWeighted}},
+                          c.median.method));
+    FARSIGHT_TRY(readScalar(n, "radius_px", p, c.median.radius_px));
+    FARSIGHT_TRY(readScalar(n, "sigma", p, c.median.sigma));
+    FARSIGHT_TRY(readScalar(n, "only_filled", p, c.median.only_filled));
+  }
+  FARSIGHT_TRY(c.validate());
+  return c;
+}
+
+Result<StereoPipelineConfig> loadPipelineConfigFile(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return makeError("stereo config '" + path + "': " + e.what());
+  }
+  auto config = pipelineConfigFromYaml(node);
+  if (!config) return makeError("stereo config '" + path + "': " + config.error().message);
+  return config;
+}
+
+// ---------------------------------------------------------------- pipeline
+
+int sgbmNumDisparities(const StereoCalibration& calibration) {
+  const int range = calibration.max_disparity_px - calibration.min_disparity_px + 1;
+  return (range + 15) / 16 * 16;
+}
+
+struct StereoPipeline::Impl {
+  cv::Ptr<cv::StereoSGBM> left_matcher;
+  cv::Ptr<cv::StereoMatcher> right_matcher;
+  cv::Ptr<cv::ximgproc::DisparityWLSFilter> wls;
+  int min_disparity = 0;
+  int num_disparities = 0;
+  int channels = 0;
+};
+
+StereoPipeline::StereoPipeline(const StereoPipelineConfig& config)
+    : config_(config), impl_(std::make_unique<Impl>()) {}
+StereoPipeline::StereoPipeline(StereoPipeline&&) noexcept = default;
+StereoPipeline& StereoPipeline::operator=(StereoPipeline&&) noexcept = default;
+StereoPipeline::~StereoPipeline() = default;
+
+Result<StereoPipeline> StereoPipeline::create(const StereoPipelineConfig& config) {
+  if (auto st = config.validate(); !st) return st.error();
+  return StereoPipeline(config);
+}
+
+namespace {
+
+cv::Ptr<cv::StereoSGBM> makeSgbm(const StereoPipelineConfig::Sgbm& s, int min_disparity, int num_disparities,
+                                 int channels) {
+  const double area = static_cast<double>(channels * s.block_size * s.block_size);
+  return cv::StereoSGBM::create(min_disparity, num_disparities, s.block_size,
+                                static_cast<int>(std::lround(s.p1_per_pixel * area)),
+                                static_cast<int>(std::lround(s.p2_per_pixel * area)), s.disp12_max_diff,
+                                s.pre_filter_cap, s.uniqueness_ratio, s.speckle_window_size, s.speckle_range,
+                                cvMode(s.mode));
+}
+
+// Converts OpenCV's fixed point (1/16 px) disparity to float pixels with
+// kInvalidDisparity for every value below the search range.
+cv::Mat toFloatDisparity(const cv::Mat& disp16, int min_disparity) {
+  cv::Mat out(disp16.size(), CV_32FC1);
+  const int invalid_below = min_disparity * 16;
+  for (int y = 0; y < disp16.rows; ++y) {
+    const auto* in = disp16.ptr<std::int16_t>(y);
+    auto* o = out.ptr<float>(y);
+    for (int x = 0; x < disp16.cols; ++x) {
+      o[x] = in[x] < invalid_below ? kInvalidDisparity : static_cast<float>(in[x]) * (1.0f / 16.0f);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Mat& right,
+                                               const StereoCalibration& calibration) {
+  const auto t_start = Clock::now();
+  DisparityImage result;
+  if (auto st = calibration.validate(); !st) return st.error();
+  cv::Mat match_left, match_right, guide_left, guide_right;
+  if (auto st = prepareImages(left, right, config_.sgbm.use_colour, match_left, match_right, guide_left, guide_right);
+      !st) {
+    return st.error();
+  }
+  const int num_disparities = sgbmNumDisparities(calibration);
+  if (left.cols <= num_disparities) {
+    return makeError("stereo input: image width " + std::to_string(left.cols) + " px must exceed the " +
+                     std::to_string(num_disparities) + " disparity levels searched");
+  }
+  const int min_disparity = calibration.min_disparity_px;
+  const bool need_right = config_.lr_check.enabled;
+  Impl& impl = *impl_;
+  if (!impl.left_matcher || impl.min_disparity != min_disparity || impl.num_disparities != num_disparities ||
+      impl.channels != match_left.channels()) {
+    impl.left_matcher = makeSgbm(config_.sgbm, min_disparity, num_disparities, match_left.channels());
+    impl.right_matcher = cv::ximgproc::createRightMatcher(impl.left_matcher);
+    // Not createDisparityWLSFilter(matcher): it silently turns off the
+    // matcher's speckle filter and disp12 check, changing the raw output.
+    impl.wls = cv::ximgproc::createDisparityWLSFilterGeneric(need_right);
+    impl.wls->setDepthDiscontinuityRadius(static_cast<int>(std::ceil(0.33 * config_.sgbm.block_size)));
+    impl.wls->setLRCthresh(24);
+    impl.wls->setLambda(config_.hole_fill.wls_lambda);
+    impl.wls->setSigmaColor(config_.hole_fill.wls_sigma_color);
+    impl.min_disparity = min_disparity;
+    impl.num_disparities = num_disparities;
+    impl.channels = match_left.channels();
+  }
+  result.timings.prepare_ms = msSince(t_start);
+
+  auto t = Clock::now();
+  cv::Mat disp16;
+  impl.left_matcher->compute(match_left, match_right, disp16);
+  result.timings.sgbm_ms = msSince(t);
+  const auto invalid_below = static_cast<std::int16_t>(min_disparity * 16);
+
+  cv::Mat right16;
+  if (need_right) {
+    t = Clock::now();
+    // The right matcher returns negated disparities of the right view.
+    impl.right_matcher->compute(match_right, match_left, right16);
+    const int max_diff16 = static_cast<int>(std::lround(config_.lr_check.max_diff_px * 16.0));
+    for (int y = 0; y < disp16.rows; ++y) {
+      auto* dl = disp16.ptr<std::int16_t>(y);
+      const auto* dr = right16.ptr<std::int16_t>(y);
+      for (int x = 0; x < disp16.cols; ++x) {
+        if (dl[x] < invalid_below) continue;
+        const int xr = x - (dl[x] + 8) / 16;
+        const int d_right = xr >= 0 ? -dr[xr] : std::numeric_limits<int>::min() / 2;
+        if (xr < 0 || d_right < invalid_below || std::abs(d_right - dl[x]) > max_diff16) dl[x] = kInvalid16;
+      }
+    }
+    result.timings.lr_check_ms = msSince(t);
+  }
+
+  if (config_.speckle.enabled) {
+    t = Clock::now();
+    cv::filterSpeckles(disp16, kInvalid16, config_.speckle.max_size_px,
+                       config_.speckle.max_diff_px * 16.0);
+    result.timings.speckle_ms = msSince(t);
+  }
+
+  cv::Mat filled_mask;  // pixels the hole fill wrote
+  const bool want_filled_mask = config_.median.method == MedianMethod::kWeighted && config_.median.only_filled;
+  if (want_filled_mask) filled_mask = disp16 < invalid_below;
+  t = Clock::now();
+  switch (config_.hole_fill.method) {
+    case HoleFillMethod::kNone:
+      break;
+    case HoleFillMethod::kBackground:
+      fillBackground(disp16, invalid_below);
+      break;
+    case HoleFillMethod::kWls: {
+      cv::Mat filtered;
+      cv::Mat masked = disp16.clone();
+      masked.setTo(static_cast<std::int16_t>((min_disparity - 1) * 16), disp16 < invalid_below);
+      if (need_right) {
+        impl.wls->filter(masked, guide_left, filtered, right16, cv::Rect(), guide_right);
+      } else {
+        impl.wls->filter(masked, guide_left, filtered);
+      }
+      disp16 = filtered;
+      break;
+    }
+  }
+  result.timings.hole_fill_ms = msSince(t);
+
+  t = Clock::now();
+  switch (config_.median.method) {
+    case MedianMethod::kNone:
+      break;
+    case MedianMethod::kMedian: {
+      cv::Mat out;
+      cv::medianBlur(disp16, out, 2 * config_.median.radius_px + 1);
+      disp16 = out;
+      break;
+    }
+    case MedianMethod::kWeighted: {
+      cv::Mat src32, out32;
+      disp16.convertTo(src32, CV_32F);
+      cv::ximgproc::weightedMedianFilter(guide_left, src32, out32, config_.median.radius_px, config_.median.sigma,
+                                         cv::ximgproc::WMF_EXP);
+      cv::Mat out16;
+      out32.convertTo(out16, CV_16S);
+      if (want_filled_mask) {
+        out16.copyTo(disp16, filled_mask);
+      } else {
+        disp16 = out16;
+      }
+      break;
+    }
+  }
+  result.timings.median_ms = msSince(t);
+
+  result.disparity_px = toFloatDisparity(disp16, min_disparity);
+  result.timings.total_ms = msSince(t_start);
+  return result;
+}
+
+Result<cv::Mat> computePlainSgbm(const cv::Mat& left, const cv::Mat& right, const StereoCalibration& calibration) {
+  if (auto st = calibration.validate(); !st) return st.error();
+  cv::Mat match_left, match_right, guide_left, guide_right;
+  if (auto st = prepareImages(left, right, true, match_left, match_right, guide_left, guide_right); !st) {
+    return st.error();
+  }
+  const int num_disparities = sgbmNumDisparities(calibration);
+  if (left.cols <= num_disparities) return makeError("stereo input: image narrower than the disparity range");
+  const int cn = match_left.channels();
+  auto sgbm = cv::StereoSGBM::create(calibration.min_disparity_px, num_disparities, 5, 8 * cn * 25, 32 * cn * 25, 1, 63,
+                                     10, 100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
+  cv::Mat disp16;
+  sgbm->compute(match_left, match_right, disp16);
+  return toFloatDisparity(disp16, calibration.min_disparity_px);
+}
+
+}  // namespace farsight::stereo

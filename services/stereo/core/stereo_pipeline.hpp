@@ -1,0 +1,148 @@
+#pragma once
+// Dense disparity for one rectified stereo head: OpenCV semi-global block
+// matching followed by switchable refinements (full left-right check,
+// speckle removal, hole filling, median / image-guided weighted median).
+//
+// Conventions (shared/data/README.md): the left image is the reference,
+// x_right = x_left - d. Output disparities are float pixels; a pixel without
+// a disparity holds +inf (isValidDisparity() tests for it).
+
+#include <limits>
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "common/core/result.hpp"
+
+namespace YAML {
+class Node;
+}
+
+namespace farsight::stereo {
+
+inline constexpr float kInvalidDisparity = std::numeric_limits<float>::infinity();
+inline bool isValidDisparity(float d_px) { return d_px < kInvalidDisparity && d_px == d_px; }
+
+// Pinhole model of the rectified left camera plus the stereo geometry.
+// depth_m = fx_px * baseline_m / (d_px + doffs_px).
+struct StereoCalibration {
+  double fx_px = 0.0;
+  double fy_px = 0.0;
+  double cx_px = 0.0;
+  double cy_px = 0.0;
+  double baseline_m = 0.0;
+  double doffs_px = 0.0;     // cx_right - cx_left [px] (Middlebury "doffs"); 0 for parallel rigs
+  int min_disparity_px = 0;  // search range [min, max]; SGBM gets a multiple of 16 covering it
+  int max_disparity_px = 64;
+
+  // Rejects NaN / non-positive focal lengths, baseline <= 0, empty ranges.
+  Status validate() const;
+};
+
+// Reads fx, fy, cx, cy, baseline [m], optional doffs, min_disparity,
+// max_disparity from a YAML map; errors name the key.
+Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node);
+Result<StereoCalibration> loadCalibrationFile(const std::string& path);
+
+enum class SgbmMode { kSgbm, kHh, kSgbm3Way, kHh4 };
+enum class HoleFillMethod { kNone, kBackground, kWls };
+enum class MedianMethod { kNone, kMedian, kWeighted };
+
+struct StereoPipelineConfig {
+  struct Sgbm {
+    SgbmMode mode = SgbmMode::kHh;
+    int block_size = 3;           // odd, 1..11
+    double p1_per_pixel = 8.0;    // P1 = p1_per_pixel * channels * block_size^2
+    double p2_per_pixel = 48.0;   // P2 likewise; must exceed P1
+    int uniqueness_ratio = 10;    // [%]
+    int speckle_window_size = 100;  // 0 disables SGBM's own speckle filter
+    int speckle_range = 2;
+    int disp12_max_diff = 1;      // SGBM's built-in cheap LR check, < 0 disables
+    int pre_filter_cap = 63;
+    bool use_colour = true;       // match on 3 channels when the input has them
+  } sgbm;
+  // Full left-right consistency check with a second matcher on the flipped
+  // pair (about twice the matching cost); stricter than disp12_max_diff.
+  struct LrCheck {
+    bool enabled = false;
+    double max_diff_px = 1.0;
+  } lr_check;
+  // Extra speckle removal after the LR check (cv::filterSpeckles).
+  struct Speckle {
+    bool enabled = false;
+    int max_size_px = 100;
+    double max_diff_px = 2.0;
+  } speckle;
+  struct HoleFill {
+    HoleFillMethod method = HoleFillMethod::kBackground;
+    double wls_lambda = 8000.0;
+    double wls_sigma_color = 1.5;
+  } hole_fill;
+  struct Median {
+    MedianMethod method = MedianMethod::kWeighted;
+    int radius_px = 4;       // kMedian: 3 or 5 (kernel 2r+1 -> r 1 or 2); kWeighted: window radius
+    double sigma = 12.0;     // kWeighted: colour sigma of the exponential weight
+    bool only_filled = false;  // kWeighted: change only pixels the hole fill wrote
+  } median;
+
+  // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
+  Status validate() const;
+};
+
+// Overrides fields present in `node` (nested maps: sgbm, lr_check, speckle,
+// hole_fill, median). Unknown keys are errors so typos do not pass silently.
+Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
+                                                    StereoPipelineConfig base = {});
+Result<StereoPipelineConfig> loadPipelineConfigFile(const std::string& path);
+
+// Per-stage wall time of the last compute() call [ms].
+struct StageTimings {
+  double prepare_ms = 0.0;
+  double sgbm_ms = 0.0;
+  double lr_check_ms = 0.0;
+  double speckle_ms = 0.0;
+  double hole_fill_ms = 0.0;
+  double median_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct DisparityImage {
+  cv::Mat disparity_px;  // CV_32FC1, left reference, kInvalidDisparity where none
+  StageTimings timings;
+};
+
+// Not thread safe: one instance per thread (it caches the OpenCV matchers).
+class StereoPipeline {
+ public:
+  static Result<StereoPipeline> create(const StereoPipelineConfig& config);
+
+  // left/right: rectified, equal size, CV_8UC1, CV_8UC3 or CV_8UC4 (alpha
+  // dropped). Errors: empty or mismatched images, unsupported types, invalid
+  // calibration, an image narrower than the disparity range.
+  Result<DisparityImage> compute(const cv::Mat& left, const cv::Mat& right,
+                                 const StereoCalibration& calibration);
+
+  const StereoPipelineConfig& config() const { return config_; }
+
+  StereoPipeline(StereoPipeline&&) noexcept;
+  StereoPipeline& operator=(StereoPipeline&&) noexcept;
+  ~StereoPipeline();
+
+ private:
+  struct Impl;
+  explicit StereoPipeline(const StereoPipelineConfig& config);
+  StereoPipelineConfig config_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The reference matcher of shared/data/README.md: MODE_SGBM_3WAY, blockSize 5,
+// P1 8*3*25, P2 32*3*25, uniqueness 10, speckle 100/2, disp12MaxDiff 1, no
+// post-processing. Same input rules and output convention as the pipeline.
+Result<cv::Mat> computePlainSgbm(const cv::Mat& left, const cv::Mat& right,
+                                 const StereoCalibration& calibration);
+
+// Number of SGBM disparity levels covering [min, max]: rounded up to 16.
+int sgbmNumDisparities(const StereoCalibration& calibration);
+
+}  // namespace farsight::stereo

@@ -1,0 +1,116 @@
+// `farsight eval stereo` (one pair -> PFM disparity) and
+// `farsight eval stereo-middlebury` (accuracy of the stereo pipeline against
+// plain SGBM on the Middlebury scenes in shared/data).
+// Link: farsight::stereo_core, CLI11::CLI11, yaml-cpp.
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "services/stereo/core/middlebury_eval.hpp"
+#include "services/stereo/core/pfm_io.hpp"
+#include "services/stereo/core/stereo_pipeline.hpp"
+
+namespace farsight::cli {
+
+void addEvalStereoCommands(CLI::App& eval);
+
+namespace {
+
+struct PipelineOptions {
+  std::string config_path;
+  std::vector<std::string> overrides;  // "sgbm.block_size=5"
+};
+
+void addPipelineOptions(CLI::App& cmd, PipelineOptions& options) {
+  cmd.add_option("--config", options.config_path, "stereo pipeline YAML (keys sgbm, lr_check, speckle, hole_fill, median)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--set", options.overrides, "override one config key, e.g. --set median.method=none")
+      ->expected(1, -1);
+}
+
+// Builds the pipeline config: defaults, then the file, then each --set.
+Result<stereo::StereoPipelineConfig> buildConfig(const PipelineOptions& options) {
+  YAML::Node root;
+  try {
+    root = options.config_path.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(options.config_path);
+  } catch (const YAML::Exception& e) {
+    return makeError("--config " + options.config_path + ": " + e.what());
+  }
+  for (const std::string& item : options.overrides) {
+    const auto eq = item.find('=');
+    const auto dot = item.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      return makeError("--set " + item + ": expected section.key=value");
+    }
+    root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = YAML::Load(item.substr(eq + 1));
+  }
+  return stereo::pipelineConfigFromYaml(root);
+}
+
+[[noreturn]] void fail(const std::string& message) {
+  std::cerr << "error: " << message << "\n";
+  throw CLI::RuntimeError(1);
+}
+
+}  // namespace
+
+void addEvalStereoCommands(CLI::App& eval) {
+  struct PairArgs {
+    std::string left, right, calib, out;
+    PipelineOptions pipeline;
+  };
+  auto pair = std::make_shared<PairArgs>();
+  CLI::App* stereo_cmd = eval.add_subcommand("stereo", "disparity of one rectified pair, written as float PFM");
+  stereo_cmd->add_option("--left", pair->left, "rectified left image")->required()->check(CLI::ExistingFile);
+  stereo_cmd->add_option("--right", pair->right, "rectified right image")->required()->check(CLI::ExistingFile);
+  stereo_cmd->add_option("--calib", pair->calib, "YAML: fx, fy, cx, cy, baseline [m], doffs, min/max_disparity")
+      ->required()
+      ->check(CLI::ExistingFile);
+  stereo_cmd->add_option("--out", pair->out, "output PFM (left reference, inf = no disparity)")->required();
+  addPipelineOptions(*stereo_cmd, pair->pipeline);
+  stereo_cmd->callback([pair] {
+    auto config = buildConfig(pair->pipeline);
+    if (!config) fail(config.error().message);
+    auto calibration = stereo::loadCalibrationFile(pair->calib);
+    if (!calibration) fail(calibration.error().message);
+    const cv::Mat left = cv::imread(pair->left, cv::IMREAD_UNCHANGED);
+    const cv::Mat right = cv::imread(pair->right, cv::IMREAD_UNCHANGED);
+    if (left.empty()) fail("cannot decode " + pair->left);
+    if (right.empty()) fail("cannot decode " + pair->right);
+    auto pipeline = stereo::StereoPipeline::create(*config);
+    if (!pipeline) fail(pipeline.error().message);
+    auto disparity = pipeline->compute(left, right, *calibration);
+    if (!disparity) fail(disparity.error().message);
+    if (auto st = stereo::writePfm(pair->out, disparity->disparity_px); !st) fail(st.error().message);
+    std::cout << "out=" << pair->out << " width=" << left.cols << " height=" << left.rows
+              << " time_ms=" << disparity->timings.total_ms << "\n";
+  });
+
+  struct MiddleburyArgs {
+    std::string data_dir = stereo::defaultDataDir();
+    PipelineOptions pipeline;
+  };
+  auto mb = std::make_shared<MiddleburyArgs>();
+  CLI::App* mb_cmd =
+      eval.add_subcommand("stereo-middlebury", "bad-1/2/4, error and density of the pipeline and plain SGBM");
+  mb_cmd->add_option("--data", mb->data_dir, "data folder holding middlebury2003/ and middlebury2014/")
+      ->capture_default_str();
+  addPipelineOptions(*mb_cmd, mb->pipeline);
+  mb_cmd->callback([mb] {
+    auto config = buildConfig(mb->pipeline);
+    if (!config) fail(config.error().message);
+    auto scenes = stereo::loadMiddleburyScenes(mb->data_dir);
+    if (!scenes) fail(scenes.error().message);
+    auto evaluation = stereo::evaluateMiddlebury(*scenes, *config);
+    if (!evaluation) fail(evaluation.error().message);
+    stereo::printEvaluation(*evaluation, std::cout);
+  });
+}
+
+}  // namespace farsight::cli
