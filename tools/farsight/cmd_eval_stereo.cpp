@@ -30,7 +30,7 @@ struct PipelineOptions {
 void addPipelineOptions(CLI::App& cmd, PipelineOptions& options) {
   cmd.add_option("--config", options.config_path, "stereo pipeline YAML (keys sgbm, lr_check, speckle, hole_fill, median)")
       ->check(CLI::ExistingFile);
-  cmd.add_option("--set", options.overrides, "override one config key, e.g. --set median.method=none")
+  cmd.add_option("--set", options.overrides, "override one config key, e.g. --set median.method=none or --set preset=quality")
       ->expected(1, -1);
 }
 
@@ -44,11 +44,14 @@ Result<stereo::StereoPipelineConfig> buildConfig(const PipelineOptions& options)
   }
   for (const std::string& item : options.overrides) {
     const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) return makeError("--set " + item + ": expected [section.]key=value");
     const auto dot = item.find('.');
-    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
-      return makeError("--set " + item + ": expected section.key=value");
+    const YAML::Node value = YAML::Load(item.substr(eq + 1));
+    if (dot == std::string::npos || dot > eq) {
+      root[item.substr(0, eq)] = value;
+    } else {
+      root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = value;
     }
-    root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = YAML::Load(item.substr(eq + 1));
   }
   return stereo::pipelineConfigFromYaml(root);
 }

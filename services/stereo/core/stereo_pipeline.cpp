@@ -1,6 +1,8 @@
 #include "services/stereo/core/stereo_pipeline.hpp"
 
 #include <algorithm>
+#include <array>
+#include <vector>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -106,6 +108,69 @@ void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
   }
 }
 
+// Hole filling from the nearest valid disparity along 8 image directions, in
+// the spirit of Hirschmueller's SGM post-processing (PAMI 2008, §3.5): a hole
+// takes the candidate of rank `rank` (0 = smallest) among the directions that
+// reach a valid pixel. A low rank favours the background, which is right for
+// occlusions; rank 3 of 8 (just below the median) measured best on Middlebury
+// because it also survives one stray background or foreground direction.
+void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank) {
+  constexpr int kDirs = 8;
+  static constexpr int kDx[kDirs] = {1, -1, 0, 0, 1, -1, 1, -1};
+  static constexpr int kDy[kDirs] = {0, 0, 1, -1, 1, 1, -1, -1};
+  const int rows = disp16.rows;
+  const int cols = disp16.cols;
+  // nearest[k](y, x): the last valid value met walking to (y, x) along direction k.
+  std::array<cv::Mat, kDirs> nearest;
+  for (int k = 0; k < kDirs; ++k) {
+    nearest[k].create(rows, cols, CV_16S);
+    const int dx = kDx[k];
+    const int dy = kDy[k];
+    const int y0 = dy >= 0 ? 0 : rows - 1;
+    const int y_end = dy >= 0 ? rows : -1;
+    const int y_step = dy >= 0 ? 1 : -1;
+    const int x0 = dx >= 0 ? 0 : cols - 1;
+    const int x_end = dx >= 0 ? cols : -1;
+    const int x_step = dx >= 0 ? 1 : -1;
+    for (int y = y0; y != y_end; y += y_step) {
+      const auto* d = disp16.ptr<std::int16_t>(y);
+      auto* n = nearest[k].ptr<std::int16_t>(y);
+      const int py = y - dy;
+      const std::int16_t* prev = (py >= 0 && py < rows) ? nearest[k].ptr<std::int16_t>(py) : nullptr;
+      for (int x = x0; x != x_end; x += x_step) {
+        if (d[x] >= invalid_below) {
+          n[x] = d[x];
+          continue;
+        }
+        const int px = x - dx;
+        if (px < 0 || px >= cols) {
+          n[x] = kInvalid16;
+        } else if (dy == 0) {
+          n[x] = n[px];
+        } else {
+          n[x] = prev != nullptr ? prev[px] : kInvalid16;
+        }
+      }
+    }
+  }
+  std::array<std::int16_t, kDirs> candidates{};
+  for (int y = 0; y < rows; ++y) {
+    auto* d = disp16.ptr<std::int16_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (d[x] >= invalid_below) continue;
+      int count = 0;
+      for (int k = 0; k < kDirs; ++k) {
+        const std::int16_t v = nearest[k].ptr<std::int16_t>(y)[x];
+        if (v >= invalid_below) candidates[static_cast<size_t>(count++)] = v;
+      }
+      if (count == 0) continue;
+      const auto nth = candidates.begin() + std::min(rank, count - 1);
+      std::nth_element(candidates.begin(), nth, candidates.begin() + count);
+      d[x] = *nth;
+    }
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- validation
@@ -124,6 +189,14 @@ Status StereoCalibration::validate() const {
     return makeError("calibration.max_disparity: range above 1024 px is not supported");
   }
   return okStatus();
+}
+
+StereoPipelineConfig StereoPipelineConfig::quality() {
+  StereoPipelineConfig c;
+  c.median.method = MedianMethod::kWeighted;
+  c.median.radius_px = 4;
+  c.median.sigma = 25.0;
+  return c;
 }
 
 Status StereoPipelineConfig::validate() const {
@@ -145,6 +218,7 @@ Status StereoPipelineConfig::validate() const {
   }
   if (speckle.max_size_px < 1) return makeError("speckle.max_size_px: must be >= 1");
   if (!finite(speckle.max_diff_px) || speckle.max_diff_px < 0.0) return makeError("speckle.max_diff_px: must be >= 0");
+  if (hole_fill.rank < 0 || hole_fill.rank > 7) return makeError("hole_fill.rank: must be in [0, 7]");
   if (!finite(hole_fill.wls_lambda) || hole_fill.wls_lambda <= 0.0) return makeError("hole_fill.wls_lambda: must be > 0");
   if (!finite(hole_fill.wls_sigma_color) || hole_fill.wls_sigma_color <= 0.0) {
     return makeError("hole_fill.wls_sigma_color: must be > 0");
@@ -247,7 +321,18 @@ Result<StereoCalibration> loadCalibrationFile(const std::string& path) {
 
 Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, StereoPipelineConfig c) {
   if (!root || root.IsNull()) return c;
-  FARSIGHT_TRY(checkKeys(root, "", {"sgbm", "lr_check", "speckle", "hole_fill", "median"}));
+  FARSIGHT_TRY(checkKeys(root, "", {"preset", "sgbm", "lr_check", "speckle", "hole_fill", "median"}));
+  if (root["preset"]) {
+    std::string preset;
+    FARSIGHT_TRY(readScalar(root, "preset", "", preset));
+    if (preset == "quality") {
+      c = StereoPipelineConfig::quality();
+    } else if (preset == "default") {
+      c = StereoPipelineConfig{};
+    } else {
+      return makeError("preset: unknown value '" + preset + "' (one of default, quality)");
+    }
+  }
   if (const YAML::Node n = root["sgbm"]) {
     const std::string p = "sgbm.";
     FARSIGHT_TRY(checkKeys(n, p, {"mode", "block_size", "p1_per_pixel", "p2_per_pixel", "uniqueness_ratio",
@@ -284,12 +369,14 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
   }
   if (const YAML::Node n = root["hole_fill"]) {
     const std::string p = "hole_fill.";
-    FARSIGHT_TRY(checkKeys(n, p, {"method", "wls_lambda", "wls_sigma_color"}));
+    FARSIGHT_TRY(checkKeys(n, p, {"method", "rank", "wls_lambda", "wls_sigma_color"}));
     FARSIGHT_TRY(readEnum(n, "method", p,
                           std::map<std::string, HoleFillMethod>{{"none", HoleFillMethod::kNone},
                                                                 {"background", HoleFillMethod::kBackground},
+                                                                {"directional", HoleFillMethod::kDirectional},
                                                                 {"wls", HoleFillMethod::kWls}},
                           c.hole_fill.method));
+    FARSIGHT_TRY(readScalar(n, "rank", p, c.hole_fill.rank));
     FARSIGHT_TRY(readScalar(n, "wls_lambda", p, c.hole_fill.wls_lambda));
     FARSIGHT_TRY(readScalar(n, "wls_sigma_color", p, c.hole_fill.wls_sigma_color));
   }
@@ -453,6 +540,9 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
       break;
     case HoleFillMethod::kBackground:
       fillBackground(disp16, invalid_below);
+      break;
+    case HoleFillMethod::kDirectional:
+      fillDirectional(disp16, invalid_below, config_.hole_fill.rank);
       break;
     case HoleFillMethod::kWls: {
       cv::Mat filtered;

@@ -46,21 +46,26 @@ Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node);
 Result<StereoCalibration> loadCalibrationFile(const std::string& path);
 
 enum class SgbmMode { kSgbm, kHh, kSgbm3Way, kHh4 };
-enum class HoleFillMethod { kNone, kBackground, kWls };
+enum class HoleFillMethod { kNone, kBackground, kDirectional, kWls };
 enum class MedianMethod { kNone, kMedian, kWeighted };
 
+// Defaults are the measured accuracy/speed optimum on Middlebury (see
+// tools/farsight/cmd_eval_stereo.cpp, `farsight eval stereo-middlebury`):
+// grey 3-way SGBM with a 3x3 block, 8-direction hole fill, 3x3 median.
 struct StereoPipelineConfig {
   struct Sgbm {
-    SgbmMode mode = SgbmMode::kHh;
-    int block_size = 3;           // odd, 1..11
-    double p1_per_pixel = 8.0;    // P1 = p1_per_pixel * channels * block_size^2
-    double p2_per_pixel = 48.0;   // P2 likewise; must exceed P1
-    int uniqueness_ratio = 10;    // [%]
-    int speckle_window_size = 100;  // 0 disables SGBM's own speckle filter
-    int speckle_range = 2;
-    int disp12_max_diff = 1;      // SGBM's built-in cheap LR check, < 0 disables
+    SgbmMode mode = SgbmMode::kSgbm3Way;
+    int block_size = 3;             // odd, 1..11
+    double p1_per_pixel = 12.0;     // P1 = p1_per_pixel * channels * block_size^2
+    double p2_per_pixel = 48.0;     // P2 likewise; must exceed P1
+    int uniqueness_ratio = 10;      // [%]
+    int speckle_window_size = 100;  // [px]; 0 disables SGBM's own speckle filter
+    int speckle_range = 2;          // [px] (OpenCV multiplies by 16 internally)
+    int disp12_max_diff = 1;        // [px] SGBM's built-in cheap LR check, < 0 disables
     int pre_filter_cap = 63;
-    bool use_colour = true;       // match on 3 channels when the input has them
+    // Colour matching sums the cost over channels; on Middlebury grey was
+    // clearly better (mean bad-2 3.47 % vs 4.10 % in an otherwise equal run).
+    bool use_colour = false;
   } sgbm;
   // Full left-right consistency check with a second matcher on the flipped
   // pair (about twice the matching cost); stricter than disp12_max_diff.
@@ -75,23 +80,32 @@ struct StereoPipelineConfig {
     double max_diff_px = 2.0;
   } speckle;
   struct HoleFill {
-    HoleFillMethod method = HoleFillMethod::kBackground;
+    // kBackground: scanline, smaller of the two row neighbours.
+    // kDirectional: rank-th smallest of the nearest valid values along 8 directions.
+    // kWls: ximgproc DisparityWLSFilter guided by the left image (uses the full
+    //       right disparity for confidence when lr_check is enabled).
+    HoleFillMethod method = HoleFillMethod::kDirectional;
+    int rank = 3;  // kDirectional, 0..7
     double wls_lambda = 8000.0;
     double wls_sigma_color = 1.5;
   } hole_fill;
   struct Median {
-    MedianMethod method = MedianMethod::kWeighted;
-    int radius_px = 4;       // kMedian: 3 or 5 (kernel 2r+1 -> r 1 or 2); kWeighted: window radius
-    double sigma = 12.0;     // kWeighted: colour sigma of the exponential weight
-    bool only_filled = false;  // kWeighted: change only pixels the hole fill wrote
+    MedianMethod method = MedianMethod::kMedian;
+    int radius_px = 1;          // kMedian: 1 or 2 (3x3, 5x5); kWeighted: window radius 1..20
+    double sigma = 25.0;        // kWeighted: colour sigma of the exponential weight
+    bool only_filled = false;   // kWeighted: change only pixels the hole fill wrote
   } median;
+
+  // Slower, more accurate: adds an image-guided weighted median (ximgproc,
+  // radius 4, sigma 25). About 10x the default's refinement cost.
+  static StereoPipelineConfig quality();
 
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
   Status validate() const;
 };
 
-// Overrides fields present in `node` (nested maps: sgbm, lr_check, speckle,
-// hole_fill, median). Unknown keys are errors so typos do not pass silently.
+// Overrides fields present in `node` (optional `preset: default|quality`
+// applied first, then nested maps sgbm, lr_check, speckle, hole_fill, median). Unknown keys are errors so typos do not pass silently.
 Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
                                                     StereoPipelineConfig base = {});
 Result<StereoPipelineConfig> loadPipelineConfigFile(const std::string& path);
