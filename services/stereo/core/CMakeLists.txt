@@ -7,6 +7,8 @@ farsight_add_library(stereo_core
     stereo_pipeline.cpp
     pfm_io.cpp
     middlebury_eval.cpp
+    point_cloud.cpp
+    ground_plane.cpp
   PUBLIC_DEPS
     farsight::core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d yaml-cpp
   PRIVATE_DEPS

@@ -1,0 +1,12 @@
+# Unit tests of farsight::stereo_core. The Middlebury accuracy test reads
+# FARSIGHT_DATA_DIR (set by farsight_add_test) and skips when the data is absent.
+farsight_add_test(stereo_core_test
+  SOURCES
+    ground_plane_test.cpp
+    point_cloud_test.cpp
+    stereo_pipeline_test.cpp
+    pfm_io_test.cpp
+    middlebury_accuracy_test.cpp
+  DEPS farsight::stereo_core yaml-cpp
+  LABELS unit stereo
+  TIMEOUT 300)
