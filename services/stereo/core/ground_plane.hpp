@@ -60,7 +60,7 @@ struct GroundPlaneConfig {
     double max_height_m = 2.0;
     double height_step_m = 0.04;
     int refine_iterations = 3;
-    int max_vote_points = 5000;  // voting cost is (angles^2) per point; refinement uses all points
+    int max_vote_points = 2000;  // voting cost is (angles^2) per point; refinement uses all points
   } hough;
 
   Status validate() const;

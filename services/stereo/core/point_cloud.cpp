@@ -46,6 +46,16 @@ Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, co
                                                  const StereoCalibration& calibration,
                                                  const Eigen::Isometry3f& T_base_camera,
                                                  const PointCloudConfig& config) {
+  StereoPointClouds out;
+  if (auto st = disparityToPointClouds(disparity_px, colour_image, calibration, T_base_camera, config, out); !st) {
+    return st.error();
+  }
+  return out;
+}
+
+Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
+                              const StereoCalibration& calibration, const Eigen::Isometry3f& T_base_camera,
+                              const PointCloudConfig& config, StereoPointClouds& out) {
   if (auto st = config.validate(); !st) return st.error();
   if (auto st = calibration.validate(); !st) return st.error();
   if (disparity_px.empty()) return makeError("point cloud: empty disparity image");
@@ -73,38 +83,68 @@ Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, co
   const Eigen::Vector3f col_y = R.col(1) / fy;
   const Eigen::Vector3f col_z = R.col(2);
 
-  StereoPointClouds out;
-  const auto approx = static_cast<std::size_t>(disparity_px.total()) /
-                      static_cast<std::size_t>(config.stride_px * config.stride_px);
-  if (config.build_full) out.full_base.reserve(approx);
-  out.in_range_base.reserve(approx);
+  // Sized for the worst case and trimmed at the end: indexed writes instead
+  // of push_back keep the loop free of capacity checks, and a reused `out`
+  // keeps its capacity (fresh multi-MB buffers cost more in page faults than
+  // the projection itself).
+  const auto max_points = static_cast<std::size_t>(((disparity_px.rows + config.stride_px - 1) / config.stride_px) *
+                                                   ((disparity_px.cols + config.stride_px - 1) / config.stride_px));
+  auto sizeFor = [max_points](ColoredPointCloud& cloud) {
+    cloud.points_base.resize(max_points);
+    cloud.colours.resize(max_points);
+    cloud.pixel_index.resize(max_points);
+  };
+  if (config.build_full) {
+    sizeFor(out.full_base);
+  } else {
+    out.full_base.clear();
+  }
+  sizeFor(out.in_range_base);
+  Eigen::Vector3f* full_p = out.full_base.points_base.data();
+  Rgb8* full_c = out.full_base.colours.data();
+  std::uint32_t* full_i = out.full_base.pixel_index.data();
+  Eigen::Vector3f* near_p = out.in_range_base.points_base.data();
+  Rgb8* near_c = out.in_range_base.colours.data();
+  std::uint32_t* near_i = out.in_range_base.pixel_index.data();
+  std::size_t n_full = 0;
+  std::size_t n_near = 0;
+  const bool build_full = config.build_full;
   for (int v = 0; v < disparity_px.rows; v += config.stride_px) {
     const auto* drow = disparity_px.ptr<float>(v);
     const auto* crow = colour_image.ptr<std::uint8_t>(v);
     const float vy = static_cast<float>(v) - cy;
+    const Eigen::Vector3f row_dir = vy * col_y + col_z;
     for (int u = 0; u < disparity_px.cols; u += config.stride_px) {
       const float d = drow[u] + doffs;
       if (!(d > min_disp) || !std::isfinite(d)) continue;  // NaN, inf and too small all skip
       const float z = fx_baseline / d;
-      const float ux = static_cast<float>(u) - cx;
       // p_base = R * (ux * z / fx, vy * z / fy, z) + t
-      const Eigen::Vector3f p = z * (ux * col_x + vy * col_y + col_z) + t;
+      const Eigen::Vector3f p = z * ((static_cast<float>(u) - cx) * col_x + row_dir) + t;
       const std::uint8_t* c = crow + static_cast<std::ptrdiff_t>(u) * channels;
       const Rgb8 rgb = channels == 1 ? Rgb8{c[0], c[0], c[0]} : Rgb8{c[2], c[1], c[0]};  // OpenCV stores BGR
       const auto index = static_cast<std::uint32_t>(v * disparity_px.cols + u);
-      if (config.build_full) {
-        out.full_base.points_base.push_back(p);
-        out.full_base.colours.push_back(rgb);
-        out.full_base.pixel_index.push_back(index);
+      if (build_full) {
+        full_p[n_full] = p;
+        full_c[n_full] = rgb;
+        full_i[n_full] = index;
+        ++n_full;
       }
       if (p.squaredNorm() <= max_range_sq) {
-        out.in_range_base.points_base.push_back(p);
-        out.in_range_base.colours.push_back(rgb);
-        out.in_range_base.pixel_index.push_back(index);
+        near_p[n_near] = p;
+        near_c[n_near] = rgb;
+        near_i[n_near] = index;
+        ++n_near;
       }
     }
   }
-  return out;
+  auto trim = [](ColoredPointCloud& cloud, std::size_t n) {
+    cloud.points_base.resize(n);
+    cloud.colours.resize(n);
+    cloud.pixel_index.resize(n);
+  };
+  trim(out.full_base, n_full);
+  trim(out.in_range_base, n_near);
+  return okStatus();
 }
 
 }  // namespace farsight::stereo

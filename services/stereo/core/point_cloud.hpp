@@ -62,6 +62,11 @@ Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, co
                                                  const Eigen::Isometry3f& T_base_camera,
                                                  const PointCloudConfig& config = {});
 
+// The same into `out`, reusing its buffers: the form to call per frame.
+Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
+                              const StereoCalibration& calibration, const Eigen::Isometry3f& T_base_camera,
+                              const PointCloudConfig& config, StereoPointClouds& out);
+
 // A head pose from position [m] and roll/pitch/yaw [rad] of the camera body
 // (x forward, y left, z up) in base_link, composed with the fixed rotation from
 // the optical frame to the camera body. E.g. the LAGR head tilted 15 deg down:
