@@ -114,14 +114,13 @@ void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
 // reach a valid pixel. A low rank favours the background, which is right for
 // occlusions; rank 3 of 8 (just below the median) measured best on Middlebury
 // because it also survives one stray background or foreground direction.
-void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank) {
+void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, std::array<cv::Mat, 8>& nearest) {
   constexpr int kDirs = 8;
   static constexpr int kDx[kDirs] = {1, -1, 0, 0, 1, -1, 1, -1};
   static constexpr int kDy[kDirs] = {0, 0, 1, -1, 1, 1, -1, -1};
   const int rows = disp16.rows;
   const int cols = disp16.cols;
   // nearest[k](y, x): the last valid value met walking to (y, x) along direction k.
-  std::array<cv::Mat, kDirs> nearest;
   for (int k = 0; k < kDirs; ++k) {
     nearest[k].create(rows, cols, CV_16S);
     const int dx = kDx[k];
@@ -167,6 +166,81 @@ void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank) {
       const auto nth = candidates.begin() + std::min(rank, count - 1);
       std::nth_element(candidates.begin(), nth, candidates.begin() + count);
       d[x] = *nth;
+    }
+  }
+}
+
+// Image-guided weighted median (the post-processing of Ma et al., "Constant
+// time weighted median filtering for stereo matching", ICCV 2013), evaluated
+// only at `where` pixels: hole-filled pixels and disparity edges are where
+// the raw matcher is wrong (fattening, filled background); elsewhere the
+// disparity is locally flat and a median would not change it. Disparities are
+// histogrammed per integer pixel; the output keeps sub-pixel precision by
+// averaging the samples of the median bin.
+void sparseWeightedMedian(cv::Mat& disp16, const cv::Mat& guide, const cv::Mat& where, int radius, int step,
+                          double sigma, int num_bins, int min_disparity, cv::Mat& src, cv::Mat& bins) {
+  std::array<float, 3 * 255 + 1> weight_lut{};
+  for (std::size_t i = 0; i < weight_lut.size(); ++i) {
+    weight_lut[i] = static_cast<float>(std::exp(-static_cast<double>(i) / (3.0 * sigma)));
+  }
+  disp16.copyTo(src);
+  const int rows = disp16.rows;
+  const int cols = disp16.cols;
+  const int base16 = min_disparity * 16;
+  // Bin of every pixel (-1 = no disparity), computed once instead of per window.
+  bins.create(rows, cols, CV_16S);
+  for (int y = 0; y < rows; ++y) {
+    const auto* s_row = src.ptr<std::int16_t>(y);
+    auto* b_row = bins.ptr<std::int16_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      b_row[x] = s_row[x] < base16 ? std::int16_t{-1}
+                                   : static_cast<std::int16_t>(std::min(num_bins - 1, (s_row[x] - base16) >> 4));
+    }
+  }
+  std::vector<float> hist(static_cast<std::size_t>(num_bins), 0.0f);
+  std::vector<float> sum16(static_cast<std::size_t>(num_bins), 0.0f);
+  int bin_lo = num_bins;
+  int bin_hi = -1;
+  for (int y = 0; y < rows; ++y) {
+    const auto* w_row = where.ptr<std::uint8_t>(y);
+    const auto* g_row = guide.ptr<cv::Vec3b>(y);
+    auto* out_row = disp16.ptr<std::int16_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (w_row[x] == 0) continue;
+      const cv::Vec3b c0 = g_row[x];
+      float total = 0.0f;
+      for (int yy = std::max(0, y - radius); yy <= std::min(rows - 1, y + radius); yy += step) {
+        const auto* s_row = src.ptr<std::int16_t>(yy);
+        const auto* b_row = bins.ptr<std::int16_t>(yy);
+        const auto* gg = guide.ptr<cv::Vec3b>(yy);
+        for (int xx = std::max(0, x - radius); xx <= std::min(cols - 1, x + radius); xx += step) {
+          const int bin = b_row[xx];
+          if (bin < 0) continue;
+          const cv::Vec3b c = gg[xx];
+          const int diff = std::abs(c[0] - c0[0]) + std::abs(c[1] - c0[1]) + std::abs(c[2] - c0[2]);
+          const float w = weight_lut[static_cast<std::size_t>(diff)];
+          hist[static_cast<std::size_t>(bin)] += w;
+          sum16[static_cast<std::size_t>(bin)] += w * static_cast<float>(s_row[xx]);
+          total += w;
+          bin_lo = std::min(bin_lo, bin);
+          bin_hi = std::max(bin_hi, bin);
+        }
+      }
+      if (total > 0.0f) {
+        float acc = 0.0f;
+        for (int bin = bin_lo; bin <= bin_hi; ++bin) {
+          const float h = hist[static_cast<std::size_t>(bin)];
+          acc += h;
+          if (h > 0.0f && acc >= 0.5f * total) {
+            out_row[x] = static_cast<std::int16_t>(std::lround(sum16[static_cast<std::size_t>(bin)] / h));
+            break;
+          }
+        }
+        std::fill(hist.begin() + bin_lo, hist.begin() + bin_hi + 1, 0.0f);
+        std::fill(sum16.begin() + bin_lo, sum16.begin() + bin_hi + 1, 0.0f);
+      }
+      bin_lo = num_bins;
+      bin_hi = -1;
     }
   }
 }
@@ -226,8 +300,16 @@ Status StereoPipelineConfig::validate() const {
   if (median.method == MedianMethod::kMedian && (median.radius_px < 1 || median.radius_px > 2)) {
     return makeError("median.radius_px: must be 1 or 2 for method median (3x3 or 5x5)");
   }
-  if (median.method == MedianMethod::kWeighted && (median.radius_px < 1 || median.radius_px > 20)) {
-    return makeError("median.radius_px: must be in [1, 20] for method weighted");
+  if ((median.method == MedianMethod::kWeighted || median.method == MedianMethod::kSparseWeighted) &&
+      (median.radius_px < 1 || median.radius_px > 20)) {
+    return makeError("median.radius_px: must be in [1, 20] for the weighted methods");
+  }
+  if (!finite(median.edge_threshold_px) || median.edge_threshold_px < 0.0) {
+    return makeError("median.edge_threshold_px: must be >= 0");
+  }
+  if (median.dilate_px < 0 || median.dilate_px > 10) return makeError("median.dilate_px: must be in [0, 10]");
+  if (median.window_step_px < 1 || median.window_step_px > median.radius_px + 1) {
+    return makeError("median.window_step_px: must be in [1, radius_px + 1]");
   }
   if (!finite(median.sigma) || median.sigma <= 0.0) return makeError("median.sigma: must be > 0");
   return okStatus();
@@ -382,15 +464,20 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
   }
   if (const YAML::Node n = root["median"]) {
     const std::string p = "median.";
-    FARSIGHT_TRY(checkKeys(n, p, {"method", "radius_px", "sigma", "only_filled"}));
+    FARSIGHT_TRY(checkKeys(n, p, {"method", "radius_px", "sigma", "only_filled", "edge_threshold_px", "dilate_px",
+                                  "window_step_px"}));
     FARSIGHT_TRY(readEnum(n, "method", p,
                           std::map<std::string, MedianMethod>{{"none", MedianMethod::kNone},
                                                               {"median", MedianMethod::kMedian},
-                                                              {"weighted", MedianMethod::kWeighted}},
+                                                              {"weighted", MedianMethod::kWeighted},
+                                                              {"sparse_weighted", MedianMethod::kSparseWeighted}},
                           c.median.method));
     FARSIGHT_TRY(readScalar(n, "radius_px", p, c.median.radius_px));
     FARSIGHT_TRY(readScalar(n, "sigma", p, c.median.sigma));
     FARSIGHT_TRY(readScalar(n, "only_filled", p, c.median.only_filled));
+    FARSIGHT_TRY(readScalar(n, "edge_threshold_px", p, c.median.edge_threshold_px));
+    FARSIGHT_TRY(readScalar(n, "dilate_px", p, c.median.dilate_px));
+    FARSIGHT_TRY(readScalar(n, "window_step_px", p, c.median.window_step_px));
   }
   FARSIGHT_TRY(c.validate());
   return c;
@@ -422,6 +509,11 @@ struct StereoPipeline::Impl {
   int min_disparity = 0;
   int num_disparities = 0;
   int channels = 0;
+  // Per-frame buffers kept across calls: a fresh multi-100 kB buffer per
+  // stage costs more in page faults than some stages themselves.
+  cv::Mat match_left, match_right, guide_left, guide_right;
+  cv::Mat disp16, right16, filled_mask, where, hi, lo, range16, scratch16, wm_src, wm_bins;
+  std::array<cv::Mat, 8> nearest;
 };
 
 StereoPipeline::StereoPipeline(const StereoPipelineConfig& config)
@@ -450,7 +542,7 @@ cv::Ptr<cv::StereoSGBM> makeSgbm(const StereoPipelineConfig::Sgbm& s, int min_di
 // Converts OpenCV's fixed point (1/16 px) disparity to float pixels with
 // kInvalidDisparity for every value below the search range.
 cv::Mat toFloatDisparity(const cv::Mat& disp16, int min_disparity) {
-  cv::Mat out(disp16.size(), CV_32FC1);
+  cv::Mat out(disp16.size(), CV_32FC1);  // handed to the caller, so not a scratch buffer
   const int invalid_below = min_disparity * 16;
   for (int y = 0; y < disp16.rows; ++y) {
     const auto* in = disp16.ptr<std::int16_t>(y);
@@ -469,7 +561,11 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
   const auto t_start = Clock::now();
   DisparityImage result;
   if (auto st = calibration.validate(); !st) return st.error();
-  cv::Mat match_left, match_right, guide_left, guide_right;
+  Impl& impl = *impl_;
+  cv::Mat& match_left = impl.match_left;
+  cv::Mat& match_right = impl.match_right;
+  cv::Mat& guide_left = impl.guide_left;
+  cv::Mat& guide_right = impl.guide_right;
   if (auto st = prepareImages(left, right, config_.sgbm.use_colour, match_left, match_right, guide_left, guide_right);
       !st) {
     return st.error();
@@ -481,7 +577,6 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
   }
   const int min_disparity = calibration.min_disparity_px;
   const bool need_right = config_.lr_check.enabled;
-  Impl& impl = *impl_;
   if (!impl.left_matcher || impl.min_disparity != min_disparity || impl.num_disparities != num_disparities ||
       impl.channels != match_left.channels()) {
     impl.left_matcher = makeSgbm(config_.sgbm, min_disparity, num_disparities, match_left.channels());
@@ -500,12 +595,12 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
   result.timings.prepare_ms = msSince(t_start);
 
   auto t = Clock::now();
-  cv::Mat disp16;
+  cv::Mat& disp16 = impl.disp16;
   impl.left_matcher->compute(match_left, match_right, disp16);
   result.timings.sgbm_ms = msSince(t);
   const auto invalid_below = static_cast<std::int16_t>(min_disparity * 16);
 
-  cv::Mat right16;
+  cv::Mat& right16 = impl.right16;
   if (need_right) {
     t = Clock::now();
     // The right matcher returns negated disparities of the right view.
@@ -531,9 +626,10 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
     result.timings.speckle_ms = msSince(t);
   }
 
-  cv::Mat filled_mask;  // pixels the hole fill wrote
-  const bool want_filled_mask = config_.median.method == MedianMethod::kWeighted && config_.median.only_filled;
-  if (want_filled_mask) filled_mask = disp16 < invalid_below;
+  cv::Mat& filled_mask = impl.filled_mask;  // pixels the hole fill wrote
+  const bool want_filled_mask = (config_.median.method == MedianMethod::kWeighted && config_.median.only_filled) ||
+                                config_.median.method == MedianMethod::kSparseWeighted;
+  if (want_filled_mask) cv::compare(disp16, invalid_below, filled_mask, cv::CMP_LT);
   t = Clock::now();
   switch (config_.hole_fill.method) {
     case HoleFillMethod::kNone:
@@ -542,7 +638,7 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
       fillBackground(disp16, invalid_below);
       break;
     case HoleFillMethod::kDirectional:
-      fillDirectional(disp16, invalid_below, config_.hole_fill.rank);
+      fillDirectional(disp16, invalid_below, config_.hole_fill.rank, impl.nearest);
       break;
     case HoleFillMethod::kWls: {
       cv::Mat filtered;
@@ -564,9 +660,25 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
     case MedianMethod::kNone:
       break;
     case MedianMethod::kMedian: {
-      cv::Mat out;
-      cv::medianBlur(disp16, out, 2 * config_.median.radius_px + 1);
-      disp16 = out;
+      cv::medianBlur(disp16, impl.scratch16, 2 * config_.median.radius_px + 1);
+      std::swap(disp16, impl.scratch16);
+      break;
+    }
+    case MedianMethod::kSparseWeighted: {
+      cv::Mat& where = impl.where;
+      const cv::Mat kernel = cv::Mat::ones(3, 3, CV_8U);
+      cv::dilate(disp16, impl.hi, kernel);
+      cv::erode(disp16, impl.lo, kernel);
+      cv::subtract(impl.hi, impl.lo, impl.range16, cv::noArray(), CV_32S);
+      cv::compare(impl.range16, 16.0 * config_.median.edge_threshold_px, where, cv::CMP_GT);
+      cv::bitwise_or(where, filled_mask, where);
+      if (config_.median.dilate_px > 0) {
+        const int k = 2 * config_.median.dilate_px + 1;
+        cv::dilate(where, impl.scratch16, cv::Mat::ones(k, k, CV_8U));
+        std::swap(where, impl.scratch16);
+      }
+      sparseWeightedMedian(disp16, guide_left, where, config_.median.radius_px, config_.median.window_step_px,
+                           config_.median.sigma, num_disparities, min_disparity, impl.wm_src, impl.wm_bins);
       break;
     }
     case MedianMethod::kWeighted: {

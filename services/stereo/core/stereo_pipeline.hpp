@@ -47,11 +47,12 @@ Result<StereoCalibration> loadCalibrationFile(const std::string& path);
 
 enum class SgbmMode { kSgbm, kHh, kSgbm3Way, kHh4 };
 enum class HoleFillMethod { kNone, kBackground, kDirectional, kWls };
-enum class MedianMethod { kNone, kMedian, kWeighted };
+enum class MedianMethod { kNone, kMedian, kWeighted, kSparseWeighted };
 
 // Defaults are the measured accuracy/speed optimum on Middlebury (see
 // tools/farsight/cmd_eval_stereo.cpp, `farsight eval stereo-middlebury`):
-// grey 3-way SGBM with a 3x3 block, 8-direction hole fill, 3x3 median.
+// grey 3-way SGBM with a 3x3 block, 8-direction hole fill, image-guided
+// weighted median at filled pixels and disparity edges.
 struct StereoPipelineConfig {
   struct Sgbm {
     SgbmMode mode = SgbmMode::kSgbm3Way;
@@ -90,14 +91,22 @@ struct StereoPipelineConfig {
     double wls_sigma_color = 1.5;
   } hole_fill;
   struct Median {
-    MedianMethod method = MedianMethod::kMedian;
-    int radius_px = 1;          // kMedian: 1 or 2 (3x3, 5x5); kWeighted: window radius 1..20
-    double sigma = 25.0;        // kWeighted: colour sigma of the exponential weight
+    // kMedian: cv::medianBlur. kWeighted: ximgproc::weightedMedianFilter over
+    // the whole image. kSparseWeighted: the same idea (own implementation)
+    // only where it can change something; see the fields below.
+    MedianMethod method = MedianMethod::kSparseWeighted;
+    int radius_px = 4;          // kMedian: 1 or 2 (3x3, 5x5); weighted: window radius 1..20
+    double sigma = 10.0;        // weighted: colour sigma of the exponential weight
     bool only_filled = false;   // kWeighted: change only pixels the hole fill wrote
+    // kSparseWeighted: filter only filled pixels and pixels whose 3x3
+    // disparity range exceeds edge_threshold_px, grown by dilate_px.
+    double edge_threshold_px = 1.0;
+    int dilate_px = 1;
+    int window_step_px = 1;  // kSparseWeighted: sample every n-th row/column of the window
   } median;
 
-  // Slower, more accurate: adds an image-guided weighted median (ximgproc,
-  // radius 4, sigma 25). About 10x the default's refinement cost.
+  // Weighted median over every pixel with ximgproc (radius 4, sigma 25):
+  // several times slower, no more accurate than the default on Middlebury.
   static StereoPipelineConfig quality();
 
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".

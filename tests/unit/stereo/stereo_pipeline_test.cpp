@@ -70,9 +70,11 @@ TEST(StereoPipelineTest, EveryRefinementRuns) {
   config.speckle.enabled = true;
   for (HoleFillMethod fill :
        {HoleFillMethod::kNone, HoleFillMethod::kBackground, HoleFillMethod::kDirectional, HoleFillMethod::kWls}) {
-    for (MedianMethod median : {MedianMethod::kNone, MedianMethod::kMedian, MedianMethod::kWeighted}) {
+    for (MedianMethod median :
+         {MedianMethod::kNone, MedianMethod::kMedian, MedianMethod::kWeighted, MedianMethod::kSparseWeighted}) {
       config.hole_fill.method = fill;
       config.median.method = median;
+      config.median.radius_px = median == MedianMethod::kMedian ? 1 : 4;
       auto pipeline = StereoPipeline::create(config);
       ASSERT_TRUE(pipeline.ok()) << pipeline.error().message;
       auto out = pipeline->compute(left, right, calib(15));
@@ -130,6 +132,9 @@ TEST(StereoPipelineConfigTest, ValidateNamesField) {
   c = {};
   c.median.radius_px = 3;
   EXPECT_NE(c.validate().error().message.find("median.radius_px"), std::string::npos);
+  c = {};
+  c.median.window_step_px = 0;
+  EXPECT_NE(c.validate().error().message.find("median.window_step_px"), std::string::npos);
   c = {};
   c.hole_fill.rank = 8;
   EXPECT_NE(c.validate().error().message.find("hole_fill.rank"), std::string::npos);

@@ -65,6 +65,7 @@ StereoPipelineConfig bareConfig() {
 int main(int argc, char** argv) {
   std::string data_dir = defaultDataDir();
   int reps = 5;
+  bool quick = false;  // --quick 1: only default, raw and the cheap refinements
   int threads = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
@@ -72,6 +73,8 @@ int main(int argc, char** argv) {
       data_dir = argv[i + 1];
     } else if (key == "--reps") {
       reps = std::max(1, std::atoi(argv[i + 1]));
+    } else if (key == "--quick") {
+      quick = std::atoi(argv[i + 1]) != 0;
     } else if (key == "--threads") {
       threads = std::atoi(argv[i + 1]);
     } else {
@@ -119,6 +122,18 @@ int main(int argc, char** argv) {
     c.median.method = MedianMethod::kWeighted;
     c.median.radius_px = 4;
     variants.push_back({"weighted_median_r4", c});
+    c.median.method = MedianMethod::kSparseWeighted;
+    variants.push_back({"sparse_weighted_median_r4", c});
+    c = StereoPipelineConfig{};
+    c.median.method = MedianMethod::kMedian;
+    c.median.radius_px = 1;
+    variants.push_back({"default_with_median3", c});
+  }
+
+  if (quick) {
+    std::erase_if(variants, [](const Named& v) {
+      return v.name == "quality" || v.name == "weighted_median_r4" || v.name == "fill_wls" || v.name == "lr_check";
+    });
   }
 
   for (const cv::Size size : {cv::Size(320, 240), cv::Size(640, 480)}) {
@@ -136,20 +151,18 @@ int main(int argc, char** argv) {
     const std::string tag = "size=" + std::to_string(size.width) + "x" + std::to_string(size.height);
 
     // Bare OpenCV matcher with the reference parameters of shared/data/README.md.
-    std::vector<double> bare;
+    // The machine is shared, so each pipeline run is paired with a bare run on
+    // the same frame just before it and the ratio is the median of the pairs.
+    std::vector<cv::Ptr<cv::StereoSGBM>> bare_matchers;
     for (const Frame& f : frames) {
       const int cn = f.left.channels();
-      auto sgbm = cv::StereoSGBM::create(0, sgbmNumDisparities(f.calibration), 5, 8 * cn * 25, 32 * cn * 25, 1, 63, 10,
-                                         100, 2, cv::StereoSGBM::MODE_SGBM_3WAY);
-      cv::Mat d;
-      sgbm->compute(f.left, f.right, d);  // warm-up
-      for (int r = 0; r < reps; ++r) bare.push_back(timeMs([&] { sgbm->compute(f.left, f.right, d); }));
+      bare_matchers.push_back(cv::StereoSGBM::create(0, sgbmNumDisparities(f.calibration), 5, 8 * cn * 25,
+                                                     32 * cn * 25, 1, 63, 10, 100, 2, cv::StereoSGBM::MODE_SGBM_3WAY));
     }
-    const double bare_ms = median(bare);
-    std::cout << tag << " stage=bare_sgbm time_ms=" << bare_ms << "\n";
-
+    std::vector<double> bare_all;
     std::vector<cv::Mat> default_disparities;
     double default_total_ms = 0.0;
+    double default_ratio = 0.0;
     for (const Named& v : variants) {
       auto pipeline = StereoPipeline::create(v.config);
       if (!pipeline) {
@@ -157,16 +170,23 @@ int main(int argc, char** argv) {
         return 1;
       }
       std::map<std::string, std::vector<double>> stages;
-      for (const Frame& f : frames) {
+      std::vector<double> ratios;
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        const Frame& f = frames[i];
         auto warm = pipeline->compute(f.left, f.right, f.calibration);
         if (!warm) {
           std::cerr << "error: " << warm.error().message << "\n";
           return 1;
         }
         if (v.name == "default") default_disparities.push_back(warm->disparity_px);
+        cv::Mat bare_disparity;
+        bare_matchers[i]->compute(f.left, f.right, bare_disparity);  // warm-up
         for (int r = 0; r < reps; ++r) {
+          const double bare_ms = timeMs([&] { bare_matchers[i]->compute(f.left, f.right, bare_disparity); });
+          bare_all.push_back(bare_ms);
           auto out = pipeline->compute(f.left, f.right, f.calibration);
           const StageTimings& t = out->timings;
+          ratios.push_back(t.total_ms / bare_ms);
           stages["total"].push_back(t.total_ms);
           stages["prepare"].push_back(t.prepare_ms);
           stages["sgbm"].push_back(t.sgbm_ms);
@@ -177,13 +197,17 @@ int main(int argc, char** argv) {
         }
       }
       const double total = median(stages["total"]);
-      if (v.name == "default") default_total_ms = total;
-      std::cout << tag << " pipeline=" << v.name << " total_ms=" << total << " ratio_to_bare=" << total / bare_ms;
+      if (v.name == "default") {
+        default_total_ms = total;
+        default_ratio = median(ratios);
+      }
+      std::cout << tag << " pipeline=" << v.name << " total_ms=" << total << " ratio_to_bare=" << median(ratios);
       for (const char* s : {"prepare", "sgbm", "lr_check", "speckle", "hole_fill", "median"}) {
         std::cout << " " << s << "_ms=" << median(stages[s]);
       }
       std::cout << "\n";
     }
+    std::cout << tag << " stage=bare_sgbm time_ms=" << median(bare_all) << "\n";
 
     // Cloud and ground plane on the default disparities (head 1 m up, 15 deg down).
     const Eigen::Isometry3f T_base_camera = headPoseFromRpy(
@@ -214,7 +238,7 @@ int main(int argc, char** argv) {
     std::cout << tag << " stage=plane_hough time_ms=" << median(hough_ms) << "\n";
     const double frame_ms = default_total_ms + cloud + plane;
     std::cout << tag << " frame=default_pipeline+cloud+plane_ransac time_ms=" << frame_ms
-              << " hz=" << 1000.0 / frame_ms << " pipeline_ratio_to_bare=" << default_total_ms / bare_ms << "\n";
+              << " hz=" << 1000.0 / frame_ms << " pipeline_ratio_to_bare=" << default_ratio << "\n";
   }
   return 0;
 }
