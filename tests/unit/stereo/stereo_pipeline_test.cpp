@@ -130,6 +130,7 @@ TEST(StereoPipelineConfigTest, ValidateNamesField) {
   c.sgbm.p2_per_pixel = c.sgbm.p1_per_pixel;
   EXPECT_NE(c.validate().error().message.find("sgbm.p2_per_pixel"), std::string::npos);
   c = {};
+  c.median.method = MedianMethod::kMedian;
   c.median.radius_px = 3;
   EXPECT_NE(c.validate().error().message.find("median.radius_px"), std::string::npos);
   c = {};
