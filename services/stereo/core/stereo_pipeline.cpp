@@ -178,7 +178,8 @@ void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, std:
 // histogrammed per integer pixel; the output keeps sub-pixel precision by
 // averaging the samples of the median bin.
 void sparseWeightedMedian(cv::Mat& disp16, const cv::Mat& guide, const cv::Mat& where, int radius, int step,
-                          double sigma, int num_bins, int min_disparity, cv::Mat& src, cv::Mat& bins) {
+                          double sigma, int num_bins, int min_disparity, const cv::Mat& filled, float filled_weight,
+                          cv::Mat& src, cv::Mat& bins) {
   std::array<float, 3 * 255 + 1> weight_lut{};
   for (std::size_t i = 0; i < weight_lut.size(); ++i) {
     weight_lut[i] = static_cast<float>(std::exp(-static_cast<double>(i) / (3.0 * sigma)));
@@ -213,12 +214,14 @@ void sparseWeightedMedian(cv::Mat& disp16, const cv::Mat& guide, const cv::Mat& 
         const auto* s_row = src.ptr<std::int16_t>(yy);
         const auto* b_row = bins.ptr<std::int16_t>(yy);
         const auto* gg = guide.ptr<cv::Vec3b>(yy);
+        const auto* f_row = filled.ptr<std::uint8_t>(yy);
         for (int xx = std::max(0, x - radius); xx <= std::min(cols - 1, x + radius); xx += step) {
           const int bin = b_row[xx];
           if (bin < 0) continue;
           const cv::Vec3b c = gg[xx];
           const int diff = std::abs(c[0] - c0[0]) + std::abs(c[1] - c0[1]) + std::abs(c[2] - c0[2]);
-          const float w = weight_lut[static_cast<std::size_t>(diff)];
+          // Filled values are guesses: let measured neighbours outvote them.
+          const float w = weight_lut[static_cast<std::size_t>(diff)] * (f_row[xx] != 0 ? filled_weight : 1.0f);
           hist[static_cast<std::size_t>(bin)] += w;
           sum16[static_cast<std::size_t>(bin)] += w * static_cast<float>(s_row[xx]);
           total += w;
@@ -308,6 +311,9 @@ Status StereoPipelineConfig::validate() const {
     return makeError("median.edge_threshold_px: must be >= 0");
   }
   if (median.dilate_px < 0 || median.dilate_px > 10) return makeError("median.dilate_px: must be in [0, 10]");
+  if (!finite(median.filled_weight) || median.filled_weight < 0.0 || median.filled_weight > 1.0) {
+    return makeError("median.filled_weight: must be in [0, 1]");
+  }
   if (median.window_step_px < 1 || median.window_step_px > median.radius_px + 1) {
     return makeError("median.window_step_px: must be in [1, radius_px + 1]");
   }
@@ -465,7 +471,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
   if (const YAML::Node n = root["median"]) {
     const std::string p = "median.";
     FARSIGHT_TRY(checkKeys(n, p, {"method", "radius_px", "sigma", "only_filled", "edge_threshold_px", "dilate_px",
-                                  "window_step_px"}));
+                                  "window_step_px", "filled_weight"}));
     FARSIGHT_TRY(readEnum(n, "method", p,
                           std::map<std::string, MedianMethod>{{"none", MedianMethod::kNone},
                                                               {"median", MedianMethod::kMedian},
@@ -478,6 +484,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     FARSIGHT_TRY(readScalar(n, "edge_threshold_px", p, c.median.edge_threshold_px));
     FARSIGHT_TRY(readScalar(n, "dilate_px", p, c.median.dilate_px));
     FARSIGHT_TRY(readScalar(n, "window_step_px", p, c.median.window_step_px));
+    FARSIGHT_TRY(readScalar(n, "filled_weight", p, c.median.filled_weight));
   }
   FARSIGHT_TRY(c.validate());
   return c;
@@ -678,7 +685,8 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
         std::swap(where, impl.scratch16);
       }
       sparseWeightedMedian(disp16, guide_left, where, config_.median.radius_px, config_.median.window_step_px,
-                           config_.median.sigma, num_disparities, min_disparity, impl.wm_src, impl.wm_bins);
+                           config_.median.sigma, num_disparities, min_disparity, filled_mask,
+                           static_cast<float>(config_.median.filled_weight), impl.wm_src, impl.wm_bins);
       break;
     }
     case MedianMethod::kWeighted: {

@@ -103,6 +103,7 @@ struct StereoPipelineConfig {
     double edge_threshold_px = 1.0;
     int dilate_px = 1;
     int window_step_px = 1;  // kSparseWeighted: sample every n-th row/column of the window
+    double filled_weight = 1.0;  // kSparseWeighted: vote weight of hole-filled pixels, [0, 1]
   } median;
 
   // Weighted median over every pixel with ximgproc (radius 4, sigma 25):

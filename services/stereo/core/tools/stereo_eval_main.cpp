@@ -3,6 +3,9 @@
 //   farsight-stereo-eval stereo-middlebury [--data DIR] [--set k=v ...]
 //   farsight-stereo-eval stereo --left L --right R --calib C.yaml --out D.pfm
 
+// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
+// splitting (CLI/StringTools.hpp).
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
 
 namespace farsight::cli {
