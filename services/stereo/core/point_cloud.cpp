@@ -45,9 +45,10 @@ Eigen::Isometry3f headPoseFromRpy(const Eigen::Vector3f& position_base_m, float 
 Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
                                                  const StereoCalibration& calibration,
                                                  const Eigen::Isometry3f& T_base_camera,
-                                                 const PointCloudConfig& config) {
+                                                 const PointCloudConfig& config, const cv::Mat& use_mask) {
   StereoPointClouds out;
-  if (auto st = disparityToPointClouds(disparity_px, colour_image, calibration, T_base_camera, config, out); !st) {
+  if (auto st = disparityToPointClouds(disparity_px, colour_image, calibration, T_base_camera, config, out, use_mask);
+      !st) {
     return st.error();
   }
   return out;
@@ -55,7 +56,7 @@ Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, co
 
 Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
                               const StereoCalibration& calibration, const Eigen::Isometry3f& T_base_camera,
-                              const PointCloudConfig& config, StereoPointClouds& out) {
+                              const PointCloudConfig& config, StereoPointClouds& out, const cv::Mat& use_mask) {
   if (auto st = config.validate(); !st) return st.error();
   if (auto st = calibration.validate(); !st) return st.error();
   if (disparity_px.empty()) return makeError("point cloud: empty disparity image");
@@ -66,6 +67,9 @@ Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour
     return makeError("point cloud: unsupported colour type " + cv::typeToString(type));
   }
   if (!T_base_camera.matrix().allFinite()) return makeError("point cloud: T_base_camera is not finite");
+  if (!use_mask.empty() && (use_mask.type() != CV_8UC1 || use_mask.size() != disparity_px.size())) {
+    return makeError("point cloud: use_mask must be CV_8UC1 of the disparity's size");
+  }
 
   const int channels = colour_image.channels();
   const auto fx = static_cast<float>(calibration.fx_px);
@@ -112,11 +116,13 @@ Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour
   for (int v = 0; v < disparity_px.rows; v += config.stride_px) {
     const auto* drow = disparity_px.ptr<float>(v);
     const auto* crow = colour_image.ptr<std::uint8_t>(v);
+    const std::uint8_t* mrow = use_mask.empty() ? nullptr : use_mask.ptr<std::uint8_t>(v);
     const float vy = static_cast<float>(v) - cy;
     const Eigen::Vector3f row_dir = vy * col_y + col_z;
     for (int u = 0; u < disparity_px.cols; u += config.stride_px) {
       const float d = drow[u] + doffs;
       if (!(d > min_disp) || !std::isfinite(d)) continue;  // NaN, inf and too small all skip
+      if (mrow != nullptr && mrow[u] == 0) continue;
       const float z = fx_baseline / d;
       // p_base = R * (ux * z / fx, vy * z / fy, z) + t
       const Eigen::Vector3f p = z * ((static_cast<float>(u) - cx) * col_x + row_dir) + t;

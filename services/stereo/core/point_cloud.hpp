@@ -55,17 +55,21 @@ struct StereoPointClouds {
 
 // disparity_px: CV_32FC1 as produced by StereoPipeline (non-finite = none).
 // colour_image: the left image (CV_8UC3 BGR, CV_8UC4 BGRA or CV_8UC1), same size.
+// use_mask: optional CV_8UC1 of the same size; pixels where it is 0 give no
+// point (e.g. DisparityImage::measured_mask to leave hole-filled values out).
 // Errors: empty / mismatched / wrongly typed images, invalid calibration or
 // config, a non-finite transform.
 Result<StereoPointClouds> disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
                                                  const StereoCalibration& calibration,
                                                  const Eigen::Isometry3f& T_base_camera,
-                                                 const PointCloudConfig& config = {});
+                                                 const PointCloudConfig& config = {},
+                                                 const cv::Mat& use_mask = cv::Mat());
 
 // The same into `out`, reusing its buffers: the form to call per frame.
 Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour_image,
                               const StereoCalibration& calibration, const Eigen::Isometry3f& T_base_camera,
-                              const PointCloudConfig& config, StereoPointClouds& out);
+                              const PointCloudConfig& config, StereoPointClouds& out,
+                              const cv::Mat& use_mask = cv::Mat());
 
 // A head pose from position [m] and roll/pitch/yaw [rad] of the camera body
 // (x forward, y left, z up) in base_link, composed with the fixed rotation from

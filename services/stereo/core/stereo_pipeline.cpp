@@ -633,10 +633,11 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
     result.timings.speckle_ms = msSince(t);
   }
 
-  cv::Mat& filled_mask = impl.filled_mask;  // pixels the hole fill wrote
+  cv::Mat& filled_mask = impl.filled_mask;  // pixels the hole fill will write
   const bool want_filled_mask = (config_.median.method == MedianMethod::kWeighted && config_.median.only_filled) ||
                                 config_.median.method == MedianMethod::kSparseWeighted;
-  if (want_filled_mask) cv::compare(disp16, invalid_below, filled_mask, cv::CMP_LT);
+  cv::compare(disp16, invalid_below, result.measured_mask, cv::CMP_GE);
+  if (want_filled_mask) cv::bitwise_not(result.measured_mask, filled_mask);
   t = Clock::now();
   switch (config_.hole_fill.method) {
     case HoleFillMethod::kNone:

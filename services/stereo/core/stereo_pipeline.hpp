@@ -133,6 +133,10 @@ struct StageTimings {
 
 struct DisparityImage {
   cv::Mat disparity_px;  // CV_32FC1, left reference, kInvalidDisparity where none
+  // CV_8UC1, 255 where the matcher itself found a disparity that passed the
+  // checks, 0 where the value comes from hole filling (or there is none).
+  // Pass it to disparityToPointClouds to build clouds from measurements only.
+  cv::Mat measured_mask;
   StageTimings timings;
 };
 

@@ -46,6 +46,15 @@ TEST(PointCloudTest, FrontoParallelPlaneIdentityPose) {
     EXPECT_NEAR(p.x(), (u - calib.cx_px) * depth_m / calib.fx_px, 1e-4);
     EXPECT_NEAR(p.y(), (v - calib.cy_px) * depth_m / calib.fy_px, 1e-4);
   }
+  // A mask leaves pixels out.
+  cv::Mat mask(240, 320, CV_8UC1, cv::Scalar(255));
+  mask.rowRange(0, 120).setTo(0);
+  auto masked = disparityToPointClouds(disparity, colour, calib, Eigen::Isometry3f::Identity(), config, mask);
+  ASSERT_TRUE(masked.ok());
+  EXPECT_EQ(masked->full_base.size(), 320u * 120u);
+  EXPECT_FALSE(disparityToPointClouds(disparity, colour, calib, Eigen::Isometry3f::Identity(), config,
+                                      cv::Mat(240, 320, CV_16UC1))
+                   .ok());
   EXPECT_EQ(cloud.colours[0].r, 30);
   EXPECT_EQ(cloud.colours[0].g, 20);
   EXPECT_EQ(cloud.colours[0].b, 10);

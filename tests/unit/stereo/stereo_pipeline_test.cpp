@@ -59,6 +59,10 @@ TEST(StereoPipelineTest, RecoversConstantDisparityColourAndGrey) {
     }
     EXPECT_GT(good, scored * 95 / 100) << "channels " << channels;
     EXPECT_GT(out->timings.sgbm_ms, 0.0);
+    ASSERT_EQ(out->measured_mask.type(), CV_8UC1);
+    EXPECT_EQ(out->measured_mask.at<std::uint8_t>(120, 5), 0);    // no match left of the search range: filled
+    EXPECT_EQ(out->measured_mask.at<std::uint8_t>(120, 200), 255);
+    EXPECT_TRUE(isValidDisparity(out->disparity_px.at<float>(120, 5)));
   }
 }
 
