@@ -114,7 +114,8 @@ void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
 // reach a valid pixel. A low rank favours the background, which is right for
 // occlusions; rank 3 of 8 (just below the median) measured best on Middlebury
 // because it also survives one stray background or foreground direction.
-void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, std::array<cv::Mat, 8>& nearest) {
+void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, int occ_slack,
+                     std::array<cv::Mat, 8>& nearest) {
   constexpr int kDirs = 8;
   static constexpr int kDx[kDirs] = {1, -1, 0, 0, 1, -1, 1, -1};
   static constexpr int kDy[kDirs] = {0, 0, 1, -1, 1, 1, -1, -1};
@@ -155,6 +156,24 @@ void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, std:
   std::array<std::int16_t, kDirs> candidates{};
   for (int y = 0; y < rows; ++y) {
     auto* d = disp16.ptr<std::int16_t>(y);
+    if (occ_slack >= 0) {
+      // Half-occlusions (first, before the 8-direction pass): in the left
+      // view they sit just left of a nearer surface, a hole about R - L px
+      // wide between background L and foreground R. They belong to the
+      // background, so take L; other holes are mismatches.
+      int x = 0;
+      while (x < cols) {
+        if (d[x] >= invalid_below) { ++x; continue; }
+        const int start = x;
+        while (x < cols && d[x] < invalid_below) ++x;
+        if (start == 0 || x == cols) continue;
+        const int left_v = d[start - 1];
+        const int right_v = d[x];
+        const int width = x - start;
+        const int jump = (right_v - left_v) / 16;
+        if (jump >= 1 && width <= jump + occ_slack) std::fill(d + start, d + x, static_cast<std::int16_t>(left_v));
+      }
+    }
     for (int x = 0; x < cols; ++x) {
       if (d[x] >= invalid_below) continue;
       int count = 0;
@@ -296,6 +315,9 @@ Status StereoPipelineConfig::validate() const {
   if (speckle.max_size_px < 1) return makeError("speckle.max_size_px: must be >= 1");
   if (!finite(speckle.max_diff_px) || speckle.max_diff_px < 0.0) return makeError("speckle.max_diff_px: must be >= 0");
   if (hole_fill.rank < 0 || hole_fill.rank > 7) return makeError("hole_fill.rank: must be in [0, 7]");
+  if (hole_fill.occlusion_slack_px < -1 || hole_fill.occlusion_slack_px > 64) {
+    return makeError("hole_fill.occlusion_slack_px: must be in [-1, 64]");
+  }
   if (!finite(hole_fill.wls_lambda) || hole_fill.wls_lambda <= 0.0) return makeError("hole_fill.wls_lambda: must be > 0");
   if (!finite(hole_fill.wls_sigma_color) || hole_fill.wls_sigma_color <= 0.0) {
     return makeError("hole_fill.wls_sigma_color: must be > 0");
@@ -425,7 +447,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     const std::string p = "sgbm.";
     FARSIGHT_TRY(checkKeys(n, p, {"mode", "block_size", "p1_per_pixel", "p2_per_pixel", "uniqueness_ratio",
                                   "speckle_window_size", "speckle_range", "disp12_max_diff", "pre_filter_cap",
-                                  "use_colour"}));
+                                  "use_colour", "recover_left_border"}));
     FARSIGHT_TRY(readEnum(n, "mode", p,
                           std::map<std::string, SgbmMode>{{"sgbm", SgbmMode::kSgbm},
                                                           {"hh", SgbmMode::kHh},
@@ -441,6 +463,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     FARSIGHT_TRY(readScalar(n, "disp12_max_diff", p, c.sgbm.disp12_max_diff));
     FARSIGHT_TRY(readScalar(n, "pre_filter_cap", p, c.sgbm.pre_filter_cap));
     FARSIGHT_TRY(readScalar(n, "use_colour", p, c.sgbm.use_colour));
+    FARSIGHT_TRY(readScalar(n, "recover_left_border", p, c.sgbm.recover_left_border));
   }
   if (const YAML::Node n = root["lr_check"]) {
     const std::string p = "lr_check.";
@@ -457,7 +480,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
   }
   if (const YAML::Node n = root["hole_fill"]) {
     const std::string p = "hole_fill.";
-    FARSIGHT_TRY(checkKeys(n, p, {"method", "rank", "wls_lambda", "wls_sigma_color"}));
+    FARSIGHT_TRY(checkKeys(n, p, {"method", "rank", "occlusion_slack_px", "wls_lambda", "wls_sigma_color"}));
     FARSIGHT_TRY(readEnum(n, "method", p,
                           std::map<std::string, HoleFillMethod>{{"none", HoleFillMethod::kNone},
                                                                 {"background", HoleFillMethod::kBackground},
@@ -465,6 +488,7 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
                                                                 {"wls", HoleFillMethod::kWls}},
                           c.hole_fill.method));
     FARSIGHT_TRY(readScalar(n, "rank", p, c.hole_fill.rank));
+    FARSIGHT_TRY(readScalar(n, "occlusion_slack_px", p, c.hole_fill.occlusion_slack_px));
     FARSIGHT_TRY(readScalar(n, "wls_lambda", p, c.hole_fill.wls_lambda));
     FARSIGHT_TRY(readScalar(n, "wls_sigma_color", p, c.hole_fill.wls_sigma_color));
   }
@@ -519,6 +543,7 @@ struct StereoPipeline::Impl {
   // Per-frame buffers kept across calls: a fresh multi-100 kB buffer per
   // stage costs more in page faults than some stages themselves.
   cv::Mat match_left, match_right, guide_left, guide_right;
+  cv::Mat padded_left, padded_right, padded_disp16;
   cv::Mat disp16, right16, filled_mask, where, hi, lo, range16, scratch16, wm_src, wm_bins;
   std::array<cv::Mat, 8> nearest;
 };
@@ -603,7 +628,19 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
 
   auto t = Clock::now();
   cv::Mat& disp16 = impl.disp16;
-  impl.left_matcher->compute(match_left, match_right, disp16);
+  if (config_.sgbm.recover_left_border) {
+    // OpenCV's SGBM leaves the leftmost max-disparity columns empty, though
+    // most of them do have a match (x - d >= 0 for small d). Padding both
+    // images on the left by that width (edge replicated) lets the matcher
+    // reach them; the padding's own columns are cropped off again.
+    const int pad = num_disparities + std::max(0, min_disparity);
+    cv::copyMakeBorder(match_left, impl.padded_left, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    cv::copyMakeBorder(match_right, impl.padded_right, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+    impl.left_matcher->compute(impl.padded_left, impl.padded_right, impl.padded_disp16);
+    impl.padded_disp16(cv::Rect(pad, 0, match_left.cols, match_left.rows)).copyTo(disp16);
+  } else {
+    impl.left_matcher->compute(match_left, match_right, disp16);
+  }
   result.timings.sgbm_ms = msSince(t);
   const auto invalid_below = static_cast<std::int16_t>(min_disparity * 16);
 
@@ -646,7 +683,8 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
       fillBackground(disp16, invalid_below);
       break;
     case HoleFillMethod::kDirectional:
-      fillDirectional(disp16, invalid_below, config_.hole_fill.rank, impl.nearest);
+      fillDirectional(disp16, invalid_below, config_.hole_fill.rank, config_.hole_fill.occlusion_slack_px,
+                      impl.nearest);
       break;
     case HoleFillMethod::kWls: {
       cv::Mat filtered;

@@ -67,6 +67,10 @@ struct StereoPipelineConfig {
     // Colour matching sums the cost over channels; on Middlebury grey was
     // clearly better (mean bad-2 3.47 % vs 4.10 % in an otherwise equal run).
     bool use_colour = false;
+    // Match the leftmost num_disparities columns too (OpenCV leaves them
+    // empty) by padding the pair on the left; costs that much extra width.
+    // On Middlebury: mean bad-2 2.70 % -> 2.22 %, cones 4.5 % -> 2.6 %.
+    bool recover_left_border = true;
   } sgbm;
   // Full left-right consistency check with a second matcher on the flipped
   // pair (about twice the matching cost); stricter than disp12_max_diff.
@@ -87,6 +91,9 @@ struct StereoPipelineConfig {
     //       right disparity for confidence when lr_check is enabled).
     HoleFillMethod method = HoleFillMethod::kDirectional;
     int rank = 3;  // kDirectional, 0..7
+    // kDirectional: a row hole between background L and foreground R no
+    // wider than (R - L) + slack px is a half-occlusion and takes L; -1 off.
+    int occlusion_slack_px = 2;
     double wls_lambda = 8000.0;
     double wls_sigma_color = 1.5;
   } hole_fill;
