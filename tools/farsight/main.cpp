@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   farsight::cli::CommandGroups groups;
   groups.eval = app.add_subcommand("eval", "Evaluate a component against ground truth");
   groups.eval->require_subcommand(1);
+  farsight::cli::addEvalStereoCommands(*groups.eval);
   farsight::cli::addHealthCommand(app);
+  farsight::cli::addSimSnapshotCommand(app);
   farsight::cli::addDemoCommand(app);
 
   try {
