@@ -24,6 +24,12 @@ inline std::string stereoImage(const std::string& head, const std::string& side)
 inline std::string stereoCameraInfo(const std::string& head, const std::string& side) {
   return "stereo/" + head + "/" + side + "/camera_info";
 }
+// What farsight-stereo publishes for a head.
+inline std::string stereoDisparity(const std::string& head) { return "stereo/" + head + "/disparity"; }
+inline std::string stereoPoints(const std::string& head) { return "stereo/" + head + "/points"; }            // range-limited
+inline std::string stereoPointsFull(const std::string& head) { return "stereo/" + head + "/points_full"; }
+inline std::string stereoGroundPlane(const std::string& head) { return "stereo/" + head + "/ground_plane"; }
+
 // Optical frame of one camera of a head (x right, y down, z forward).
 inline std::string opticalFrame(const std::string& head, const std::string& side) {
   return "stereo_" + head + "_" + side + "_optical_frame";

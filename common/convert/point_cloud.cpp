@@ -10,19 +10,33 @@ namespace farsight::convert {
 
 OutgoingCloud::OutgoingCloud(const std::vector<ColoredPoint>& points, std::string frame_id, msg::Time stamp)
     : data_(points.size() * 16), fields_(4), frame_id_(std::move(frame_id)), stamp_(stamp), count_(points.size()) {
+  initFields();
+  for (std::size_t i = 0; i < points.size(); ++i) put(i, points[i].position, points[i].r, points[i].g, points[i].b);
+}
+
+OutgoingCloud::OutgoingCloud(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
+                             std::string frame_id, msg::Time stamp)
+    : data_(n * 16), fields_(4), frame_id_(std::move(frame_id)), stamp_(stamp), count_(n) {
+  initFields();
+  for (std::size_t i = 0; i < n; ++i) {
+    put(i, positions[i], rgb_triplets[3 * i], rgb_triplets[3 * i + 1], rgb_triplets[3 * i + 2]);
+  }
+}
+
+void OutgoingCloud::initFields() {
   for (std::size_t i = 0; i < 4; ++i) {
     fields_[i].name = bus::borrow(names_[i]);
     fields_[i].offset = static_cast<std::uint32_t>(4 * i);
     fields_[i].datatype = msg::point_field::kFloat32;
     fields_[i].count = 1;
   }
-  std::uint8_t* out = data_.data();
-  for (const auto& p : points) {
-    std::memcpy(out, p.position.data(), 12);
-    const std::uint32_t rgb = (std::uint32_t{p.r} << 16) | (std::uint32_t{p.g} << 8) | p.b;
-    std::memcpy(out + 12, &rgb, 4);  // the float's bits are the packed colour, as in PCL
-    out += 16;
-  }
+}
+
+void OutgoingCloud::put(std::size_t i, const Eigen::Vector3f& p, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  std::uint8_t* out = data_.data() + 16 * i;
+  std::memcpy(out, p.data(), 12);
+  const std::uint32_t rgb = (std::uint32_t{r} << 16) | (std::uint32_t{g} << 8) | b;
+  std::memcpy(out + 12, &rgb, 4);  // the float's bits are the packed colour, as in PCL
 }
 
 const msg::PointCloud2& OutgoingCloud::message() {

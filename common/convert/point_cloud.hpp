@@ -22,11 +22,16 @@ class OutgoingCloud {
  public:
   // An unorganised cloud (height 1) of `points` in `frame_id`.
   OutgoingCloud(const std::vector<ColoredPoint>& points, std::string frame_id, msg::Time stamp);
+  // From parallel arrays: n positions and n packed r, g, b byte triplets.
+  OutgoingCloud(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
+                std::string frame_id, msg::Time stamp);
   // Valid while this object lives and is not moved.
   const msg::PointCloud2& message();
   std::size_t size() const { return count_; }
 
  private:
+  void initFields();
+  void put(std::size_t i, const Eigen::Vector3f& p, std::uint8_t r, std::uint8_t g, std::uint8_t b);
   std::vector<std::uint8_t> data_;
   std::vector<std::string> names_{"x", "y", "z", "rgb"};
   std::vector<msg::PointField> fields_;

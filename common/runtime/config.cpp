@@ -55,6 +55,14 @@ ConfigReader ConfigReader::section(const std::string& key) const {
   return ConfigReader(state_, child, full);
 }
 
+YAML::Node ConfigReader::subtree(const std::string& key) const {
+  if (!node_.IsMap() || !node_[key].IsDefined()) return YAML::Node();
+  const std::string full = path(key);
+  state_->visited.insert(full);
+  state_->opaque.insert(full);
+  return node_[key];
+}
+
 void ConfigReader::fail(const std::string& key, const std::string& message) const {
   state_->errors.push_back(path(key) + ": " + message);
 }
@@ -69,6 +77,7 @@ void ConfigReader::collectUnknown(const YAML::Node& node, const std::string& pre
       out.push_back(full + ": unknown key");
       continue;
     }
+    if (state_->opaque.count(full)) continue;  // its owner checks it
     collectUnknown(entry.second, full, out);
   }
 }

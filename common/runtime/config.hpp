@@ -48,6 +48,10 @@ class ConfigReader {
   template <typename T>
   void read(const std::string& key, T& value) const;
 
+  // The raw YAML under `key` (a null node if absent) for a component that
+  // parses and validates its own section; the whole subtree counts as read.
+  YAML::Node subtree(const std::string& key) const;
+
   // Records a validation error for `key` (relative to this section), e.g. from
   // a Config::validate(): "stereo.baseline_m: must be > 0".
   void fail(const std::string& key, const std::string& message) const;
@@ -63,6 +67,7 @@ class ConfigReader {
     std::string origin;
     std::vector<std::string> errors;
     std::set<std::string> visited;  // full paths of keys read or sections entered
+    std::set<std::string> opaque;   // subtrees handed out whole
     YAML::Node root;
   };
   ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string prefix);

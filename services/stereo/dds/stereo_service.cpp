@@ -1,0 +1,209 @@
+#include "services/stereo/dds/stereo_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "common/bus/sequence.hpp"
+#include "common/bus/topics.hpp"
+#include "common/convert/image.hpp"
+#include "common/runtime/clock.hpp"
+#include "services/stereo/dds/stereo_messages.hpp"
+
+namespace farsight::stereo {
+namespace {
+
+// The received image as an owned BGR (or grey) Mat, the core's convention.
+cv::Mat toOwnedBgr(const msg::Image& image) {
+  auto view = convert::imageView(image);
+  if (!view) throw std::runtime_error(view.error().message);
+  const std::string_view encoding = bus::view(image.encoding);
+  cv::Mat out;
+  if (encoding == "rgb8") cv::cvtColor(*view, out, cv::COLOR_RGB2BGR);
+  else if (encoding == "rgba8") cv::cvtColor(*view, out, cv::COLOR_RGBA2BGR);
+  else if (encoding == "bgra8") cv::cvtColor(*view, out, cv::COLOR_BGRA2BGR);
+  else if (encoding == "bgr8" || encoding == "mono8") out = view->clone();
+  else throw std::runtime_error("stereo needs 8-bit images (mono8, rgb8, bgr8, rgba8, bgra8), got '" +
+                                std::string(encoding) + "'");
+  return out;
+}
+
+}  // namespace
+
+void StereoServiceConfig::read(const runtime::ConfigReader& c) {
+  c.read("head", head);
+  c.read("pair_tolerance_s", pair_tolerance_s);
+  c.read("min_depth_m", min_depth_m);
+  c.read("T_base_camera", T_base_camera);
+  const auto cloud_cfg = c.section("cloud");
+  cloud_cfg.read("max_range_m", cloud.max_range_m);
+  cloud_cfg.read("min_disparity_px", cloud.min_disparity_px);
+  cloud_cfg.read("stride_px", cloud.stride_px);
+  cloud_cfg.read("build_full", cloud.build_full);
+  const auto ground_cfg = c.section("ground_plane");
+  std::string method = ground.method == GroundPlaneMethod::kHough ? "hough" : "ransac";
+  ground_cfg.read("method", method);
+  ground_cfg.read("max_range_m", ground.max_range_m);
+  ground_cfg.read("min_inliers", ground.min_inliers);
+  ground_cfg.read("min_inlier_ratio", ground.min_inlier_ratio);
+  ground_cfg.read("inlier_threshold_m", ground.inlier_threshold_m);
+  if (method == "hough") ground.method = GroundPlaneMethod::kHough;
+  else if (method == "ransac") ground.method = GroundPlaneMethod::kRansacWedge;
+  else ground_cfg.fail("method", "must be ransac (H) or hough (N), got '" + method + "'");
+  if (const YAML::Node node = c.subtree("pipeline"); node) {
+    auto parsed = pipelineConfigFromYaml(node);
+    if (parsed) pipeline = *parsed;
+    else c.fail("pipeline", parsed.error().message);
+  }
+  if (head.empty()) c.fail("head", "must not be empty");
+  if (!(pair_tolerance_s >= 0 && pair_tolerance_s < 1)) c.fail("pair_tolerance_s", "must be within 0..1");
+  if (!(min_depth_m > 0.05 && min_depth_m < 100)) c.fail("min_depth_m", "must be within 0.05..100");
+  if (!T_base_camera.empty() && T_base_camera.size() != 6) c.fail("T_base_camera", "must be [x, y, z, roll, pitch, yaw]");
+  if (Status s = cloud.validate(); !s) c.fail("cloud", s.error().message);
+  if (Status s = ground.validate(); !s) c.fail("ground_plane", s.error().message);
+  if (Status s = pipeline.validate(); !s) c.fail("pipeline", s.error().message);
+}
+
+void StereoService::addOptions(CLI::App& app) {
+  app.add_option("--head", head_override_, "Stereo head to serve (topics stereo/<head>/...)");
+}
+
+void StereoService::configure(const runtime::ConfigReader& config) {
+  config_.read(config);
+  if (head_override_) config_.head = *head_override_;
+}
+
+Status StereoService::activate(runtime::ServiceContext& context) {
+  auto pipeline = StereoPipeline::create(config_.pipeline);
+  if (!pipeline) return pipeline.error();
+  pipeline_.emplace(std::move(*pipeline));
+  auto ground = GroundPlaneEstimator::create(config_.ground);
+  if (!ground) return ground.error();
+  ground_ = std::move(*ground);
+
+  auto& p = context.participant();
+  const std::string& h = config_.head;
+  const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor}};
+  left_reader_ = std::make_unique<bus::Reader<msg::Image>>(p, topics::stereoImage(h, "left"), sensor);
+  right_reader_ = std::make_unique<bus::Reader<msg::Image>>(p, topics::stereoImage(h, "right"), sensor);
+  left_info_reader_ = std::make_unique<bus::Reader<msg::CameraInfo>>(p, topics::stereoCameraInfo(h, "left"), sensor);
+  right_info_reader_ = std::make_unique<bus::Reader<msg::CameraInfo>>(p, topics::stereoCameraInfo(h, "right"), sensor);
+  tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
+                                                             bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
+  disparity_writer_ = std::make_unique<bus::Writer<msg::DisparityImage>>(p, topics::stereoDisparity(h));
+  points_writer_ = std::make_unique<bus::Writer<msg::PointCloud2>>(p, topics::stereoPoints(h));
+  points_full_writer_ = std::make_unique<bus::Writer<msg::PointCloud2>>(p, topics::stereoPointsFull(h));
+  ground_writer_ = std::make_unique<bus::Writer<msg::GroundPlane>>(p, topics::stereoGroundPlane(h),
+                                                                   bus::QosOptions{bus::QosProfile::kState});
+
+  auto& d = context.dispatcher();
+  // Camera info before images within one wake-up: subscription order is drain order.
+  auto keep_info = [](std::optional<CameraInfoCopy>& slot) {
+    return [&slot](const msg::CameraInfo& info) {
+      CameraInfoCopy copy;
+      copy.width = info.width;
+      copy.height = info.height;
+      std::copy(std::begin(info.p), std::end(info.p), copy.p);
+      slot = copy;
+    };
+  };
+  d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
+    if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
+  });
+  d.subscribe(*left_info_reader_, keep_info(left_info_));
+  d.subscribe(*right_info_reader_, keep_info(right_info_));
+  d.subscribe(*left_reader_, [this](const msg::Image& m) { onImage(m, false); });
+  d.subscribe(*right_reader_, [this](const msg::Image& m) { onImage(m, true); });
+  spdlog::info("serving head '{}' ({} ground plane)", h,
+               config_.ground.method == GroundPlaneMethod::kHough ? "Hough + least squares" : "RANSAC wedge");
+  return okStatus();
+}
+
+void StereoService::onImage(const msg::Image& image, bool right) {
+  PendingImage pending;
+  pending.bgr = toOwnedBgr(image);
+  pending.stamp = image.header.stamp;
+  pending.stamp_s = runtime::toSeconds(image.header.stamp);
+  pending.frame_id = std::string(bus::view(image.header.frame_id));
+  (right ? right_ : left_) = std::move(pending);
+
+  const auto& mine = right ? right_ : left_;
+  auto& other = right ? left_ : right_;
+  if (!other) return;
+  const double gap = mine->stamp_s - other->stamp_s;
+  if (std::abs(gap) <= config_.pair_tolerance_s) {
+    processPair();
+    return;
+  }
+  if (gap > config_.pair_tolerance_s) {
+    // The partner of the other frame will not come any more: drop it, say so.
+    const double dropped = other->stamp_s;
+    other.reset();
+    throw std::runtime_error("dropped unpaired " + std::string(right ? "left" : "right") + " frame at t=" +
+                             std::to_string(dropped) + " s (newest partner at t=" + std::to_string(mine->stamp_s) +
+                             " s)");
+  }
+}
+
+void StereoService::processPair() {
+  PendingImage left = std::move(*left_);
+  PendingImage right = std::move(*right_);
+  left_.reset();
+  right_.reset();
+  if (!left_info_ || !right_info_) throw std::runtime_error("no camera_info for this head yet");
+  if (left.bgr.size() != right.bgr.size() || left.bgr.type() != right.bgr.type()) {
+    throw std::runtime_error("left and right images differ in size or encoding");
+  }
+  if (static_cast<std::uint32_t>(left.bgr.cols) != left_info_->width ||
+      static_cast<std::uint32_t>(left.bgr.rows) != left_info_->height) {
+    throw std::runtime_error("image size " + std::to_string(left.bgr.cols) + "x" + std::to_string(left.bgr.rows) +
+                             " differs from camera_info " + std::to_string(left_info_->width) + "x" +
+                             std::to_string(left_info_->height));
+  }
+  msg::CameraInfo li{}, ri{};
+  li.width = left_info_->width;
+  li.height = left_info_->height;
+  ri.width = right_info_->width;
+  ri.height = right_info_->height;
+  std::copy(std::begin(left_info_->p), std::end(left_info_->p), li.p);
+  std::copy(std::begin(right_info_->p), std::end(right_info_->p), ri.p);
+  auto calibration = calibrationFromCameraInfo(li, ri, config_.min_depth_m);
+  if (!calibration) throw std::runtime_error(calibration.error().message);
+
+  Eigen::Isometry3f T_base_camera;
+  if (config_.T_base_camera.size() == 6) {
+    const auto& v = config_.T_base_camera;
+    T_base_camera = headPoseFromRpy(Eigen::Vector3f(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])),
+                                    static_cast<float>(v[3]), static_cast<float>(v[4]), static_cast<float>(v[5]));
+  } else {
+    const auto T = tf_.lookup("base_link", left.frame_id);
+    if (!T) throw std::runtime_error("no transform base_link -> " + left.frame_id + " on tf_static yet");
+    T_base_camera = T->cast<float>();
+  }
+
+  auto disparity = pipeline_->compute(left.bgr, right.bgr, *calibration);
+  if (!disparity) throw std::runtime_error(disparity.error().message);
+  if (Status s = disparityToPointClouds(disparity->disparity_px, left.bgr, *calibration, T_base_camera, config_.cloud,
+                                        clouds_, disparity->measured_mask);
+      !s) {
+    throw std::runtime_error(s.error().message);
+  }
+  const GroundPlaneResult plane = ground_->estimate(clouds_.in_range_base.points_base, left.stamp_s);
+
+  const std::string base = "base_link";
+  msg::Header camera_header{left.stamp, bus::borrow(left.frame_id)};
+  msg::Header base_header{left.stamp, bus::borrow(base)};
+  (void)disparity_writer_->write(toMsg(disparity->disparity_px, *calibration, camera_header));
+  auto near_cloud = toCloud(clouds_.in_range_base, base, left.stamp);
+  (void)points_writer_->write(near_cloud.message());
+  if (config_.cloud.build_full) {
+    auto full_cloud = toCloud(clouds_.full_base, base, left.stamp);
+    (void)points_full_writer_->write(full_cloud.message());
+  }
+  (void)ground_writer_->write(toMsg(plane, config_.ground.method, base_header));
+}
+
+}  // namespace farsight::stereo

@@ -1,0 +1,84 @@
+#pragma once
+// farsight-stereo: one instance per stereo head (--head NAME). Pairs the
+// head's rectified left/right images by stamp, computes disparity with the
+// stereo core's pipeline, and publishes, in base_link:
+//   stereo/<head>/disparity    stereo_msgs/DisparityImage (32FC1)
+//   stereo/<head>/points       PointCloud2 x y z rgb, range-limited (max_range_m)
+//   stereo/<head>/points_full  every valid disparity
+//   stereo/<head>/ground_plane GroundPlane (state QoS: a late subscriber gets the latest)
+// The head's pose on the robot comes from tf_static (base_link -> the left
+// image's frame), or from `T_base_camera` in the config.
+//
+// A frame it cannot use (unpaired, mismatched sizes, unsupported encoding,
+// bad calibration, no pose yet) is rejected with the reason and counted in
+// health; the service keeps running.
+
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "common/bus/reader.hpp"
+#include "common/bus/writer.hpp"
+#include "common/convert/transforms.hpp"
+#include "common/runtime/service.hpp"
+#include "services/stereo/core/ground_plane.hpp"
+#include "services/stereo/core/point_cloud.hpp"
+#include "services/stereo/core/stereo_pipeline.hpp"
+
+namespace farsight::stereo {
+
+struct StereoServiceConfig {
+  std::string head = "left";
+  double pair_tolerance_s = 0.005;  // left/right stamps further apart are not a pair
+  double min_depth_m = 0.8;         // sets the disparity search range
+  PointCloudConfig cloud;           // max_range_m, min_disparity_px, stride_px
+  GroundPlaneConfig ground;         // method, ranges, thresholds
+  StereoPipelineConfig pipeline;
+  // [x, y, z, roll, pitch, yaw] of the left optical frame in base_link [m, rad];
+  // empty: take it from tf_static.
+  std::vector<double> T_base_camera;
+
+  void read(const runtime::ConfigReader& config);
+};
+
+class StereoService : public runtime::Service {
+ public:
+  void addOptions(CLI::App& app) override;
+  void configure(const runtime::ConfigReader& config) override;
+  Status activate(runtime::ServiceContext& context) override;
+
+ private:
+  struct PendingImage {
+    cv::Mat bgr;  // owned copy
+    double stamp_s = 0;
+    msg::Time stamp{};
+    std::string frame_id;
+  };
+  struct CameraInfoCopy {
+    std::uint32_t width = 0, height = 0;
+    double p[12] = {};
+  };
+
+  void onImage(const msg::Image& image, bool right);
+  void processPair();
+
+  StereoServiceConfig config_;
+  std::optional<std::string> head_override_;
+  std::optional<StereoPipeline> pipeline_;
+  std::unique_ptr<GroundPlaneEstimator> ground_;
+  convert::StaticTransforms tf_;
+
+  std::optional<PendingImage> left_, right_;
+  std::optional<CameraInfoCopy> left_info_, right_info_;
+  StereoPointClouds clouds_;
+
+  std::unique_ptr<bus::Reader<msg::Image>> left_reader_, right_reader_;
+  std::unique_ptr<bus::Reader<msg::CameraInfo>> left_info_reader_, right_info_reader_;
+  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::unique_ptr<bus::Writer<msg::DisparityImage>> disparity_writer_;
+  std::unique_ptr<bus::Writer<msg::PointCloud2>> points_writer_, points_full_writer_;
+  std::unique_ptr<bus::Writer<msg::GroundPlane>> ground_writer_;
+};
+
+}  // namespace farsight::stereo
