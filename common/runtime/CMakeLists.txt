@@ -1,6 +1,7 @@
 # What every service binary runs on: config, logging, lifecycle, signals, health.
 farsight_add_library(runtime
   SOURCES
+    child_process.cpp
     config.cpp
     health.cpp
     lifecycle.cpp

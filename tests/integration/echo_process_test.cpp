@@ -17,7 +17,7 @@
 #include "common/bus/sequence.hpp"
 #include "common/bus/writer.hpp"
 #include "common/runtime/health.hpp"
-#include "tests/support/child_process.hpp"
+#include "tests/support/binary_path.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
 namespace farsight {

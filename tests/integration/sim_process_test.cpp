@@ -16,7 +16,7 @@
 #include "common/bus/topics.hpp"
 #include "common/bus/writer.hpp"
 #include "common/runtime/clock.hpp"
-#include "tests/support/child_process.hpp"
+#include "tests/support/binary_path.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
 namespace farsight {

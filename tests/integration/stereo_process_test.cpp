@@ -25,7 +25,7 @@
 #include "common/convert/point_cloud.hpp"
 #include "common/runtime/clock.hpp"
 #include "common/runtime/health.hpp"
-#include "tests/support/child_process.hpp"
+#include "tests/support/binary_path.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
 namespace farsight {

@@ -1,7 +1,8 @@
 #pragma once
-// ChildProcess: a real service binary started by a test, with its stderr
-// captured to a file for the failure message. The destructor kills what is
-// still running, so a failing test leaves no stray process.
+// ChildProcess: another program (a service binary) started by this one — the
+// demo and the tests start whole systems this way — with its stderr captured
+// to a file. The destructor kills what is still running, so nothing is left
+// behind when the starter stops early.
 
 #include <sys/types.h>
 
@@ -10,16 +11,15 @@
 #include <string>
 #include <vector>
 
-namespace farsight::test {
-
-// Path of a binary built by this project (FARSIGHT_BIN_DIR, set by ctest).
-std::string binaryPath(const std::string& name);
+namespace farsight::runtime {
 
 class ChildProcess {
  public:
-  // Starts `program` with `args` and extra environment `env` ("K=V").
+  // Starts `program` with `args` and extra environment `env` ("K=V"); its
+  // stderr goes to `log_path` (a temporary file when empty). Throws
+  // std::runtime_error if it cannot be started.
   ChildProcess(const std::string& program, const std::vector<std::string>& args,
-               const std::vector<std::string>& env = {});
+               const std::vector<std::string>& env = {}, const std::string& log_path = {});
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -36,6 +36,7 @@ class ChildProcess {
   pid_t pid_ = -1;
   std::optional<int> exit_code_;
   std::string log_path_;
+  bool remove_log_ = true;
 };
 
-}  // namespace farsight::test
+}  // namespace farsight::runtime

@@ -1,4 +1,4 @@
-#include "tests/support/child_process.hpp"
+#include "common/runtime/child_process.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -15,17 +15,17 @@
 
 extern char** environ;
 
-namespace farsight::test {
-
-std::string binaryPath(const std::string& name) {
-  const char* dir = std::getenv("FARSIGHT_BIN_DIR");
-  return std::string(dir != nullptr ? dir : FARSIGHT_BIN_DIR_DEFAULT) + "/" + name;
-}
+namespace farsight::runtime {
 
 ChildProcess::ChildProcess(const std::string& program, const std::vector<std::string>& args,
-                           const std::vector<std::string>& env) {
+                           const std::vector<std::string>& env, const std::string& log_path) {
   static int counter = 0;
-  log_path_ = "/tmp/farsight-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".log";
+  if (log_path.empty()) {
+    log_path_ = "/tmp/farsight-child-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".log";
+  } else {
+    log_path_ = log_path;
+    remove_log_ = false;
+  }
 
   std::vector<std::string> argv_storage{program};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
@@ -62,7 +62,7 @@ ChildProcess::~ChildProcess() {
     signal(SIGKILL);
     wait(std::chrono::seconds(5));
   }
-  std::remove(log_path_.c_str());
+  if (remove_log_) std::remove(log_path_.c_str());
 }
 
 bool ChildProcess::running() {
@@ -94,4 +94,4 @@ std::string ChildProcess::log() const {
   return s.str();
 }
 
-}  // namespace farsight::test
+}  // namespace farsight::runtime

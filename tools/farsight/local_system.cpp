@@ -1,0 +1,48 @@
+#include "tools/farsight/local_system.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+
+namespace farsight::cli {
+
+std::string ddsConfigUri() {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') return uri;
+  return std::string("file://") + FARSIGHT_SOURCE_DIR + "/deploy/dds/loopback.xml";
+}
+
+LocalSystem::LocalSystem(int domain_id, std::string log_dir) : domain_id_(domain_id), log_dir_(std::move(log_dir)) {
+  std::filesystem::create_directories(log_dir_);
+  bin_dir_ = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+  setenv("CYCLONEDDS_URI", ddsConfigUri().c_str(), 1);
+}
+
+LocalSystem::~LocalSystem() { stopAll(); }
+
+void LocalSystem::start(const std::string& name, const std::string& binary, std::vector<std::string> args) {
+  args.insert(args.begin(), {"--domain", std::to_string(domain_id_), "--instance", name});
+  processes_.emplace_back(name, std::make_unique<runtime::ChildProcess>(bin_dir_ + "/" + binary, args,
+                                                                       std::vector<std::string>{},
+                                                                       log_dir_ + "/" + name + ".log"));
+}
+
+std::map<std::string, int> LocalSystem::exited() {
+  std::map<std::string, int> out;
+  for (auto& [name, process] : processes_) {
+    if (!process->running()) out[name] = process->wait(std::chrono::milliseconds(0)).value_or(-1);
+  }
+  return out;
+}
+
+void LocalSystem::stopAll() {
+  for (auto& [name, process] : processes_) process->signal(SIGTERM);
+  for (auto& [name, process] : processes_) {
+    if (!process->wait(std::chrono::seconds(10))) process->signal(SIGKILL);
+  }
+  processes_.clear();
+}
+
+}  // namespace farsight::cli

@@ -1,0 +1,43 @@
+#pragma once
+// LocalSystem: FarSight services started as processes on this machine, each
+// logging to <log_dir>/<name>.log, all on one DDS domain, stopped with
+// SIGTERM (then SIGKILL) when the LocalSystem ends. The stand-in launcher of
+// `farsight demo` until the deployment launcher exists.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/runtime/child_process.hpp"
+
+namespace farsight::cli {
+
+class LocalSystem {
+ public:
+  // Binaries are looked up next to the running `farsight` executable.
+  LocalSystem(int domain_id, std::string log_dir);
+  ~LocalSystem();
+
+  // Starts `binary` (e.g. "farsight-stereo") as `name` with `args`; throws
+  // std::runtime_error if it cannot be started.
+  void start(const std::string& name, const std::string& binary, std::vector<std::string> args);
+  // Names of services that exited, with their exit codes.
+  std::map<std::string, int> exited();
+  void stopAll();
+
+  int domainId() const { return domain_id_; }
+  const std::string& logDir() const { return log_dir_; }
+
+ private:
+  int domain_id_;
+  std::string log_dir_;
+  std::string bin_dir_;
+  std::vector<std::pair<std::string, std::unique_ptr<runtime::ChildProcess>>> processes_;
+};
+
+// CYCLONEDDS_URI if set, else the repository's loopback config: a demo on one
+// machine must not reach out to the network.
+std::string ddsConfigUri();
+
+}  // namespace farsight::cli
