@@ -109,11 +109,11 @@ void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
 }
 
 // Hole filling from the nearest valid disparity along 8 image directions, in
-// the spirit of Hirschmueller's SGM post-processing (PAMI 2008, §3.5): a hole
-// takes the candidate of rank `rank` (0 = smallest) among the directions that
-// reach a valid pixel. A low rank favours the background, which is right for
-// occlusions; rank 3 of 8 (just below the median) measured best on Middlebury
-// because it also survives one stray background or foreground direction.
+// the spirit of Hirschmueller's SGM post-processing (PAMI 2008, §3.5). Row
+// holes shaped like half-occlusions take the background neighbour; every
+// other hole (a mismatch) takes the candidate of rank `rank` (0 = smallest)
+// among the directions that reach a valid pixel. Rank 4 of 8, about the
+// median, measured best on Middlebury once occlusions are handled apart.
 void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, int occ_slack,
                      std::array<cv::Mat, 8>& nearest) {
   constexpr int kDirs = 8;

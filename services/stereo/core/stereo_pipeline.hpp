@@ -69,7 +69,8 @@ struct StereoPipelineConfig {
     bool use_colour = false;
     // Match the leftmost num_disparities columns too (OpenCV leaves them
     // empty) by padding the pair on the left; costs that much extra width.
-    // On Middlebury: mean bad-2 2.70 % -> 2.22 %, cones 4.5 % -> 2.6 %.
+    // On Middlebury: mean bad-2 2.70 % -> 2.22 %, cones 4.5 % -> 2.6 %
+    // (before the fill rank went from 3 to 4).
     bool recover_left_border = true;
   } sgbm;
   // Full left-right consistency check with a second matcher on the flipped
@@ -90,10 +91,10 @@ struct StereoPipelineConfig {
     // kWls: ximgproc DisparityWLSFilter guided by the left image (uses the full
     //       right disparity for confidence when lr_check is enabled).
     HoleFillMethod method = HoleFillMethod::kDirectional;
-    int rank = 3;  // kDirectional, 0..7
+    int rank = 4;  // kDirectional, 0..7 (4 = upper median of 8)
     // kDirectional: a row hole between background L and foreground R no
     // wider than (R - L) + slack px is a half-occlusion and takes L; -1 off.
-    int occlusion_slack_px = 2;
+    int occlusion_slack_px = 4;
     double wls_lambda = 8000.0;
     double wls_sigma_color = 1.5;
   } hole_fill;
