@@ -9,6 +9,7 @@ farsight_add_library(stereo_core
     middlebury_eval.cpp
     point_cloud.cpp
     ground_plane.cpp
+    stereo_config.cpp
   PUBLIC_DEPS
     farsight::core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d yaml-cpp
   PRIVATE_DEPS

@@ -1,5 +1,7 @@
 #include "services/stereo/core/stereo_pipeline.hpp"
 
+#include "services/stereo/core/yaml_read.hpp"
+
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -345,59 +347,9 @@ Status StereoPipelineConfig::validate() const {
 
 // ---------------------------------------------------------------- YAML
 
-namespace {
-
-// Reads one scalar `key` of `node` into `out` if present; the error names the
-// dotted path.
-template <typename T>
-Status readScalar(const YAML::Node& node, const std::string& key, const std::string& path, T& out) {
-  const YAML::Node value = node[key];
-  if (!value) return okStatus();
-  try {
-    out = value.as<T>();
-  } catch (const YAML::Exception&) {
-    return makeError(path + key + ": cannot read '" + (value.IsScalar() ? value.Scalar() : std::string("<map>")) +
-                     "' as the expected type");
-  }
-  return okStatus();
-}
-
-template <typename Enum>
-Status readEnum(const YAML::Node& node, const std::string& key, const std::string& path,
-                const std::map<std::string, Enum>& names, Enum& out) {
-  std::string text;
-  if (!node[key]) return okStatus();
-  if (auto st = readScalar(node, key, path, text); !st) return st;
-  auto it = names.find(text);
-  if (it == names.end()) {
-    std::string choices;
-    for (const auto& [name, unused] : names) choices += (choices.empty() ? "" : ", ") + name;
-    return makeError(path + key + ": unknown value '" + text + "' (one of " + choices + ")");
-  }
-  out = it->second;
-  return okStatus();
-}
-
-Status checkKeys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> keys) {
-  if (!node.IsMap()) return makeError((path.empty() ? std::string("stereo config") : path.substr(0, path.size() - 1)) +
-                                      ": must be a map");
-  for (const auto& item : node) {
-    const auto key = item.first.as<std::string>();
-    if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) == keys.end()) {
-      return makeError(path + key + ": unknown key");
-    }
-  }
-  return okStatus();
-}
-
-#define FARSIGHT_TRY(expr)        \
-  do {                            \
-    if (auto st_ = (expr); !st_) { \
-      return st_.error();         \
-    }                             \
-  } while (false)
-
-}  // namespace
+using detail::checkKeys;
+using detail::readEnum;
+using detail::readScalar;
 
 Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node) {
   StereoCalibration c;

@@ -6,6 +6,7 @@ farsight_add_test(stereo_core_test
     point_cloud_test.cpp
     stereo_pipeline_test.cpp
     pfm_io_test.cpp
+    stereo_config_test.cpp
     middlebury_accuracy_test.cpp
   DEPS farsight::stereo_core yaml-cpp
   LABELS unit stereo
