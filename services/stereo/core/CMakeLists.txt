@@ -10,6 +10,7 @@ farsight_add_library(stereo_core
     point_cloud.cpp
     ground_plane.cpp
     stereo_config.cpp
+    stereo_head.cpp
   PUBLIC_DEPS
     farsight::core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d yaml-cpp
   PRIVATE_DEPS

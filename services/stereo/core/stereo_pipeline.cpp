@@ -289,6 +289,12 @@ Status StereoCalibration::validate() const {
   return okStatus();
 }
 
+StereoPipelineConfig StereoPipelineConfig::fast() {
+  StereoPipelineConfig c;
+  c.median.window_step_px = 2;
+  return c;
+}
+
 StereoPipelineConfig StereoPipelineConfig::quality() {
   StereoPipelineConfig c;
   c.median.method = MedianMethod::kWeighted;
@@ -389,10 +395,12 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     FARSIGHT_TRY(readScalar(root, "preset", "", preset));
     if (preset == "quality") {
       c = StereoPipelineConfig::quality();
+    } else if (preset == "fast") {
+      c = StereoPipelineConfig::fast();
     } else if (preset == "default") {
       c = StereoPipelineConfig{};
     } else {
-      return makeError("preset: unknown value '" + preset + "' (one of default, quality)");
+      return makeError("preset: unknown value '" + preset + "' (one of default, fast, quality)");
     }
   }
   if (const YAML::Node n = root["sgbm"]) {

@@ -114,15 +114,18 @@ struct StereoPipelineConfig {
     double filled_weight = 1.0;  // kSparseWeighted: vote weight of hole-filled pixels, [0, 1]
   } median;
 
-  // Weighted median over every pixel with ximgproc (radius 4, sigma 25):
-  // several times slower, no more accurate than the default on Middlebury.
+  // Presets (YAML `preset:`). fast: the weighted median samples every other
+  // row/column of its window (about 3x cheaper, mean bad-2 2.17 % vs 2.12 %).
+  // quality: ximgproc weighted median over every pixel (radius 4, sigma 25):
+  // several times slower and, on Middlebury, no more accurate than default.
+  static StereoPipelineConfig fast();
   static StereoPipelineConfig quality();
 
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
   Status validate() const;
 };
 
-// Overrides fields present in `node` (optional `preset: default|quality`
+// Overrides fields present in `node` (optional `preset: default|fast|quality`
 // applied first, then nested maps sgbm, lr_check, speckle, hole_fill, median). Unknown keys are errors so typos do not pass silently.
 Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
                                                     StereoPipelineConfig base = {});

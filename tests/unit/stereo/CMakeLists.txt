@@ -7,6 +7,7 @@ farsight_add_test(stereo_core_test
     stereo_pipeline_test.cpp
     pfm_io_test.cpp
     stereo_config_test.cpp
+    stereo_head_test.cpp
     middlebury_accuracy_test.cpp
   DEPS farsight::stereo_core yaml-cpp
   LABELS unit stereo
