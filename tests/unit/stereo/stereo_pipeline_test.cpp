@@ -176,7 +176,10 @@ median: {method: weighted, radius_px: 6, sigma: 10})"));
   EXPECT_NE(err("median: {method: mean}").find("median.method: unknown value 'mean'"), std::string::npos);
   EXPECT_NE(err("hole_fill: {method: magic}").find("hole_fill.method"), std::string::npos);
   EXPECT_NE(err("wls: {}").find("wls: unknown key"), std::string::npos);
-  EXPECT_NE(err("preset: fast").find("preset"), std::string::npos);
+  EXPECT_NE(err("preset: turbo").find("preset: unknown value"), std::string::npos);
+  auto fast = pipelineConfigFromYaml(YAML::Load("preset: fast"));
+  ASSERT_TRUE(fast.ok());
+  EXPECT_EQ(fast->median.window_step_px, 2);
 }
 
 TEST(StereoCalibrationTest, YamlRequiredKeysAndValidation) {
