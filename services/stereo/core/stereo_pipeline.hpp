@@ -51,8 +51,11 @@ enum class MedianMethod { kNone, kMedian, kWeighted, kSparseWeighted };
 
 // Defaults are the measured accuracy/speed optimum on Middlebury (see
 // tools/farsight/cmd_eval_stereo.cpp, `farsight eval stereo-middlebury`):
-// grey 3-way SGBM with a 3x3 block, 8-direction hole fill, image-guided
-// weighted median at filled pixels and disparity edges.
+// grey 3-way SGBM with a 3x3 block on a left-padded pair (so the left border
+// strip gets matched), half-occlusion + 8-direction hole fill, and an
+// image-guided weighted median at filled pixels and disparity edges.
+// Middlebury mean bad-2 (2003, nonocc) 2.12 % vs 9.89 % for plain SGBM at
+// about 1.2-1.35x its time on one core.
 struct StereoPipelineConfig {
   struct Sgbm {
     SgbmMode mode = SgbmMode::kSgbm3Way;
