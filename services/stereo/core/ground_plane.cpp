@@ -52,6 +52,9 @@ class RansacWedgeEstimator final : public GroundPlaneEstimator {
     if (wedge.size() < 3) return std::nullopt;
     const auto threshold = static_cast<float>(config_.inlier_threshold_m);
     const auto cos_max_tilt = static_cast<float>(std::cos(config_.max_tilt_deg * kDegToRad));
+    // Reseeded per frame: a frame's plane depends on its points only, not on
+    // how many frames came before (replays and tests reproduce it exactly).
+    rng_.seed(w.seed);
     std::uniform_int_distribution<std::size_t> pick(0, wedge.size() - 1);
     std::optional<Plane> best;
     std::size_t best_count = 0;

@@ -51,7 +51,7 @@ struct GroundPlaneConfig {
     Eigen::Vector3f control_point_base = Eigen::Vector3f::Zero();  // centre of the front wheels on the ground
     double half_angle_deg = 15.0;
     int iterations = 200;
-    std::uint32_t seed = 42;
+    std::uint32_t seed = 42;  // RANSAC generator, reseeded every frame
   } wedge;
   struct Hough {  // N §IV.B
     double max_angle_deg = 15.0;  // pitch and roll searched in [-max, max]

@@ -114,6 +114,11 @@ TEST_P(GroundPlaneMethodTest, Deterministic) {
   const auto rb = (*b)->estimate(world.points_base, 0.0);
   EXPECT_EQ(ra.inlier_count, rb.inlier_count);
   EXPECT_EQ(ra.plane.offset_m, rb.plane.offset_m);
+  // The same frame again gives the same plane whatever came before.
+  (void)(*a)->estimate(makeWorld(1.0f, 1.0f, 0.0f, 99).points_base, 1.0);
+  const auto again = (*a)->estimate(world.points_base, 2.0);
+  EXPECT_EQ(again.inlier_count, ra.inlier_count);
+  EXPECT_EQ(again.plane.offset_m, ra.plane.offset_m);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, GroundPlaneMethodTest,
