@@ -51,17 +51,19 @@ enum class MedianMethod { kNone, kMedian, kWeighted, kSparseWeighted };
 
 // Defaults are the measured accuracy/speed optimum on Middlebury (see
 // tools/farsight/cmd_eval_stereo.cpp, `farsight eval stereo-middlebury`):
-// grey 3-way SGBM with a 3x3 block on a left-padded pair (so the left border
+// grey 3-way SGBM with a 1x1 block on a left-padded pair (so the left border
 // strip gets matched), half-occlusion + 8-direction hole fill, and an
 // image-guided weighted median at filled pixels and disparity edges.
-// Middlebury mean bad-2 (2003, nonocc) 2.12 % vs 9.89 % for plain SGBM at
-// about 1.2-1.35x its time on one core.
+// Middlebury mean bad-2 (2003, nonocc) 1.67 % vs 9.89 % for plain SGBM.
 struct StereoPipelineConfig {
   struct Sgbm {
     SgbmMode mode = SgbmMode::kSgbm3Way;
-    int block_size = 3;             // odd, 1..11
-    double p1_per_pixel = 12.0;     // P1 = p1_per_pixel * channels * block_size^2
-    double p2_per_pixel = 48.0;     // P2 likewise; must exceed P1
+    // Pixel-wise matching cost (block 1, Birchfield-Tomasi as in the
+    // original SGM) with mild smoothness penalties measured best: block 3
+    // gave mean bad-2 2.12 %, block 1 with P1 10, P2 22 gives 1.67 %.
+    int block_size = 1;             // odd, 1..11
+    double p1_per_pixel = 10.0;     // P1 = p1_per_pixel * channels * block_size^2
+    double p2_per_pixel = 22.0;     // P2 likewise; must exceed P1
     int uniqueness_ratio = 10;      // [%]
     int speckle_window_size = 100;  // [px]; 0 disables SGBM's own speckle filter
     int speckle_range = 2;          // [px] (OpenCV multiplies by 16 internally)
@@ -118,7 +120,7 @@ struct StereoPipelineConfig {
   } median;
 
   // Presets (YAML `preset:`). fast: the weighted median samples every other
-  // row/column of its window (about 3x cheaper, mean bad-2 2.17 % vs 2.12 %).
+  // row/column of its window (about 3x cheaper, mean bad-2 1.74 % vs 1.67 %).
   // quality: ximgproc weighted median over every pixel (radius 4, sigma 25):
   // several times slower and, on Middlebury, no more accurate than default.
   static StereoPipelineConfig fast();
