@@ -1,5 +1,7 @@
 #include "services/stereo/core/stereo_pipeline.hpp"
 
+#include "services/stereo/core/yaml_read.hpp"
+
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -109,11 +111,11 @@ void fillBackground(cv::Mat& disp16, std::int16_t invalid_below) {
 }
 
 // Hole filling from the nearest valid disparity along 8 image directions, in
-// the spirit of Hirschmueller's SGM post-processing (PAMI 2008, §3.5): a hole
-// takes the candidate of rank `rank` (0 = smallest) among the directions that
-// reach a valid pixel. A low rank favours the background, which is right for
-// occlusions; rank 3 of 8 (just below the median) measured best on Middlebury
-// because it also survives one stray background or foreground direction.
+// the spirit of Hirschmueller's SGM post-processing (PAMI 2008, §3.5). Row
+// holes shaped like half-occlusions take the background neighbour; every
+// other hole (a mismatch) takes the candidate of rank `rank` (0 = smallest)
+// among the directions that reach a valid pixel. Rank 4 of 8, about the
+// median, measured best on Middlebury once occlusions are handled apart.
 void fillDirectional(cv::Mat& disp16, std::int16_t invalid_below, int rank, int occ_slack,
                      std::array<cv::Mat, 8>& nearest) {
   constexpr int kDirs = 8;
@@ -287,6 +289,12 @@ Status StereoCalibration::validate() const {
   return okStatus();
 }
 
+StereoPipelineConfig StereoPipelineConfig::fast() {
+  StereoPipelineConfig c;
+  c.median.window_step_px = 2;
+  return c;
+}
+
 StereoPipelineConfig StereoPipelineConfig::quality() {
   StereoPipelineConfig c;
   c.median.method = MedianMethod::kWeighted;
@@ -345,59 +353,9 @@ Status StereoPipelineConfig::validate() const {
 
 // ---------------------------------------------------------------- YAML
 
-namespace {
-
-// Reads one scalar `key` of `node` into `out` if present; the error names the
-// dotted path.
-template <typename T>
-Status readScalar(const YAML::Node& node, const std::string& key, const std::string& path, T& out) {
-  const YAML::Node value = node[key];
-  if (!value) return okStatus();
-  try {
-    out = value.as<T>();
-  } catch (const YAML::Exception&) {
-    return makeError(path + key + ": cannot read '" + (value.IsScalar() ? value.Scalar() : std::string("<map>")) +
-                     "' as the expected type");
-  }
-  return okStatus();
-}
-
-template <typename Enum>
-Status readEnum(const YAML::Node& node, const std::string& key, const std::string& path,
-                const std::map<std::string, Enum>& names, Enum& out) {
-  std::string text;
-  if (!node[key]) return okStatus();
-  if (auto st = readScalar(node, key, path, text); !st) return st;
-  auto it = names.find(text);
-  if (it == names.end()) {
-    std::string choices;
-    for (const auto& [name, unused] : names) choices += (choices.empty() ? "" : ", ") + name;
-    return makeError(path + key + ": unknown value '" + text + "' (one of " + choices + ")");
-  }
-  out = it->second;
-  return okStatus();
-}
-
-Status checkKeys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> keys) {
-  if (!node.IsMap()) return makeError((path.empty() ? std::string("stereo config") : path.substr(0, path.size() - 1)) +
-                                      ": must be a map");
-  for (const auto& item : node) {
-    const auto key = item.first.as<std::string>();
-    if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key == k; }) == keys.end()) {
-      return makeError(path + key + ": unknown key");
-    }
-  }
-  return okStatus();
-}
-
-#define FARSIGHT_TRY(expr)        \
-  do {                            \
-    if (auto st_ = (expr); !st_) { \
-      return st_.error();         \
-    }                             \
-  } while (false)
-
-}  // namespace
+using detail::checkKeys;
+using detail::readEnum;
+using detail::readScalar;
 
 Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node) {
   StereoCalibration c;
@@ -437,10 +395,12 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     FARSIGHT_TRY(readScalar(root, "preset", "", preset));
     if (preset == "quality") {
       c = StereoPipelineConfig::quality();
+    } else if (preset == "fast") {
+      c = StereoPipelineConfig::fast();
     } else if (preset == "default") {
       c = StereoPipelineConfig{};
     } else {
-      return makeError("preset: unknown value '" + preset + "' (one of default, quality)");
+      return makeError("preset: unknown value '" + preset + "' (one of default, fast, quality)");
     }
   }
   if (const YAML::Node n = root["sgbm"]) {

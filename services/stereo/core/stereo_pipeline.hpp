@@ -51,14 +51,19 @@ enum class MedianMethod { kNone, kMedian, kWeighted, kSparseWeighted };
 
 // Defaults are the measured accuracy/speed optimum on Middlebury (see
 // tools/farsight/cmd_eval_stereo.cpp, `farsight eval stereo-middlebury`):
-// grey 3-way SGBM with a 3x3 block, 8-direction hole fill, image-guided
-// weighted median at filled pixels and disparity edges.
+// grey 3-way SGBM with a 1x1 block on a left-padded pair (so the left border
+// strip gets matched), half-occlusion + 8-direction hole fill, and an
+// image-guided weighted median at filled pixels and disparity edges.
+// Middlebury mean bad-2 (2003, nonocc) 1.67 % vs 9.89 % for plain SGBM.
 struct StereoPipelineConfig {
   struct Sgbm {
     SgbmMode mode = SgbmMode::kSgbm3Way;
-    int block_size = 3;             // odd, 1..11
-    double p1_per_pixel = 12.0;     // P1 = p1_per_pixel * channels * block_size^2
-    double p2_per_pixel = 48.0;     // P2 likewise; must exceed P1
+    // Pixel-wise matching cost (block 1, Birchfield-Tomasi as in the
+    // original SGM) with mild smoothness penalties measured best: block 3
+    // gave mean bad-2 2.12 %, block 1 with P1 10, P2 22 gives 1.67 %.
+    int block_size = 1;             // odd, 1..11
+    double p1_per_pixel = 10.0;     // P1 = p1_per_pixel * channels * block_size^2
+    double p2_per_pixel = 22.0;     // P2 likewise; must exceed P1
     int uniqueness_ratio = 10;      // [%]
     int speckle_window_size = 100;  // [px]; 0 disables SGBM's own speckle filter
     int speckle_range = 2;          // [px] (OpenCV multiplies by 16 internally)
@@ -69,7 +74,8 @@ struct StereoPipelineConfig {
     bool use_colour = false;
     // Match the leftmost num_disparities columns too (OpenCV leaves them
     // empty) by padding the pair on the left; costs that much extra width.
-    // On Middlebury: mean bad-2 2.70 % -> 2.22 %, cones 4.5 % -> 2.6 %.
+    // On Middlebury: mean bad-2 2.70 % -> 2.22 %, cones 4.5 % -> 2.6 %
+    // (before the fill rank went from 3 to 4).
     bool recover_left_border = true;
   } sgbm;
   // Full left-right consistency check with a second matcher on the flipped
@@ -90,10 +96,10 @@ struct StereoPipelineConfig {
     // kWls: ximgproc DisparityWLSFilter guided by the left image (uses the full
     //       right disparity for confidence when lr_check is enabled).
     HoleFillMethod method = HoleFillMethod::kDirectional;
-    int rank = 3;  // kDirectional, 0..7
+    int rank = 4;  // kDirectional, 0..7 (4 = upper median of 8)
     // kDirectional: a row hole between background L and foreground R no
     // wider than (R - L) + slack px is a half-occlusion and takes L; -1 off.
-    int occlusion_slack_px = 2;
+    int occlusion_slack_px = 4;
     double wls_lambda = 8000.0;
     double wls_sigma_color = 1.5;
   } hole_fill;
@@ -113,15 +119,18 @@ struct StereoPipelineConfig {
     double filled_weight = 1.0;  // kSparseWeighted: vote weight of hole-filled pixels, [0, 1]
   } median;
 
-  // Weighted median over every pixel with ximgproc (radius 4, sigma 25):
-  // several times slower, no more accurate than the default on Middlebury.
+  // Presets (YAML `preset:`). fast: the weighted median samples every other
+  // row/column of its window (about 3x cheaper, mean bad-2 1.74 % vs 1.67 %).
+  // quality: ximgproc weighted median over every pixel (radius 4, sigma 25):
+  // several times slower and, on Middlebury, no more accurate than default.
+  static StereoPipelineConfig fast();
   static StereoPipelineConfig quality();
 
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
   Status validate() const;
 };
 
-// Overrides fields present in `node` (optional `preset: default|quality`
+// Overrides fields present in `node` (optional `preset: default|fast|quality`
 // applied first, then nested maps sgbm, lr_check, speckle, hole_fill, median). Unknown keys are errors so typos do not pass silently.
 Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
                                                     StereoPipelineConfig base = {});
