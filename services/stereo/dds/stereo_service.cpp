@@ -38,33 +38,16 @@ void StereoServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("pair_tolerance_s", pair_tolerance_s);
   c.read("min_depth_m", min_depth_m);
   c.read("T_base_camera", T_base_camera);
-  const auto cloud_cfg = c.section("cloud");
-  cloud_cfg.read("max_range_m", cloud.max_range_m);
-  cloud_cfg.read("min_disparity_px", cloud.min_disparity_px);
-  cloud_cfg.read("stride_px", cloud.stride_px);
-  cloud_cfg.read("build_full", cloud.build_full);
-  const auto ground_cfg = c.section("ground_plane");
-  std::string method = ground.method == GroundPlaneMethod::kHough ? "hough" : "ransac";
-  ground_cfg.read("method", method);
-  ground_cfg.read("max_range_m", ground.max_range_m);
-  ground_cfg.read("min_inliers", ground.min_inliers);
-  ground_cfg.read("min_inlier_ratio", ground.min_inlier_ratio);
-  ground_cfg.read("inlier_threshold_m", ground.inlier_threshold_m);
-  if (method == "hough") ground.method = GroundPlaneMethod::kHough;
-  else if (method == "ransac") ground.method = GroundPlaneMethod::kRansacWedge;
-  else ground_cfg.fail("method", "must be ransac (H) or hough (N), got '" + method + "'");
-  if (const YAML::Node node = c.subtree("pipeline"); node) {
-    auto parsed = pipelineConfigFromYaml(node);
-    if (parsed) pipeline = *parsed;
-    else c.fail("pipeline", parsed.error().message);
+  if (const YAML::Node node = c.subtree("core"); node) {
+    auto parsed = stereoCoreConfigFromYaml(node);
+    if (parsed) core = *parsed;
+    else c.fail("core", parsed.error().message);
   }
   if (head.empty()) c.fail("head", "must not be empty");
   if (!(pair_tolerance_s >= 0 && pair_tolerance_s < 1)) c.fail("pair_tolerance_s", "must be within 0..1");
   if (!(min_depth_m > 0.05 && min_depth_m < 100)) c.fail("min_depth_m", "must be within 0.05..100");
   if (!T_base_camera.empty() && T_base_camera.size() != 6) c.fail("T_base_camera", "must be [x, y, z, roll, pitch, yaw]");
-  if (Status s = cloud.validate(); !s) c.fail("cloud", s.error().message);
-  if (Status s = ground.validate(); !s) c.fail("ground_plane", s.error().message);
-  if (Status s = pipeline.validate(); !s) c.fail("pipeline", s.error().message);
+  if (Status s = core.validate(); !s) c.fail("core", s.error().message);
 }
 
 void StereoService::addOptions(CLI::App& app) {
@@ -77,12 +60,9 @@ void StereoService::configure(const runtime::ConfigReader& config) {
 }
 
 Status StereoService::activate(runtime::ServiceContext& context) {
-  auto pipeline = StereoPipeline::create(config_.pipeline);
-  if (!pipeline) return pipeline.error();
-  pipeline_.emplace(std::move(*pipeline));
-  auto ground = GroundPlaneEstimator::create(config_.ground);
-  if (!ground) return ground.error();
-  ground_ = std::move(*ground);
+  auto head = StereoHead::create(config_.core);
+  if (!head) return head.error();
+  head_.emplace(std::move(*head));
 
   auto& p = context.participant();
   const std::string& h = config_.head;
@@ -118,7 +98,7 @@ Status StereoService::activate(runtime::ServiceContext& context) {
   d.subscribe(*left_reader_, [this](const msg::Image& m) { onImage(m, false); });
   d.subscribe(*right_reader_, [this](const msg::Image& m) { onImage(m, true); });
   spdlog::info("serving head '{}' ({} ground plane)", h,
-               config_.ground.method == GroundPlaneMethod::kHough ? "Hough + least squares" : "RANSAC wedge");
+               config_.core.ground_plane.method == GroundPlaneMethod::kHough ? "Hough + least squares" : "RANSAC wedge");
   return okStatus();
 }
 
@@ -184,26 +164,21 @@ void StereoService::processPair() {
     T_base_camera = T->cast<float>();
   }
 
-  auto disparity = pipeline_->compute(left.bgr, right.bgr, *calibration);
-  if (!disparity) throw std::runtime_error(disparity.error().message);
-  if (Status s = disparityToPointClouds(disparity->disparity_px, left.bgr, *calibration, T_base_camera, config_.cloud,
-                                        clouds_, disparity->measured_mask);
-      !s) {
-    throw std::runtime_error(s.error().message);
-  }
-  const GroundPlaneResult plane = ground_->estimate(clouds_.in_range_base.points_base, left.stamp_s);
+  auto frame = head_->process(left.bgr, right.bgr, *calibration, T_base_camera, left.stamp_s);
+  if (!frame) throw std::runtime_error(frame.error().message);
+  const StereoPointClouds& clouds = *frame->clouds;
 
   const std::string base = "base_link";
   msg::Header camera_header{left.stamp, bus::borrow(left.frame_id)};
   msg::Header base_header{left.stamp, bus::borrow(base)};
-  (void)disparity_writer_->write(toMsg(disparity->disparity_px, *calibration, camera_header));
-  auto near_cloud = toCloud(clouds_.in_range_base, base, left.stamp);
+  (void)disparity_writer_->write(toMsg(frame->disparity.disparity_px, *calibration, camera_header));
+  auto near_cloud = toCloud(clouds.in_range_base, base, left.stamp);
   (void)points_writer_->write(near_cloud.message());
-  if (config_.cloud.build_full) {
-    auto full_cloud = toCloud(clouds_.full_base, base, left.stamp);
+  if (config_.core.point_cloud.build_full) {
+    auto full_cloud = toCloud(clouds.full_base, base, left.stamp);
     (void)points_full_writer_->write(full_cloud.message());
   }
-  (void)ground_writer_->write(toMsg(plane, config_.ground.method, base_header));
+  (void)ground_writer_->write(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
 }
 
 }  // namespace farsight::stereo

@@ -22,9 +22,8 @@
 #include "common/bus/writer.hpp"
 #include "common/convert/transforms.hpp"
 #include "common/runtime/service.hpp"
-#include "services/stereo/core/ground_plane.hpp"
-#include "services/stereo/core/point_cloud.hpp"
-#include "services/stereo/core/stereo_pipeline.hpp"
+#include "services/stereo/core/stereo_config.hpp"
+#include "services/stereo/core/stereo_head.hpp"
 
 namespace farsight::stereo {
 
@@ -32,14 +31,21 @@ struct StereoServiceConfig {
   std::string head = "left";
   double pair_tolerance_s = 0.005;  // left/right stamps further apart are not a pair
   double min_depth_m = 0.8;         // sets the disparity search range
-  PointCloudConfig cloud;           // max_range_m, min_disparity_px, stride_px
-  GroundPlaneConfig ground;         // method, ranges, thresholds
-  StereoPipelineConfig pipeline;
+  // The stereo core's settings (`core:` section, keys of stereo_config.hpp:
+  // disparity, point_cloud, point_cloud_measured_only, ground_plane). Without
+  // the section the core's defaults apply, except that clouds are built from
+  // matched pixels only: hole-filled disparities would invent geometry.
+  StereoCoreConfig core = defaultCore();
   // [x, y, z, roll, pitch, yaw] of the left optical frame in base_link [m, rad];
   // empty: take it from tf_static.
   std::vector<double> T_base_camera;
 
   void read(const runtime::ConfigReader& config);
+  static StereoCoreConfig defaultCore() {
+    StereoCoreConfig c;
+    c.point_cloud_measured_only = true;
+    return c;
+  }
 };
 
 class StereoService : public runtime::Service {
@@ -65,13 +71,11 @@ class StereoService : public runtime::Service {
 
   StereoServiceConfig config_;
   std::optional<std::string> head_override_;
-  std::optional<StereoPipeline> pipeline_;
-  std::unique_ptr<GroundPlaneEstimator> ground_;
+  std::optional<StereoHead> head_;
   convert::StaticTransforms tf_;
 
   std::optional<PendingImage> left_, right_;
   std::optional<CameraInfoCopy> left_info_, right_info_;
-  StereoPointClouds clouds_;
 
   std::unique_ptr<bus::Reader<msg::Image>> left_reader_, right_reader_;
   std::unique_ptr<bus::Reader<msg::CameraInfo>> left_info_reader_, right_info_reader_;
