@@ -39,7 +39,7 @@ namespace {
 
 struct DemoArgs {
   std::string scenario = "open_field";
-  double duration_s = 60.0;
+  double duration_s = 90.0;
   std::string out = "demo-report";
   std::optional<int> domain;
 };
@@ -89,7 +89,14 @@ class StereoMap {
       cv::line(big, pixel(path[i - 1]) * 4, pixel(path[i]) * 4, cv::Scalar(255, 120, 0), 2);
     }
     cv::circle(big, pixel(goal) * 4, 10, cv::Scalar(255, 0, 255), 2);
-    return big;
+    // Crop to what was seen, the path and the goal, with a margin.
+    cv::Mat seen;
+    cv::compare(count_, 0, seen, cv::CMP_GT);
+    cv::Rect box = cv::boundingRect(seen);
+    box |= cv::Rect(pixel(goal), cv::Size(1, 1));
+    for (const auto& p : path) box |= cv::Rect(pixel(p), cv::Size(1, 1));
+    box = cv::Rect(box.x * 4 - 40, box.y * 4 - 40, box.width * 4 + 80, box.height * 4 + 80) & cv::Rect(0, 0, big.cols, big.rows);
+    return big(box).clone();
   }
   std::size_t points() const { return points_; }
 
@@ -186,7 +193,7 @@ int runDemo(const DemoArgs& args) {
     msg::SimStep reply{};
     reply.step = last->step;
     reply.cmd_vel.angular.z = std::clamp(1.5 * error, -1.0, 1.0);
-    reply.cmd_vel.linear.x = 1.0 * std::max(0.0, std::cos(error));
+    reply.cmd_vel.linear.x = 1.3 * std::max(0.0, std::cos(error));  // LAGR top speed
     (void)step.write(reply);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
