@@ -52,6 +52,7 @@ endfunction()
 # farsight_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
 # A GoogleTest executable registered with ctest, one ctest test per TEST().
 # Every test gets the loopback Cyclone DDS config so nothing leaves `lo`.
+# LABELS takes one label (see the note at gtest_discover_tests).
 function(farsight_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
@@ -60,10 +61,12 @@ function(farsight_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   farsight_target_defaults(${name})
+  # One variable only: gtest_discover_tests flattens list-valued properties.
+  # Binaries and data are found from paths compiled into test_support.
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
     PROPERTIES
       LABELS "${ARG_LABELS}"
       TIMEOUT ${ARG_TIMEOUT}
-      ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml;FARSIGHT_BIN_DIR=${PROJECT_BINARY_DIR}/bin;FARSIGHT_SOURCE_DIR=${PROJECT_SOURCE_DIR};FARSIGHT_DATA_DIR=${PROJECT_SOURCE_DIR}/../shared/data")
+      ENVIRONMENT "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/deploy/dds/loopback.xml")
 endfunction()

@@ -18,6 +18,18 @@ msg::Pose toMsg(const Eigen::Isometry3d& T) {
 msg::Point toPointMsg(const Eigen::Vector3d& p) { return msg::Point{p.x(), p.y(), p.z()}; }
 msg::Vector3 toVectorMsg(const Eigen::Vector3d& v) { return msg::Vector3{v.x(), v.y(), v.z()}; }
 
+msg::TransformStamped toTransformMsg(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
+                                     const std::string& child, msg::Time stamp) {
+  msg::TransformStamped t{};
+  t.header.stamp = stamp;
+  t.header.frame_id = const_cast<char*>(parent.c_str());  // borrowed for the write (bus/sequence.hpp)
+  t.child_frame_id = const_cast<char*>(child.c_str());
+  const msg::Pose pose = toMsg(T_parent_child);
+  t.transform.translation = toVectorMsg(T_parent_child.translation());
+  t.transform.rotation = pose.orientation;
+  return t;
+}
+
 Result<Eigen::Isometry3d> fromMsg(const msg::Pose& pose) {
   const Eigen::Vector3d t = fromMsg(pose.position);
   Eigen::Quaterniond q(pose.orientation.w, pose.orientation.x, pose.orientation.y, pose.orientation.z);

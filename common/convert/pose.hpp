@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
+
 #include "common/bus/messages.hpp"
 #include "common/core/result.hpp"
 
@@ -11,6 +13,10 @@ namespace farsight::convert {
 msg::Pose toMsg(const Eigen::Isometry3d& T);
 msg::Point toPointMsg(const Eigen::Vector3d& p);
 msg::Vector3 toVectorMsg(const Eigen::Vector3d& v);
+
+// T_parent_child as a TransformStamped; borrows `parent` and `child`.
+msg::TransformStamped toTransformMsg(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
+                                     const std::string& child, msg::Time stamp);
 
 // Errors: non-finite values, or a quaternion too far from unit length to be a rotation.
 Result<Eigen::Isometry3d> fromMsg(const msg::Pose& pose);

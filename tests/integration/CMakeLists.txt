@@ -19,3 +19,10 @@ farsight_add_test(stereo_process_tests
   LABELS integration
   TIMEOUT 300)
 add_dependencies(stereo_process_tests farsight-stereo farsight-sim)
+
+farsight_add_test(replay_process_tests
+  SOURCES replay_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::convert farsight::test_support opencv_imgcodecs
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(replay_process_tests farsight-replay farsight-stereo)

@@ -76,18 +76,6 @@ msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, 
 
 VelocityCommand fromMsg(const msg::Twist& twist) { return VelocityCommand{twist.linear.x, twist.angular.z}; }
 
-msg::TransformStamped toTransform(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
-                                  const std::string& child, double stamp_s) {
-  msg::TransformStamped t{};
-  t.header.stamp = runtime::toTime(stamp_s);
-  t.header.frame_id = bus::borrow(parent);
-  t.child_frame_id = bus::borrow(child);
-  const msg::Pose pose = convert::toMsg(T_parent_child);
-  t.transform.translation = msg::Vector3{pose.position.x, pose.position.y, pose.position.z};
-  t.transform.rotation = pose.orientation;
-  return t;
-}
-
 msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage) {
   storage.layer = "ground_truth";
   storage.frame = kMapFrame;

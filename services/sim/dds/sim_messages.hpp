@@ -30,10 +30,6 @@ msg::PoseStamped toMsg(const PoseStamped& pose, const std::string& map_frame);
 msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, const std::string& base_frame);
 VelocityCommand fromMsg(const msg::Twist& twist);
 
-// A transform from `parent` to `child` (the pose of child in parent).
-msg::TransformStamped toTransform(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
-                                  const std::string& child, double stamp_s);
-
 // The ground-truth cost grid as a CostGrid tile aligned to the resolution
 // (origin_ix = round(origin_x / resolution)); every cell is known, lethal
 // cells flagged. The message borrows `storage`.

@@ -9,6 +9,7 @@
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
 #include "common/convert/image.hpp"
+#include "common/convert/pose.hpp"
 #include "common/runtime/clock.hpp"
 
 namespace farsight::sim {
@@ -250,9 +251,9 @@ void SimService::publishTfStatic() {
     const CameraModel& camera = sim_->camera(i);
     const auto& name = heads_[static_cast<std::size_t>(i)].name;
     children.push_back(topics::opticalFrame(name, "left"));
-    transforms.push_back(toTransform(camera.T_base_camera, base, children.back(), 0.0));
+    transforms.push_back(convert::toTransformMsg(camera.T_base_camera, base, children.back(), msg::Time{}));
     children.push_back(topics::opticalFrame(name, "right"));
-    transforms.push_back(toTransform(camera.T_base_right_camera, base, children.back(), 0.0));
+    transforms.push_back(convert::toTransformMsg(camera.T_base_right_camera, base, children.back(), msg::Time{}));
   }
   msg::TFMessage message{};
   bus::borrow(message.transforms, transforms);

@@ -25,3 +25,5 @@ farsight_add_executable(farsight-stereo-eval
 farsight_add_executable(farsight-bench-stereo
   SOURCES bench/bench_stereo.cpp
   DEPS farsight::stereo_core)
+target_compile_definitions(farsight_stereo_core PRIVATE
+  FARSIGHT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

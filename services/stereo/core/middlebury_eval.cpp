@@ -28,7 +28,7 @@ Result<cv::Mat> readImage(const fs::path& path, int flags) {
 
 std::string defaultDataDir() {
   if (const char* env = std::getenv("FARSIGHT_DATA_DIR"); env != nullptr && *env != '\0') return env;
-  return "/work/shared/data";
+  return FARSIGHT_DEFAULT_DATA_DIR;  // shared/data beside the checkout (CMake)
 }
 
 Result<MiddleburyScene> loadMiddlebury2003Scene(const std::string& scene_dir, const std::string& name) {

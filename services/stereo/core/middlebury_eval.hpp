@@ -34,7 +34,7 @@ struct DisparityScores {
   int scored_pixels = 0;
 };
 
-// Default folder: $FARSIGHT_DATA_DIR, else /work/shared/data.
+// Default folder: $FARSIGHT_DATA_DIR, else shared/data beside the checkout.
 std::string defaultDataDir();
 
 // Loads <dir>/<name>/ of a 2003 scene (imL, imR, groundtruth + info.txt
