@@ -41,7 +41,7 @@ void expectError(const std::string& yaml, const std::string& needle) {
   EXPECT_EQ(r.error().message.rfind("test.yaml: ", 0), 0U) << r.error().message;
 }
 
-TEST(SimScenario, BundledScenariosLoadAndBuild) {
+TEST(sim_scenario, BundledScenariosLoadAndBuild) {
   for (const char* name : {"open_field", "forest_path", "culdesac", "tall_grass", "slopes"}) {
     auto sc = loadBundledScenario(name);
     ASSERT_TRUE(sc.ok()) << name << ": " << sc.error().message;
@@ -54,7 +54,7 @@ TEST(SimScenario, BundledScenariosLoadAndBuild) {
   }
 }
 
-TEST(SimScenario, CulDeSacMatchesHappoldSetup) {
+TEST(sim_scenario, CulDeSacMatchesHappoldSetup) {
   // H §III.E: robot 25 m from the cul-de-sac, goal 20 m beyond it, direct path leads in.
   auto sc = loadBundledScenario("culdesac");
   ASSERT_TRUE(sc.ok());
@@ -78,7 +78,7 @@ TEST(SimScenario, CulDeSacMatchesHappoldSetup) {
   EXPECT_TRUE(blocked);
 }
 
-TEST(SimScenario, ValidParses) {
+TEST(sim_scenario, ValidParses) {
   auto r = parseScenario(kValid, "test.yaml");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->regions.size(), 1U);
@@ -87,13 +87,13 @@ TEST(SimScenario, ValidParses) {
   EXPECT_NEAR(r->lightingAt(5.0).exposure, 1.1, 1e-9);
 }
 
-TEST(SimScenario, MalformedYamlNamesTheFile) {
+TEST(sim_scenario, MalformedYamlNamesTheFile) {
   auto r = parseScenario("name: [unclosed\nseed: 1\n", "test.yaml");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("test.yaml: YAML syntax error"), std::string::npos) << r.error().message;
 }
 
-TEST(SimScenario, MissingKeysAreNamed) {
+TEST(sim_scenario, MissingKeysAreNamed) {
   expectError(replaced("seed: 3\n", ""), "seed: missing");
   expectError(replaced("start: {position: [0, 0], yaw_deg: 0}", "start: {yaw_deg: 0}"), "start.position: missing");
   expectError(replaced("goal: {position: [20, 0]}\n", ""), "goal: missing");
@@ -102,7 +102,7 @@ TEST(SimScenario, MissingKeysAreNamed) {
   expectError(replaced("{time_s: 0, sun_elevation_deg: 40, ", "{time_s: 0, "), "lighting[0].sun_elevation_deg: missing");
 }
 
-TEST(SimScenario, BadValuesAreNamed) {
+TEST(sim_scenario, BadValuesAreNamed) {
   expectError(replaced("radius_m: 0.6", "radius_m: -1"), "objects[0].radius_m: must be > 0");
   expectError(replaced("radius_m: 2", "radius_m: two"), "regions[0].radius_m: expected a number");
   expectError(replaced("terrain: soil", "terrain: lava"), "regions[0].terrain: unknown terrain 'lava'");
@@ -115,13 +115,13 @@ TEST(SimScenario, BadValuesAreNamed) {
   expectError(replaced("goal: {position: [20, 0]}", "goal: {position: [20]}"), "goal.position: expected [x, y]");
 }
 
-TEST(SimScenario, MissingFileIsAnError) {
+TEST(sim_scenario, MissingFileIsAnError) {
   auto r = loadScenario("/nonexistent/nowhere.yaml");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("/nonexistent/nowhere.yaml"), std::string::npos);
 }
 
-TEST(SimConfigValidate, ErrorsNameTheField) {
+TEST(sim_config, ErrorsNameTheField) {
   SimConfig c;
   EXPECT_TRUE(c.validate().ok());
   c.robot.max_linear_mps = -1.0;

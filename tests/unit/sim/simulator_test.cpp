@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-TEST(SimRig, HeadsMatchTheLagrLayout) {
+TEST(sim_rig, HeadsMatchTheLagrLayout) {
   const auto heads = makeHeadModels(CameraRigConfig{});
   ASSERT_EQ(heads.size(), 2U);
   for (const CameraModel& c : heads) {
@@ -41,7 +41,7 @@ TEST(SimRig, HeadsMatchTheLagrLayout) {
   EXPECT_NEAR(makeHeadModels(big)[0].horizontalFovDeg(), heads[0].horizontalFovDeg(), 1e-9);
 }
 
-TEST(SimSimulator, StampsSensorsAndGroundTruth) {
+TEST(sim_simulator, StampsSensorsAndGroundTruth) {
   auto sim = Simulator::create(test::flatWorld());
   ASSERT_TRUE(sim.ok());
   for (int i = 0; i < 10; ++i) sim->step(0.1, {0.0, 0.0});
@@ -65,7 +65,7 @@ TEST(SimSimulator, StampsSensorsAndGroundTruth) {
   EXPECT_THROW(sim->renderHead(2), std::out_of_range);
 }
 
-TEST(SimSimulator, GroundTruthCostGridAroundTheRobot) {
+TEST(sim_simulator, GroundTruthCostGridAroundTheRobot) {
   auto sc = loadBundledScenario("culdesac");
   ASSERT_TRUE(sc.ok());
   auto sim = Simulator::create(*sc);
@@ -80,7 +80,7 @@ TEST(SimSimulator, GroundTruthCostGridAroundTheRobot) {
   EXPECT_LT(lethal, 1400);
 }
 
-TEST(SimSnapshot, WritesLeftImageAndGroundTruthMap) {
+TEST(sim_snapshot, WritesLeftImageAndGroundTruthMap) {
   auto sc = loadBundledScenario("culdesac");
   ASSERT_TRUE(sc.ok());
   const auto dir = std::filesystem::temp_directory_path() / "farsight_sim_snapshot_test";

@@ -18,9 +18,9 @@ std::shared_ptr<const World> build(const Scenario& s) {
   return *w;
 }
 
-class FlatPlaneTilt : public ::testing::TestWithParam<double> {};
+class sim_flat_plane_tilt : public ::testing::TestWithParam<double> {};
 
-TEST_P(FlatPlaneTilt, RayRangeIsAnalytic) {
+TEST_P(sim_flat_plane_tilt, RayRangeIsAnalytic) {
   // A camera h above flat ground, ray tilted θ below the horizon: r = h / sin θ.
   const auto w = build(test::flatWorld());
   const double tilt = GetParam() * kDeg;
@@ -35,9 +35,9 @@ TEST_P(FlatPlaneTilt, RayRangeIsAnalytic) {
     }
   }
 }
-INSTANTIATE_TEST_SUITE_P(Tilts, FlatPlaneTilt, ::testing::Values(2.0, 5.0, 15.0, 30.0, 60.0, 89.0));
+INSTANTIATE_TEST_SUITE_P(Tilts, sim_flat_plane_tilt, ::testing::Values(2.0, 5.0, 15.0, 30.0, 60.0, 89.0));
 
-TEST(SimWorld, CameraPrincipalRayAtMountTiltHitsAnalyticRange) {
+TEST(sim_world, CameraPrincipalRayAtMountTiltHitsAnalyticRange) {
   // The 15° head tilt at ~1 m: the principal ray meets the ground at h / sin 15°.
   const auto w = build(test::flatWorld());
   const auto heads = makeHeadModels(CameraRigConfig{});
@@ -50,7 +50,7 @@ TEST(SimWorld, CameraPrincipalRayAtMountTiltHitsAnalyticRange) {
   }
 }
 
-TEST(SimWorld, TiltedPlaneRangeIsAnalytic) {
+TEST(sim_world, TiltedPlaneRangeIsAnalytic) {
   // Ground z = tan(α)·x; horizontal ray at height h from x=0 hits at x = h / tan α... i.e.
   // along +x the ground rises to meet it at t = h / tan(α).
   const double alpha = 10.0 * kDeg;
@@ -62,13 +62,13 @@ TEST(SimWorld, TiltedPlaneRangeIsAnalytic) {
   EXPECT_NEAR(w->groundTruth(3.0, 5.0).slope_deg, 10.0, 1e-3);
 }
 
-TEST(SimWorld, SkyRayMisses) {
+TEST(sim_world, SkyRayMisses) {
   const auto w = build(test::flatWorld());
   const RayHit hit = w->castRay(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 0.1).normalized(), 400.0);
   EXPECT_EQ(hit.kind, RayHit::Kind::Sky);
 }
 
-TEST(SimWorld, PrimitiveIntersectionsAreAnalytic) {
+TEST(sim_world, PrimitiveIntersectionsAreAnalytic) {
   Primitive sphere;
   sphere.shape = Primitive::Shape::Ellipsoid;
   sphere.center_map = Eigen::Vector3d(5, 0, 1);
@@ -91,7 +91,7 @@ TEST(SimWorld, PrimitiveIntersectionsAreAnalytic) {
   EXPECT_FALSE(sphere.contains(Eigen::Vector3d(5.4, 0.4, 1.4)));
 }
 
-TEST(SimWorld, GroundTruthClassesAndCosts) {
+TEST(sim_world, GroundTruthClassesAndCosts) {
   Scenario s = test::flatWorld(TerrainType::Grass);
   Region mud;
   mud.terrain = TerrainType::Mud;
@@ -137,13 +137,13 @@ TEST(SimWorld, GroundTruthClassesAndCosts) {
   EXPECT_EQ(cellOf(3.5, 0.1), kCostLow);
 }
 
-TEST(SimWorld, SlopeCostsFollowThresholds) {
+TEST(sim_world, SlopeCostsFollowThresholds) {
   EXPECT_EQ(build(test::flatWorld(TerrainType::Soil, 15.0))->groundTruth(5, 5).cost, kCostIntermediate);
   EXPECT_EQ(build(test::flatWorld(TerrainType::Soil, 25.0))->groundTruth(5, 5).cost, kCostHigh);
   EXPECT_EQ(build(test::flatWorld(TerrainType::Soil, 35.0))->groundTruth(5, 5).cost, kCostLethal);
 }
 
-TEST(SimWorld, SlipCurvesAreMonotoneUphill) {
+TEST(sim_world, SlipCurvesAreMonotoneUphill) {
   for (int t = 0; t < kTerrainTypeCount; ++t) {
     const SlipCurve c = slipCurveFor(static_cast<TerrainType>(t));
     double prev = c.slip(0.0);
