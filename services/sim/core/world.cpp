@@ -98,6 +98,7 @@ void Primitive::updateBounds() {
   aabb_min_map = center_map.head<2>() - ext.head<2>();
   aabb_max_map = center_map.head<2>() + ext.head<2>();
   z_max_m = center_map.z() + ext.z();
+  bound_radius_m = half_m.maxCoeff();
 }
 
 bool Primitive::contains(const Eigen::Vector3d& p_map) const {
@@ -113,6 +114,11 @@ bool Primitive::contains(const Eigen::Vector3d& p_map) const {
 
 bool Primitive::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, double& t,
                           Eigen::Vector3d& normal_map) const {
+  // Bounding-sphere rejection before the local-frame transform (d is unit).
+  const Eigen::Vector3d oc = center_map - o;
+  const double tca = oc.dot(d);
+  const double rb = bound_radius_m * (shape == Shape::Ellipsoid ? 1.0 : 1.7320508075688772);
+  if (tca + rb < t_min || tca - rb > t_max || oc.squaredNorm() - tca * tca > rb * rb) return false;
   const Eigen::Vector3d ol = R_map_local.transpose() * (o - center_map);
   const Eigen::Vector3d dl = R_map_local.transpose() * d;
   switch (shape) {
@@ -878,8 +884,10 @@ void World::traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
     const double t_exit = std::min({tmx, tmy, t1});
     const std::size_t c = static_cast<std::size_t>(j) * hx_ + i;
     if (cell_start_[c] != cell_start_[c + 1] && visit(c, t, t_exit)) return;
-    // Stop once the ray is above every object and climbing.
-    if (d.z() >= 0.0 && o.z() + t_exit * d.z() > max_object_top_m_) return;
+    // Stop once the ray is above every object and climbing, or below all
+    // ground and descending (nothing visible is left either way).
+    const double z_exit = o.z() + t_exit * d.z();
+    if (d.z() >= 0.0 ? z_exit > max_object_top_m_ : z_exit < min_surface_m_ - 0.05) return;
     if (tmx < tmy) {
       i += si;
       t = tmx;
@@ -895,10 +903,11 @@ void World::traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
 }
 
 RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
+  // Objects first (the hash walk stops once a descending ray is below all
+  // ground), then the terrain march only up to the nearest object hit: in a
+  // forest most rays end on a trunk or crown and never march far.
   RayHit hit;
-  double t_terrain = 0.0;
-  const bool terrain = marchTerrain(o, d, t_max, t_terrain);
-  double best = terrain ? t_terrain : t_max;
+  double best = t_max;
   int best_prim = -1;
   Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
   if (!primitives_.empty()) {
@@ -918,12 +927,15 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
       return best <= t_exit;
     });
   }
-  if (best_prim >= 0) {
+  double t_terrain = 0.0;
+  const bool terrain = marchTerrain(o, d, best, t_terrain) && t_terrain < best;
+  if (terrain) {
+    hit.kind = RayHit::Kind::Terrain;
+    best = t_terrain;
+  } else if (best_prim >= 0) {
     hit.kind = RayHit::Kind::Object;
     hit.primitive = best_prim;
     hit.normal_map = best_n;
-  } else if (terrain) {
-    hit.kind = RayHit::Kind::Terrain;
   } else {
     hit.kind = RayHit::Kind::Sky;
     hit.t = t_max;

@@ -75,9 +75,11 @@ struct Primitive {
   Eigen::Vector2d aabb_min_map = Eigen::Vector2d::Zero();
   Eigen::Vector2d aabb_max_map = Eigen::Vector2d::Zero();
   double z_max_m = 0.0;
+  double bound_radius_m = 0.0;  // bounding sphere about center_map (cheap rejection)
 
-  // Nearest intersection with t in (t_min, t_max); sets t and the outward unit
-  // normal in the map frame.
+  // Nearest intersection with t in (t_min, t_max) of the ray o + t d (d unit);
+  // sets t and the outward unit normal in the map frame. Requires
+  // updateBounds() after the geometry fields were set.
   bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, double& t,
                  Eigen::Vector3d& normal_map) const;
   bool contains(const Eigen::Vector3d& p_map) const;

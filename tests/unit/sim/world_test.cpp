@@ -73,6 +73,7 @@ TEST(sim_world, PrimitiveIntersectionsAreAnalytic) {
   sphere.shape = Primitive::Shape::Ellipsoid;
   sphere.center_map = Eigen::Vector3d(5, 0, 1);
   sphere.half_m = Eigen::Vector3d(0.5, 0.5, 0.5);
+  sphere.updateBounds();
   double t;
   Eigen::Vector3d n;
   ASSERT_TRUE(sphere.intersect(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::UnitX(), 0.0, 100.0, t, n));
