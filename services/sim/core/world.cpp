@@ -98,7 +98,11 @@ void Primitive::updateBounds() {
   aabb_min_map = center_map.head<2>() - ext.head<2>();
   aabb_max_map = center_map.head<2>() + ext.head<2>();
   z_max_m = center_map.z() + ext.z();
-  bound_radius_m = half_m.maxCoeff();
+  switch (shape) {
+    case Shape::Ellipsoid: bound_radius_m = half_m.maxCoeff(); break;
+    case Shape::Cylinder: bound_radius_m = std::hypot(half_m.x(), half_m.z()); break;
+    case Shape::Box: bound_radius_m = half_m.norm(); break;
+  }
 }
 
 bool Primitive::contains(const Eigen::Vector3d& p_map) const {
@@ -117,7 +121,7 @@ bool Primitive::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, do
   // Bounding-sphere rejection before the local-frame transform (d is unit).
   const Eigen::Vector3d oc = center_map - o;
   const double tca = oc.dot(d);
-  const double rb = bound_radius_m * (shape == Shape::Ellipsoid ? 1.0 : 1.7320508075688772);
+  const double rb = bound_radius_m;
   if (tca + rb < t_min || tca - rb > t_max || oc.squaredNorm() - tca * tca > rb * rb) return false;
   const Eigen::Vector3d ol = R_map_local.transpose() * (o - center_map);
   const Eigen::Vector3d dl = R_map_local.transpose() * d;
@@ -621,6 +625,25 @@ void World::buildHash() {
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) cell_items_[fill[static_cast<std::size_t>(j) * hx_ + i]++] = static_cast<std::uint32_t>(k);
   }
+  cell_bounds_.resize(cell_items_.size());
+  for (std::size_t k = 0; k < cell_items_.size(); ++k) {
+    const Primitive& p = primitives_[cell_items_[k]];
+    cell_bounds_[k] = ItemBound{static_cast<float>(p.center_map.x()), static_cast<float>(p.center_map.y()),
+                                static_cast<float>(p.center_map.z()), static_cast<float>(p.bound_radius_m * 1.0001 + 1e-4),
+                                static_cast<float>(p.z_max_m)};
+  }
+  sx_ = (hx_ + kSuperCells - 1) / kSuperCells;
+  sy_ = (hy_ + kSuperCells - 1) / kSuperCells;
+  super_top_.assign(static_cast<std::size_t>(sx_) * static_cast<std::size_t>(sy_), -1e30F);
+  for (int j = 0; j < hy_; ++j) {
+    for (int i = 0; i < hx_; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * hx_ + i;
+      float& top = super_top_[static_cast<std::size_t>(j / kSuperCells) * sx_ + i / kSuperCells];
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        top = std::max(top, static_cast<float>(primitives_[cell_items_[k]].z_max_m));
+      }
+    }
+  }
 }
 
 // ------------------------------------------------------------------- queries
@@ -849,9 +872,48 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
   return false;
 }
 
+namespace {
+
+// 2-D DDA (Amanatides & Woo) over a grid of nx x ny cells of size cs with
+// lower corner mn, for t in [t0, t1] (already clipped to the grid); visit(i,
+// j, t_enter, t_exit) returns true to stop. Returns true if stopped.
+template <typename Fn>
+bool dda2d(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t0, double t1, const Eigen::Vector2d& mn,
+           double cs, int nx, int ny, Fn&& visit) {
+  const double tp = t0 + 1e-9;
+  int i = std::clamp(static_cast<int>(std::floor((o.x() + tp * d.x() - mn.x()) / cs)), 0, nx - 1);
+  int j = std::clamp(static_cast<int>(std::floor((o.y() + tp * d.y() - mn.y()) / cs)), 0, ny - 1);
+  const int si = d.x() > 0.0 ? 1 : -1;
+  const int sj = d.y() > 0.0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  double tmx = std::abs(d.x()) < 1e-12 ? inf : (mn.x() + (i + (si > 0 ? 1 : 0)) * cs - o.x()) / d.x();
+  double tmy = std::abs(d.y()) < 1e-12 ? inf : (mn.y() + (j + (sj > 0 ? 1 : 0)) * cs - o.y()) / d.y();
+  const double tdx = std::abs(d.x()) < 1e-12 ? inf : cs / std::abs(d.x());
+  const double tdy = std::abs(d.y()) < 1e-12 ? inf : cs / std::abs(d.y());
+  double t = t0;
+  while (t <= t1) {
+    const double t_exit = std::min({tmx, tmy, t1});
+    if (visit(i, j, t, t_exit)) return true;
+    if (t_exit >= t1) return false;
+    if (tmx < tmy) {
+      i += si;
+      t = tmx;
+      tmx += tdx;
+      if (i < 0 || i >= nx) return false;
+    } else {
+      j += sj;
+      t = tmy;
+      tmy += tdy;
+      if (j < 0 || j >= ny) return false;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 template <typename Fn>
 void World::traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, Fn&& visit) const {
-  // 2-D DDA (Amanatides & Woo) over the hash cells the ray's footprint crosses.
   const Eigen::Vector2d mn = scenario_.bounds_min_map;
   const double cs = config_.hash_cell_m;
   const Eigen::Vector2d mx = mn + Eigen::Vector2d(hx_ * cs, hy_ * cs);
@@ -868,38 +930,24 @@ void World::traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
     t1 = std::min(t1, tb);
   }
   if (t0 > t1) return;
-  const double px = o.x() + t0 * d.x();
-  const double py = o.y() + t0 * d.y();
-  int i = std::clamp(static_cast<int>(std::floor((px - mn.x()) / cs)), 0, hx_ - 1);
-  int j = std::clamp(static_cast<int>(std::floor((py - mn.y()) / cs)), 0, hy_ - 1);
-  const int si = d.x() > 0.0 ? 1 : -1;
-  const int sj = d.y() > 0.0 ? 1 : -1;
-  const double inf = std::numeric_limits<double>::infinity();
-  double tmx = std::abs(d.x()) < 1e-12 ? inf : (mn.x() + (i + (si > 0 ? 1 : 0)) * cs - o.x()) / d.x();
-  double tmy = std::abs(d.y()) < 1e-12 ? inf : (mn.y() + (j + (sj > 0 ? 1 : 0)) * cs - o.y()) / d.y();
-  const double tdx = std::abs(d.x()) < 1e-12 ? inf : cs / std::abs(d.x());
-  const double tdy = std::abs(d.y()) < 1e-12 ? inf : cs / std::abs(d.y());
-  double t = t0;
-  while (t <= t1) {
-    const double t_exit = std::min({tmx, tmy, t1});
-    const std::size_t c = static_cast<std::size_t>(j) * hx_ + i;
-    if (cell_start_[c] != cell_start_[c + 1] && visit(c, t, t_exit)) return;
-    // Stop once the ray is above every object and climbing, or below all
-    // ground and descending (nothing visible is left either way).
-    const double z_exit = o.z() + t_exit * d.z();
-    if (d.z() >= 0.0 ? z_exit > max_object_top_m_ : z_exit < min_surface_m_ - 0.05) return;
-    if (tmx < tmy) {
-      i += si;
-      t = tmx;
-      tmx += tdx;
-      if (i < 0 || i >= hx_) return;
-    } else {
-      j += sj;
-      t = tmy;
-      tmy += tdy;
-      if (j < 0 || j >= hy_) return;
-    }
+  // Nothing visible is left once the ray is above every object and climbing,
+  // or below all ground and descending: clip [t0, t1] to that band.
+  if (std::abs(d.z()) > 1e-12) {
+    const double t_top = (max_object_top_m_ - o.z()) / d.z();
+    const double t_bottom = (min_surface_m_ - 0.05 - o.z()) / d.z();
+    t1 = std::min(t1, std::max(t_top, t_bottom));
+    t0 = std::max(t0, std::min(t_top, t_bottom));
+    if (t0 > t1) return;
   }
+  const double scs = cs * kSuperCells;
+  dda2d(o, d, t0, t1, mn, scs, sx_, sy_, [&](int si, int sj, double ts0, double ts1) {
+    const float top = super_top_[static_cast<std::size_t>(sj) * static_cast<std::size_t>(sx_) + static_cast<std::size_t>(si)];
+    if (std::min(o.z() + ts0 * d.z(), o.z() + ts1 * d.z()) > top) return false;  // empty or passed over
+    return dda2d(o, d, ts0, ts1, mn, cs, hx_, hy_, [&](int i, int j, double te, double tx) {
+      const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(hx_) + static_cast<std::size_t>(i);
+      return cell_start_[c] != cell_start_[c + 1] && visit(c, te, tx);
+    });
+  });
 }
 
 RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
@@ -914,8 +962,12 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
     traverseHash(o, d, best, [&](std::size_t c, double t_enter, double t_exit) {
       const double z_lo = std::min(o.z() + t_enter * d.z(), o.z() + t_exit * d.z());
       for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const ItemBound& b = cell_bounds_[k];
+        if (z_lo > b.z_max) continue;
+        const double ocx = b.cx - o.x(), ocy = b.cy - o.y(), ocz = b.cz - o.z();
+        const double tca = ocx * d.x() + ocy * d.y() + ocz * d.z();
+        if (tca - b.r > best || tca + b.r < 0.0 || ocx * ocx + ocy * ocy + ocz * ocz - tca * tca > b.r * b.r) continue;
         const Primitive& p = primitives_[cell_items_[k]];
-        if (z_lo > p.z_max_m) continue;
         double t;
         Eigen::Vector3d n;
         if (p.intersect(o, d, 1e-4, best, t, n)) {
@@ -956,8 +1008,12 @@ bool World::occluded(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
   traverseHash(o, d, t_max, [&](std::size_t c, double t_enter, double t_exit) {
     const double z_lo = std::min(o.z() + t_enter * d.z(), o.z() + t_exit * d.z());
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const ItemBound& b = cell_bounds_[k];
+      if (z_lo > b.z_max) continue;
+      const double ocx = b.cx - o.x(), ocy = b.cy - o.y(), ocz = b.cz - o.z();
+      const double tca = ocx * d.x() + ocy * d.y() + ocz * d.z();
+      if (tca - b.r > t_max || tca + b.r < t_min || ocx * ocx + ocy * ocy + ocz * ocz - tca * tca > b.r * b.r) continue;
       const Primitive& p = primitives_[cell_items_[k]];
-      if (z_lo > p.z_max_m) continue;
       double t;
       Eigen::Vector3d n;
       if (p.intersect(o, d, t_min, t_max, t, n)) {

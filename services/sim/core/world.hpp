@@ -211,6 +211,18 @@ class World {
   int hx_ = 0, hy_ = 0;                 // hash cells
   std::vector<std::uint32_t> cell_start_;  // CSR over hash cells
   std::vector<std::uint32_t> cell_items_;
+  // Bounding spheres parallel to cell_items_, so the per-ray rejection test
+  // reads 20 contiguous bytes instead of a whole Primitive.
+  struct ItemBound {
+    float cx, cy, cz, r, z_max;
+  };
+  std::vector<ItemBound> cell_bounds_;
+  // Two-level walk: super cells of kSuperCells x kSuperCells hash cells with
+  // the max top of their primitives; empty or overflown super cells are
+  // skipped whole (most of an open field is empty).
+  static constexpr int kSuperCells = 8;
+  int sx_ = 0, sy_ = 0;
+  std::vector<float> super_top_;
 };
 
 }  // namespace farsight::sim

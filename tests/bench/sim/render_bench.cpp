@@ -1,4 +1,4 @@
-// farsight-bench-sim-render [SCENARIO_NAME] [SECONDS_PER_RESOLUTION]
+// farsight-bench-sim-render [SCENARIO_NAME] [SECONDS_PER_RESOLUTION] [MIN_FRAMES]
 // Single-threaded render throughput of one stereo head (left + right image)
 // at 320x240 and 640x480, printed as key=value lines. The robot drives
 // forward between frames so the view changes as in a run.
@@ -16,6 +16,7 @@ using farsight::sim::Simulator;
 int main(int argc, char** argv) {
   const std::string name = argc > 1 ? argv[1] : "forest_path";
   const double seconds = argc > 2 ? std::stod(argv[2]) : 3.0;
+  const int min_frames = argc > 3 ? std::stoi(argv[3]) : 3;
   auto scenario = farsight::sim::loadBundledScenario(name);
   if (!scenario.ok()) {
     std::fprintf(stderr, "error: %s\n", scenario.error().message.c_str());
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
     const double cpu0 = threadCpuS();
     const auto t0 = std::chrono::steady_clock::now();
     double elapsed = 0.0;
-    while (elapsed < seconds || frames < 3) {
+    while (elapsed < seconds || frames < min_frames) {
       sim->step(0.1, {0.8, 0.05});
       sim->renderHeadInto(frames % 2, frame);
       ++frames;
