@@ -288,7 +288,7 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
                     : objectAlbedo(w.primitives()[static_cast<std::size_t>(hit.primitive)], hit.point_map, fp, n);
   const Vec3& s = light.sun_dir_map;
   double lit = std::max(0.0, n.dot(s));
-  if (lit > 0.0 && config_.shadows && s.z() > 0.0) {
+  if (lit > 0.0 && config_.shadows && s.z() > 0.0 && hit.t < config_.shadow_max_distance_m) {
     const Vec3 start = hit.point_map + hit.normal_map * 0.02;
     if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
   }

@@ -26,6 +26,7 @@ struct RenderConfig {
   bool shadows = true;           // object shadows (one shadow ray per lit hit)
   double max_range_m = 400.0;    // beyond this a ray sees sky / haze
   double shadow_range_m = 40.0;  // shadow rays are this long at most
+  double shadow_max_distance_m = 60.0;  // no shadow rays for hits farther than this (haze hides them)
   Status validate() const;
 };
 

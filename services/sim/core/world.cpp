@@ -838,7 +838,7 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
       g = o.z() + t * d.z() - surfaceHeight(o.x() + t * d.x(), o.y() + t * d.y());
       g_valid = true;
     }
-    const double step = std::max(g * inv_closing, 0.02 + 0.004 * t);
+    const double step = std::max(g * inv_closing, 0.03 + 0.006 * t);
     double tn = t + step;
     bool last = false;
     if (tn >= t_out) {
@@ -849,7 +849,7 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
     const double gn = zn - surfaceHeight(o.x() + tn * d.x(), o.y() + tn * d.y());
     if (gn <= 0.0) {
       double lo = t, hi = tn, glo = g, ghi = gn;
-      for (int b = 0; b < 5; ++b) {
+      for (int b = 0; b < 3; ++b) {
         const double mid = 0.5 * (lo + hi);
         const double gm = o.z() + mid * d.z() - surfaceHeight(o.x() + mid * d.x(), o.y() + mid * d.y());
         if (gm > 0.0) {
@@ -958,6 +958,15 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
   double best = t_max;
   int best_prim = -1;
   Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  // Steeply descending rays meet the ground soon: march first and walk the
+  // objects only up to that hit.
+  double t_terrain = 0.0;
+  const bool terrain_first = d.z() < -0.08;
+  bool terrain = false;
+  if (terrain_first) {
+    terrain = marchTerrain(o, d, t_max, t_terrain);
+    if (terrain) best = t_terrain;
+  }
   if (!primitives_.empty()) {
     traverseHash(o, d, best, [&](std::size_t c, double t_enter, double t_exit) {
       const double z_lo = std::min(o.z() + t_enter * d.z(), o.z() + t_exit * d.z());
@@ -979,8 +988,11 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
       return best <= t_exit;
     });
   }
-  double t_terrain = 0.0;
-  const bool terrain = marchTerrain(o, d, best, t_terrain) && t_terrain < best;
+  if (terrain_first) {
+    terrain = terrain && best_prim < 0;
+  } else {
+    terrain = marchTerrain(o, d, best, t_terrain) && t_terrain < best;
+  }
   if (terrain) {
     hit.kind = RayHit::Kind::Terrain;
     best = t_terrain;

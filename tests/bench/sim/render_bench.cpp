@@ -1,4 +1,4 @@
-// farsight-bench-sim-render [SCENARIO_NAME] [SECONDS_PER_RESOLUTION] [MIN_FRAMES]
+// farsight-bench-sim-render [SCENARIO_NAME] [SECONDS_PER_RESOLUTION] [MIN_FRAMES] [WIDTH]
 // Single-threaded render throughput of one stereo head (left + right image)
 // at 320x240 and 640x480, printed as key=value lines. The robot drives
 // forward between frames so the view changes as in a run.
@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const std::string name = argc > 1 ? argv[1] : "forest_path";
   const double seconds = argc > 2 ? std::stod(argv[2]) : 3.0;
   const int min_frames = argc > 3 ? std::stoi(argv[3]) : 3;
+  const int only_width = argc > 4 ? std::stoi(argv[4]) : 0;  // 0 = both resolutions
   auto scenario = farsight::sim::loadBundledScenario(name);
   if (!scenario.ok()) {
     std::fprintf(stderr, "error: %s\n", scenario.error().message.c_str());
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   }
   std::printf("scenario=%s\nthreads=1\n", name.c_str());
   for (const auto& [w, h] : {std::pair{320, 240}, std::pair{640, 480}}) {
+    if (only_width != 0 && only_width != w) continue;
     SimConfig cfg;
     cfg.cameras.width = w;
     cfg.cameras.height = h;
