@@ -630,7 +630,7 @@ void World::buildHash() {
     const Primitive& p = primitives_[cell_items_[k]];
     cell_bounds_[k] = ItemBound{static_cast<float>(p.center_map.x()), static_cast<float>(p.center_map.y()),
                                 static_cast<float>(p.center_map.z()), static_cast<float>(p.bound_radius_m * 1.0001 + 1e-4),
-                                static_cast<float>(p.z_max_m)};
+                                static_cast<float>(2.0 * p.center_map.z() - p.z_max_m), static_cast<float>(p.z_max_m)};
   }
   sx_ = (hx_ + kSuperCells - 1) / kSuperCells;
   sy_ = (hy_ + kSuperCells - 1) / kSuperCells;
@@ -969,10 +969,11 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
   }
   if (!primitives_.empty()) {
     traverseHash(o, d, best, [&](std::size_t c, double t_enter, double t_exit) {
-      const double z_lo = std::min(o.z() + t_enter * d.z(), o.z() + t_exit * d.z());
+      const double za = o.z() + t_enter * d.z(), zb = o.z() + t_exit * d.z();
+      const double z_lo = std::min(za, zb), z_hi = std::max(za, zb);
       for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
         const ItemBound& b = cell_bounds_[k];
-        if (z_lo > b.z_max) continue;
+        if (z_lo > b.z_max || z_hi < b.z_min) continue;
         const double ocx = b.cx - o.x(), ocy = b.cy - o.y(), ocz = b.cz - o.z();
         const double tca = ocx * d.x() + ocy * d.y() + ocz * d.z();
         if (tca - b.r > best || tca + b.r < 0.0 || ocx * ocx + ocy * ocy + ocz * ocz - tca * tca > b.r * b.r) continue;
@@ -1018,10 +1019,11 @@ bool World::occluded(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double 
   bool blocked = false;
   if (primitives_.empty()) return false;
   traverseHash(o, d, t_max, [&](std::size_t c, double t_enter, double t_exit) {
-    const double z_lo = std::min(o.z() + t_enter * d.z(), o.z() + t_exit * d.z());
+    const double za = o.z() + t_enter * d.z(), zb = o.z() + t_exit * d.z();
+    const double z_lo = std::min(za, zb), z_hi = std::max(za, zb);
     for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
       const ItemBound& b = cell_bounds_[k];
-      if (z_lo > b.z_max) continue;
+      if (z_lo > b.z_max || z_hi < b.z_min) continue;
       const double ocx = b.cx - o.x(), ocy = b.cy - o.y(), ocz = b.cz - o.z();
       const double tca = ocx * d.x() + ocy * d.y() + ocz * d.z();
       if (tca - b.r > t_max || tca + b.r < t_min || ocx * ocx + ocy * ocy + ocz * ocz - tca * tca > b.r * b.r) continue;

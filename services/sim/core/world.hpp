@@ -214,7 +214,7 @@ class World {
   // Bounding spheres parallel to cell_items_, so the per-ray rejection test
   // reads 20 contiguous bytes instead of a whole Primitive.
   struct ItemBound {
-    float cx, cy, cz, r, z_max;
+    float cx, cy, cz, r, z_min, z_max;
   };
   std::vector<ItemBound> cell_bounds_;
   // Two-level walk: super cells of kSuperCells x kSuperCells hash cells with
