@@ -136,24 +136,26 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   double bump = 0.0;
   switch (type) {
     case TerrainType::Grass: {
-      const Vec3 a = variant == 0 ? Vec3(0.09, 0.19, 0.045) : Vec3(0.33, 0.29, 0.13);
-      const Vec3 b = variant == 0 ? Vec3(0.20, 0.25, 0.075) : Vec3(0.24, 0.21, 0.09);
+      const Vec3 a = variant == 0 ? Vec3(0.11, 0.19, 0.055) : Vec3(0.33, 0.29, 0.14);
+      const Vec3 b = variant == 0 ? Vec3(0.21, 0.24, 0.085) : Vec3(0.25, 0.22, 0.10);
       c = mix(a, b, smoothstep(0.25, 0.75, large));
-      // Blades seen from above: sharpened fine noise (bright tips, dark gaps).
+      // Blades seen from above: fine noise at two scales (bright tips, dark
+      // gaps) dominates; the 7 cm tuft octave only modulates it.
       const double blade = smoothstep(0.15, 0.85, 0.6 * fadedSample(n4, x, y, 0.018, fp) +
                                                        0.4 * fadedSample(n2, y + 5.0, x - 3.0, 0.007, fp));
       const double tuft = smoothstep(0.25, 0.75, fine);
-      c *= 0.50 + 0.45 * tuft + 0.45 * blade;
-      // Dry tufts and bare soil showing through here and there.
-      c = mix(c, Vec3(0.36, 0.32, 0.16), 0.35 * smoothstep(0.6, 0.8, mid) * blade);
-      c = mix(c, Vec3(0.28, 0.20, 0.13), 0.75 * smoothstep(0.78, 0.86, mid));
+      c *= 0.50 + 0.25 * tuft + 0.60 * blade;
+      // Dry, yellowed blades in patches, and bare soil showing through.
+      const double dry = smoothstep(0.5, 0.8, n1.sample(x / 1.3 + 50.0, y / 1.3));
+      c = mix(c, Vec3(0.38, 0.34, 0.17) * (0.6 + 0.6 * blade), 0.55 * dry);
+      c = mix(c, Vec3(0.28, 0.20, 0.13) * (0.8 + 0.4 * fine), 0.75 * smoothstep(0.78, 0.86, mid));
       bump = 0.4 * (blade - 0.5);
       break;
     }
     case TerrainType::Soil: {
       c = mix(Vec3(0.34, 0.25, 0.16), Vec3(0.23, 0.16, 0.10), smoothstep(0.3, 0.7, large));
       c *= 0.80 + 0.35 * fine + 0.25 * (micro - 0.5);
-      c = mix(c, Vec3(0.40, 0.35, 0.29), 0.5 * smoothstep(0.72, 0.8, micro));  // pebbles
+      c = mix(c, Vec3(0.36, 0.31, 0.25), 0.35 * smoothstep(0.7, 0.85, micro));  // pebbles
       c = mix(c, Vec3(0.18, 0.26, 0.08), 0.5 * smoothstep(0.72, 0.85, mid));  // weeds
       bump = 0.4 * (fine - 0.5);
       break;
@@ -230,8 +232,8 @@ Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec
       }
       const double weather = n1.fbm(q.x() / 0.4 + seed_off, q.z() / 0.4 + q.y(), 2);
       c = mix(Vec3(0.74, 0.61, 0.31), Vec3(0.56, 0.50, 0.36), smoothstep(0.4, 0.75, weather));
-      c *= 0.55 + 0.75 * streak;
-      if (cap) c *= 0.9;
+      c *= 0.45 + 0.9 * streak;
+      if (cap) c *= 0.85;
       break;
     }
     case SemanticClass::TreeTrunk: {
