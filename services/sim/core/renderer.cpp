@@ -121,17 +121,17 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   const NoiseTable& n1 = w.noise(1);
   const NoiseTable& n2 = w.noise(2);
   const NoiseTable& n4 = w.noise(4);
+  const double fine = fadedSample(n2, x, y, 0.07, fp);
+  const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
   // Jitter the class lookup by a few cm so raster cells never show as blocks.
-  const double jx = 0.09 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
-  const double jy = 0.09 * (n4.sample(x / 0.05 + 11.0, y / 0.05 + 7.0) - 0.5);
+  const double jx = 0.12 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
+  const double jy = 0.18 * (fine - 0.5);
   const int region = w.regionAt(x + jx, y + jy);
   const Scenario& sc = w.scenario();
   const TerrainType type = region < 0 ? sc.base_terrain : sc.regions[static_cast<std::size_t>(region)].terrain;
   const int variant = region < 0 ? sc.base_variant : sc.regions[static_cast<std::size_t>(region)].variant;
   const double large = n0.sample(x / 4.0, y / 4.0);
   const double mid = 0.5 * (n1.sample(x / 0.5, y / 0.5) + n1.sample((0.8 * x - 0.6 * y) / 0.37, (0.6 * x + 0.8 * y) / 0.37));
-  const double fine = fadedSample(n2, x, y, 0.07, fp);
-  const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
   Vec3 c;
   double bump = 0.0;
   switch (type) {

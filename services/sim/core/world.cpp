@@ -802,10 +802,11 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
   bool g_valid = true;
   const int top = static_cast<int>(levels_.size()) - 1;
   int lvl = top;
+  double fine_until = -1.0;  // inside this level-0 cell the check already failed
   for (int it = 0; it < 800; ++it) {
     // Max-pyramid descent: try to skip the cell of the current level; on
     // success climb a level, on failure descend; at level 0 take a fine step.
-    if (lvl >= 0) {
+    if (lvl > 0 || t >= fine_until) {
       const MaxLevel& lv = levels_[static_cast<std::size_t>(lvl)];
       const double tp = t + 1e-4;
       const int ci = std::clamp(static_cast<int>((o.x() + tp * d.x() - min_x_) * lv.inv_cell_m), 0, lv.nx - 1);
@@ -833,6 +834,7 @@ bool World::marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
         --lvl;
         continue;
       }
+      fine_until = t_cell;
     }
     if (!g_valid) {
       g = o.z() + t * d.z() - surfaceHeight(o.x() + t * d.x(), o.y() + t * d.y());
