@@ -247,19 +247,23 @@ Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec
     case SemanticClass::Canopy: {
       const double x = p.x(), y = p.y(), z = p.z();
       const double clump = n1.fbm(x / 0.6 + z * 0.8, y / 0.6 - z * 0.5, 3);
-      const double leaves = fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp);
+      const double leaves = 0.5 * (fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp) +
+                                   fadedSample(n2, x - 0.5 * z, y + 0.7 * z, 0.18, fp));
       c = mix(Vec3(0.05, 0.13, 0.03), Vec3(0.16, 0.26, 0.06), clump) * (0.25 + 1.3 * smoothstep(0.25, 0.75, leaves));
       // Leaf clumps: strongly perturbed normals so the crown is lumpy in light.
       normal = (normal + 1.6 * Vec3(clump - 0.5, leaves - 0.5, 0.5 * (clump - 0.5))).normalized();
       break;
     }
     case SemanticClass::Bush: {
+      // Leaf clusters (10 cm) with dark gaps, on lumpy 35 cm clumps, plus
+      // twigs up close; normals follow the clusters so the bush is not a blob.
       const double x = p.x(), y = p.y(), z = p.z();
-      const double twig = fadedSample(n4, x + 0.6 * z, y - 0.8 * z, 0.03, fp);
-      const double clump = n1.fbm(x / 0.3 + z, y / 0.3 - z, 2);
-      const Vec3 base = prim.variant == 0 ? Vec3(0.12, 0.21, 0.06) : Vec3(0.31, 0.22, 0.14);
-      c = base * (0.4 + 1.0 * twig) * (0.8 + 0.4 * clump);
-      normal = (normal + Vec3(twig - 0.5, clump - 0.5, 0.0)).normalized();
+      const double clump = n1.fbm(x / 0.35 + z, y / 0.35 - z, 2);
+      const double leaves = fadedSample(n4, x + 0.6 * z, y - 0.8 * z, 0.10, fp);
+      const double twig = fadedSample(n2, x - 0.7 * z, y + 0.5 * z, 0.03, fp);
+      const Vec3 base = prim.variant == 0 ? Vec3(0.12, 0.20, 0.06) : Vec3(0.25, 0.19, 0.11);
+      c = base * (0.30 + 1.0 * smoothstep(0.3, 0.7, leaves)) * (0.65 + 0.7 * clump) * (0.8 + 0.4 * twig);
+      normal = (normal + 1.4 * Vec3(leaves - 0.5, clump - 0.5, 0.5 * (twig - 0.5))).normalized();
       break;
     }
     case SemanticClass::Fence: {

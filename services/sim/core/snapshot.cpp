@@ -21,14 +21,20 @@ cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per
       const GroundTruth gt = world.groundTruth(x, y);
       // Cost on H's scale as green -> yellow -> orange -> black (lethal),
       // shaded by height so hills and ditches read.
+      // Low-cost cells are tinted by terrain so paths and patches read.
       cv::Vec3b bgr;
       switch (gt.cost) {
-        case kCostLow: bgr = cv::Vec3b(90, 170, 90); break;
+        case kCostLow:
+          switch (gt.terrain) {
+            case TerrainType::Gravel: bgr = cv::Vec3b(160, 165, 170); break;
+            case TerrainType::Soil: bgr = cv::Vec3b(95, 140, 175); break;
+            default: bgr = gt.variant == 0 ? cv::Vec3b(90, 170, 90) : cv::Vec3b(80, 175, 150); break;
+          }
+          break;
         case kCostIntermediate: bgr = cv::Vec3b(60, 200, 220); break;
         case kCostHigh: bgr = cv::Vec3b(40, 120, 230); break;
         default: bgr = cv::Vec3b(30, 30, 30); break;
       }
-      if (gt.cost < kCostLethal && gt.terrain == TerrainType::Gravel) bgr = cv::Vec3b(150, 160, 165);
       const double shade = std::clamp(1.0 + 0.08 * gt.height_m, 0.6, 1.3);
       for (int k = 0; k < 3; ++k) bgr[k] = cv::saturate_cast<std::uint8_t>(bgr[k] * shade);
       img.at<cv::Vec3b>(r, c) = bgr;

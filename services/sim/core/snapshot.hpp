@@ -14,7 +14,8 @@ namespace farsight::sim {
 
 // Writes <out_dir>/<name>_left.png (left camera of head 0 at the start pose,
 // 640x480) and <out_dir>/<name>_ground_truth.png (cost map over the whole
-// scenario, coloured, start in blue, goal in magenta, 0.2 m cells).
+// scenario: lethal black, high orange, intermediate yellow, low green / tan
+// (soil) / grey (gravel); start in blue with heading, goal in magenta).
 // out_dir must exist. Errors name the file that could not be written.
 Status writeSnapshot(const Scenario& scenario, const std::string& out_dir);
 

@@ -33,15 +33,16 @@ scatter:
     scale: [0.7, 1.3]
     path_clearance_m: 1.6
     start_clearance_m: 8
-  - object: {type: bush, radius_m: 0.8, height_m: 1.1}
-    count: 320
+  # Dense undergrowth: the wood is not passable off the path.
+  - object: {type: bush, radius_m: 1.25, height_m: 1.2}
+    count: 380
     area: {shape: rect, center: [35, 0], size_m: [40, 80]}
-    min_spacing_m: 1.3
-    scale: [0.6, 1.3]
+    min_spacing_m: 1.5
+    scale: [0.7, 1.3]
     path_clearance_m: 1.0
     start_clearance_m: 8
-  - object: {type: bush, radius_m: 0.7, height_m: 0.9, variant: 1}
-    count: 120
+  - object: {type: bush, radius_m: 1.0, height_m: 1.0, variant: 1}
+    count: 150
     area: {shape: rect, center: [35, 0], size_m: [40, 80]}
     min_spacing_m: 1.3
     path_clearance_m: 1.0
