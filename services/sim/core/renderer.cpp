@@ -42,6 +42,8 @@ Status RenderConfig::validate() const {
   if (noise_sigma_dn < 0.0 || noise_sigma_dn > 50.0) return makeError("render.noise_sigma_dn: must be within [0, 50]");
   if (!(max_range_m > 1.0)) return makeError("render.max_range_m: must be > 1");
   if (!(shadow_range_m > 0.0)) return makeError("render.shadow_range_m: must be > 0");
+  if (!(shadow_raster_m >= 0.02 && shadow_raster_m <= 1.0)) return makeError("render.shadow_raster_m: must be within [0.02, 1]");
+  if (!(shadow_resun_deg > 0.0)) return makeError("render.shadow_resun_deg: must be > 0");
   return okStatus();
 }
 
@@ -75,6 +77,58 @@ void Renderer::ensureRayTable(const CameraModel& camera) {
   table_fx_ = camera.fx;
   table_cx_ = camera.cx;
   table_cy_ = camera.cy;
+}
+
+void Renderer::prepareShadowCache(const Vec3& sun_dir_map) {
+  const Scenario& sc = world_->scenario();
+  ShadowCache& c = shadow_;
+  if (c.visibility.empty()) {
+    c.res_m = config_.shadow_raster_m;
+    const Eigen::Vector2d size = sc.bounds_max_map - sc.bounds_min_map;
+    c.nx = static_cast<int>(std::ceil(size.x() / c.res_m)) + 1;
+    c.ny = static_cast<int>(std::ceil(size.y() / c.res_m)) + 1;
+    c.tiles_x = (c.nx + ShadowCache::kTile - 1) / ShadowCache::kTile;
+    c.tiles_y = (c.ny + ShadowCache::kTile - 1) / ShadowCache::kTile;
+    c.visibility.assign(static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny), 1.0F);
+    c.tile_done.assign(static_cast<std::size_t>(c.tiles_x) * static_cast<std::size_t>(c.tiles_y), 0);
+  }
+  if (c.sun_dir_map.dot(sun_dir_map) < std::cos(config_.shadow_resun_deg * kDegToRad)) {
+    c.sun_dir_map = sun_dir_map;
+    std::fill(c.tile_done.begin(), c.tile_done.end(), 0);
+  }
+}
+
+double Renderer::groundSunVisibility(double x, double y) const {
+  ShadowCache& c = shadow_;
+  const Eigen::Vector2d& mn = world_->scenario().bounds_min_map;
+  const double fx = (x - mn.x()) / c.res_m;
+  const double fy = (y - mn.y()) / c.res_m;
+  if (fx < 0.0 || fy < 0.0 || fx >= c.nx - 1 || fy >= c.ny - 1) return 1.0;  // no objects out there
+  const int i = static_cast<int>(fx);
+  const int j = static_cast<int>(fy);
+  // Make sure the tiles of the four nodes are filled.
+  for (int jj = j; jj <= j + 1; ++jj) {
+    for (int ii = i; ii <= i + 1; ++ii) {
+      const int ti = ii / ShadowCache::kTile, tj = jj / ShadowCache::kTile;
+      std::uint8_t& done = c.tile_done[static_cast<std::size_t>(tj) * static_cast<std::size_t>(c.tiles_x) + static_cast<std::size_t>(ti)];
+      if (done) continue;
+      for (int nj = tj * ShadowCache::kTile; nj < std::min(c.ny, (tj + 1) * ShadowCache::kTile); ++nj) {
+        for (int ni = ti * ShadowCache::kTile; ni < std::min(c.nx, (ti + 1) * ShadowCache::kTile); ++ni) {
+          const double px = mn.x() + ni * c.res_m, py = mn.y() + nj * c.res_m;
+          const Vec3 p(px, py, world_->surfaceHeight(px, py) + 0.03);
+          c.visibility[static_cast<std::size_t>(nj) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(ni)] =
+              world_->occluded(p, c.sun_dir_map, 1e-3, config_.shadow_range_m) ? 0.12F : 1.0F;
+        }
+      }
+      done = 1;
+    }
+  }
+  const double tx = fx - i, ty = fy - j;
+  const float* r0 = &c.visibility[static_cast<std::size_t>(j) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(i)];
+  const float* r1 = r0 + c.nx;
+  const double a = r0[0] + (r0[1] - r0[0]) * tx;
+  const double b = r1[0] + (r1[1] - r1[0]) * tx;
+  return a + (b - a) * ty;
 }
 
 Renderer::Light Renderer::makeLight(const LightingKey& key) const {
@@ -295,8 +349,12 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
   const Vec3& s = light.sun_dir_map;
   double lit = std::max(0.0, n.dot(s));
   if (lit > 0.0 && config_.shadows && s.z() > 0.0 && hit.t < config_.shadow_max_distance_m) {
-    const Vec3 start = hit.point_map + hit.normal_map * 0.02;
-    if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
+    if (hit.kind == RayHit::Kind::Terrain) {
+      lit *= groundSunVisibility(hit.point_map.x(), hit.point_map.y());
+    } else {
+      const Vec3 start = hit.point_map + hit.normal_map * 0.02;
+      if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
+    }
   }
   // Sky light from above, a little bounce from below.
   const double sky_vis = 0.55 + 0.45 * n.z();
@@ -305,8 +363,10 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
   return mix(radiance, light.horizon_rgb, haze);
 }
 
-Vec3 Renderer::shadeRay(const Vec3& o_map, const Vec3& d_map, double pixel_angle_rad, const LightingKey& lighting) const {
-  return shade(o_map, d_map, pixel_angle_rad, makeLight(lighting));
+Vec3 Renderer::shadeRay(const Vec3& o_map, const Vec3& d_map, double pixel_angle_rad, const LightingKey& lighting) {
+  const Light light = makeLight(lighting);
+  if (config_.shadows) prepareShadowCache(light.sun_dir_map);
+  return shade(o_map, d_map, pixel_angle_rad, light);
 }
 
 void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_camera, const LightingKey& lighting,
@@ -314,6 +374,7 @@ void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_
   ensureRayTable(camera);
   out_rgb.create(camera.height, camera.width, CV_8UC3);
   const Light light = makeLight(lighting);
+  if (config_.shadows) prepareShadowCache(light.sun_dir_map);
   const Eigen::Matrix3d R = T_map_camera.linear();
   const Vec3 o = T_map_camera.translation();
   const double pixel_angle = 1.0 / camera.fx;
