@@ -479,6 +479,9 @@ Result<Scenario> parseScenario(const std::string& yaml_text, const std::string& 
     }
   }
   forEachItem(r, root, "regions", [&](const YAML::Node& n, const std::string& path) {
+    r.onlyKeys(n, path,
+               {"terrain", "variant", "grass_height_m", "drag", "shape", "center", "radius_m", "size_m", "yaw_deg",
+                "points", "width_m"});
     Region reg;
     reg.terrain = readTerrain(r, n, path, "terrain", std::nullopt);
     reg.variant = r.integer(n, path, "variant", 0);

@@ -113,6 +113,7 @@ TEST(sim_scenario, BadValuesAreNamed) {
   expectError(replaced("shape: circle", "shape: hexagon"), "regions[0].shape: unknown shape");
   expectError(replaced("roughness_m: 0.05", "roughness_m: 0.05, colour: red"), "terrain.colour: unknown key");
   expectError(replaced("goal: {position: [20, 0]}", "goal: {position: [20]}"), "goal.position: expected [x, y]");
+  expectError(replaced("radius_m: 2}", "radius_m: 2, radius: 3}"), "regions[0].radius: unknown key");
 }
 
 TEST(sim_scenario, MissingFileIsAnError) {
