@@ -18,6 +18,12 @@ inline double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 // 1 when the feature spans >= 3 pixels, 0 at <= 1 pixel (poor man's mip-map).
 inline double octaveWeight(double s, double fp) { return clamp01((s / fp - 1.0) * 0.5); }
 
+// Single-read variant for octaves that are not sharpened afterwards.
+inline double fadedSample1(const NoiseTable& n, double u, double v, double s, double fp) {
+  const double w = octaveWeight(s, fp);
+  return w <= 0.0 ? 0.5 : 0.5 + w * (n.sample(u / s, v / s) - 0.5);
+}
+
 // An octave faded towards its mean (0.5) where it would alias. Two rotated
 // reads are averaged (and re-stretched) to hide value noise's axis-aligned
 // lattice, which otherwise shows as a maze once the texture is sharpened.
@@ -176,7 +182,7 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   const NoiseTable& n2 = w.noise(2);
   const NoiseTable& n4 = w.noise(4);
   const double fine = fadedSample(n2, x, y, 0.07, fp);
-  const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
+  const double micro = fadedSample1(n4, x + 3.1, y - 1.7, 0.02, fp);
   // Jitter the class lookup by a few cm so raster cells never show as blocks.
   const double jx = 0.12 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
   const double jy = 0.18 * (fine - 0.5);
@@ -196,7 +202,7 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
       // Blades seen from above: fine noise at two scales (bright tips, dark
       // gaps) dominates; the 7 cm tuft octave only modulates it.
       const double blade = smoothstep(0.15, 0.85, 0.6 * fadedSample(n4, x, y, 0.018, fp) +
-                                                       0.4 * fadedSample(n2, y + 5.0, x - 3.0, 0.007, fp));
+                                                       0.4 * fadedSample1(n2, y + 5.0, x - 3.0, 0.007, fp));
       const double tuft = smoothstep(0.25, 0.75, fine);
       c *= 0.50 + 0.25 * tuft + 0.60 * blade;
       // Dry, yellowed blades in patches, and bare soil showing through.
