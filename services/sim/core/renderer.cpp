@@ -18,6 +18,12 @@ inline double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 // 1 when the feature spans >= 3 pixels, 0 at <= 1 pixel (poor man's mip-map).
 inline double octaveWeight(double s, double fp) { return clamp01((s / fp - 1.0) * 0.5); }
 
+// Single-read variant for octaves that are not sharpened afterwards.
+inline double fadedSample1(const NoiseTable& n, double u, double v, double s, double fp) {
+  const double w = octaveWeight(s, fp);
+  return w <= 0.0 ? 0.5 : 0.5 + w * (n.sample(u / s, v / s) - 0.5);
+}
+
 // An octave faded towards its mean (0.5) where it would alias. Two rotated
 // reads are averaged (and re-stretched) to hide value noise's axis-aligned
 // lattice, which otherwise shows as a maze once the texture is sharpened.
@@ -42,6 +48,8 @@ Status RenderConfig::validate() const {
   if (noise_sigma_dn < 0.0 || noise_sigma_dn > 50.0) return makeError("render.noise_sigma_dn: must be within [0, 50]");
   if (!(max_range_m > 1.0)) return makeError("render.max_range_m: must be > 1");
   if (!(shadow_range_m > 0.0)) return makeError("render.shadow_range_m: must be > 0");
+  if (!(shadow_raster_m >= 0.02 && shadow_raster_m <= 1.0)) return makeError("render.shadow_raster_m: must be within [0.02, 1]");
+  if (!(shadow_resun_deg > 0.0)) return makeError("render.shadow_resun_deg: must be > 0");
   return okStatus();
 }
 
@@ -75,6 +83,58 @@ void Renderer::ensureRayTable(const CameraModel& camera) {
   table_fx_ = camera.fx;
   table_cx_ = camera.cx;
   table_cy_ = camera.cy;
+}
+
+void Renderer::prepareShadowCache(const Vec3& sun_dir_map) {
+  const Scenario& sc = world_->scenario();
+  ShadowCache& c = shadow_;
+  if (c.visibility.empty()) {
+    c.res_m = config_.shadow_raster_m;
+    const Eigen::Vector2d size = sc.bounds_max_map - sc.bounds_min_map;
+    c.nx = static_cast<int>(std::ceil(size.x() / c.res_m)) + 1;
+    c.ny = static_cast<int>(std::ceil(size.y() / c.res_m)) + 1;
+    c.tiles_x = (c.nx + ShadowCache::kTile - 1) / ShadowCache::kTile;
+    c.tiles_y = (c.ny + ShadowCache::kTile - 1) / ShadowCache::kTile;
+    c.visibility.assign(static_cast<std::size_t>(c.nx) * static_cast<std::size_t>(c.ny), 1.0F);
+    c.tile_done.assign(static_cast<std::size_t>(c.tiles_x) * static_cast<std::size_t>(c.tiles_y), 0);
+  }
+  if (c.sun_dir_map.dot(sun_dir_map) < std::cos(config_.shadow_resun_deg * kDegToRad)) {
+    c.sun_dir_map = sun_dir_map;
+    std::fill(c.tile_done.begin(), c.tile_done.end(), 0);
+  }
+}
+
+double Renderer::groundSunVisibility(double x, double y) const {
+  ShadowCache& c = shadow_;
+  const Eigen::Vector2d& mn = world_->scenario().bounds_min_map;
+  const double fx = (x - mn.x()) / c.res_m;
+  const double fy = (y - mn.y()) / c.res_m;
+  if (fx < 0.0 || fy < 0.0 || fx >= c.nx - 1 || fy >= c.ny - 1) return 1.0;  // no objects out there
+  const int i = static_cast<int>(fx);
+  const int j = static_cast<int>(fy);
+  // Make sure the tiles of the four nodes are filled.
+  for (int jj = j; jj <= j + 1; ++jj) {
+    for (int ii = i; ii <= i + 1; ++ii) {
+      const int ti = ii / ShadowCache::kTile, tj = jj / ShadowCache::kTile;
+      std::uint8_t& done = c.tile_done[static_cast<std::size_t>(tj) * static_cast<std::size_t>(c.tiles_x) + static_cast<std::size_t>(ti)];
+      if (done) continue;
+      for (int nj = tj * ShadowCache::kTile; nj < std::min(c.ny, (tj + 1) * ShadowCache::kTile); ++nj) {
+        for (int ni = ti * ShadowCache::kTile; ni < std::min(c.nx, (ti + 1) * ShadowCache::kTile); ++ni) {
+          const double px = mn.x() + ni * c.res_m, py = mn.y() + nj * c.res_m;
+          const Vec3 p(px, py, world_->surfaceHeight(px, py) + 0.03);
+          c.visibility[static_cast<std::size_t>(nj) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(ni)] =
+              world_->occluded(p, c.sun_dir_map, 1e-3, config_.shadow_range_m) ? 0.12F : 1.0F;
+        }
+      }
+      done = 1;
+    }
+  }
+  const double tx = fx - i, ty = fy - j;
+  const float* r0 = &c.visibility[static_cast<std::size_t>(j) * static_cast<std::size_t>(c.nx) + static_cast<std::size_t>(i)];
+  const float* r1 = r0 + c.nx;
+  const double a = r0[0] + (r0[1] - r0[0]) * tx;
+  const double b = r1[0] + (r1[1] - r1[0]) * tx;
+  return a + (b - a) * ty;
 }
 
 Renderer::Light Renderer::makeLight(const LightingKey& key) const {
@@ -121,39 +181,41 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   const NoiseTable& n1 = w.noise(1);
   const NoiseTable& n2 = w.noise(2);
   const NoiseTable& n4 = w.noise(4);
+  const double fine = fadedSample(n2, x, y, 0.07, fp);
+  const double micro = fadedSample1(n4, x + 3.1, y - 1.7, 0.02, fp);
   // Jitter the class lookup by a few cm so raster cells never show as blocks.
-  const double jx = 0.09 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
-  const double jy = 0.09 * (n4.sample(x / 0.05 + 11.0, y / 0.05 + 7.0) - 0.5);
+  const double jx = 0.12 * (n4.sample(x / 0.05, y / 0.05) - 0.5);
+  const double jy = 0.18 * (fine - 0.5);
   const int region = w.regionAt(x + jx, y + jy);
   const Scenario& sc = w.scenario();
   const TerrainType type = region < 0 ? sc.base_terrain : sc.regions[static_cast<std::size_t>(region)].terrain;
   const int variant = region < 0 ? sc.base_variant : sc.regions[static_cast<std::size_t>(region)].variant;
   const double large = n0.sample(x / 4.0, y / 4.0);
   const double mid = 0.5 * (n1.sample(x / 0.5, y / 0.5) + n1.sample((0.8 * x - 0.6 * y) / 0.37, (0.6 * x + 0.8 * y) / 0.37));
-  const double fine = fadedSample(n2, x, y, 0.07, fp);
-  const double micro = fadedSample(n4, x + 3.1, y - 1.7, 0.02, fp);
   Vec3 c;
   double bump = 0.0;
   switch (type) {
     case TerrainType::Grass: {
-      const Vec3 a = variant == 0 ? Vec3(0.09, 0.19, 0.045) : Vec3(0.33, 0.29, 0.13);
-      const Vec3 b = variant == 0 ? Vec3(0.20, 0.25, 0.075) : Vec3(0.24, 0.21, 0.09);
+      const Vec3 a = variant == 0 ? Vec3(0.11, 0.19, 0.055) : Vec3(0.33, 0.29, 0.14);
+      const Vec3 b = variant == 0 ? Vec3(0.21, 0.24, 0.085) : Vec3(0.25, 0.22, 0.10);
       c = mix(a, b, smoothstep(0.25, 0.75, large));
-      // Blades seen from above: sharpened fine noise (bright tips, dark gaps).
+      // Blades seen from above: fine noise at two scales (bright tips, dark
+      // gaps) dominates; the 7 cm tuft octave only modulates it.
       const double blade = smoothstep(0.15, 0.85, 0.6 * fadedSample(n4, x, y, 0.018, fp) +
-                                                       0.4 * fadedSample(n2, y + 5.0, x - 3.0, 0.007, fp));
+                                                       0.4 * fadedSample1(n2, y + 5.0, x - 3.0, 0.007, fp));
       const double tuft = smoothstep(0.25, 0.75, fine);
-      c *= 0.50 + 0.45 * tuft + 0.45 * blade;
-      // Dry tufts and bare soil showing through here and there.
-      c = mix(c, Vec3(0.36, 0.32, 0.16), 0.35 * smoothstep(0.6, 0.8, mid) * blade);
-      c = mix(c, Vec3(0.28, 0.20, 0.13), 0.75 * smoothstep(0.78, 0.86, mid));
+      c *= 0.50 + 0.25 * tuft + 0.60 * blade;
+      // Dry, yellowed blades in patches, and bare soil showing through.
+      const double dry = smoothstep(0.5, 0.8, n1.sample(x / 1.3 + 50.0, y / 1.3));
+      c = mix(c, Vec3(0.38, 0.34, 0.17) * (0.6 + 0.6 * blade), 0.55 * dry);
+      c = mix(c, Vec3(0.28, 0.20, 0.13) * (0.8 + 0.4 * fine), 0.75 * smoothstep(0.78, 0.86, mid));
       bump = 0.4 * (blade - 0.5);
       break;
     }
     case TerrainType::Soil: {
       c = mix(Vec3(0.34, 0.25, 0.16), Vec3(0.23, 0.16, 0.10), smoothstep(0.3, 0.7, large));
       c *= 0.80 + 0.35 * fine + 0.25 * (micro - 0.5);
-      c = mix(c, Vec3(0.40, 0.35, 0.29), 0.5 * smoothstep(0.72, 0.8, micro));  // pebbles
+      c = mix(c, Vec3(0.36, 0.31, 0.25), 0.35 * smoothstep(0.7, 0.85, micro));  // pebbles
       c = mix(c, Vec3(0.18, 0.26, 0.08), 0.5 * smoothstep(0.72, 0.85, mid));  // weeds
       bump = 0.4 * (fine - 0.5);
       break;
@@ -230,8 +292,8 @@ Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec
       }
       const double weather = n1.fbm(q.x() / 0.4 + seed_off, q.z() / 0.4 + q.y(), 2);
       c = mix(Vec3(0.74, 0.61, 0.31), Vec3(0.56, 0.50, 0.36), smoothstep(0.4, 0.75, weather));
-      c *= 0.55 + 0.75 * streak;
-      if (cap) c *= 0.9;
+      c *= 0.45 + 0.9 * streak;
+      if (cap) c *= 0.85;
       break;
     }
     case SemanticClass::TreeTrunk: {
@@ -245,19 +307,23 @@ Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec
     case SemanticClass::Canopy: {
       const double x = p.x(), y = p.y(), z = p.z();
       const double clump = n1.fbm(x / 0.6 + z * 0.8, y / 0.6 - z * 0.5, 3);
-      const double leaves = fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp);
+      const double leaves = 0.5 * (fadedSample(n4, x + 0.7 * z, y - 0.6 * z, 0.05, fp) +
+                                   fadedSample(n2, x - 0.5 * z, y + 0.7 * z, 0.18, fp));
       c = mix(Vec3(0.05, 0.13, 0.03), Vec3(0.16, 0.26, 0.06), clump) * (0.25 + 1.3 * smoothstep(0.25, 0.75, leaves));
       // Leaf clumps: strongly perturbed normals so the crown is lumpy in light.
       normal = (normal + 1.6 * Vec3(clump - 0.5, leaves - 0.5, 0.5 * (clump - 0.5))).normalized();
       break;
     }
     case SemanticClass::Bush: {
+      // Leaf clusters (10 cm) with dark gaps, on lumpy 35 cm clumps, plus
+      // twigs up close; normals follow the clusters so the bush is not a blob.
       const double x = p.x(), y = p.y(), z = p.z();
-      const double twig = fadedSample(n4, x + 0.6 * z, y - 0.8 * z, 0.03, fp);
-      const double clump = n1.fbm(x / 0.3 + z, y / 0.3 - z, 2);
-      const Vec3 base = prim.variant == 0 ? Vec3(0.12, 0.21, 0.06) : Vec3(0.31, 0.22, 0.14);
-      c = base * (0.4 + 1.0 * twig) * (0.8 + 0.4 * clump);
-      normal = (normal + Vec3(twig - 0.5, clump - 0.5, 0.0)).normalized();
+      const double clump = n1.fbm(x / 0.35 + z, y / 0.35 - z, 2);
+      const double leaves = fadedSample(n4, x + 0.6 * z, y - 0.8 * z, 0.10, fp);
+      const double twig = fadedSample(n2, x - 0.7 * z, y + 0.5 * z, 0.03, fp);
+      const Vec3 base = prim.variant == 0 ? Vec3(0.12, 0.20, 0.06) : Vec3(0.25, 0.19, 0.11);
+      c = base * (0.30 + 1.0 * smoothstep(0.3, 0.7, leaves)) * (0.65 + 0.7 * clump) * (0.8 + 0.4 * twig);
+      normal = (normal + 1.4 * Vec3(leaves - 0.5, clump - 0.5, 0.5 * (twig - 0.5))).normalized();
       break;
     }
     case SemanticClass::Fence: {
@@ -288,9 +354,13 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
                     : objectAlbedo(w.primitives()[static_cast<std::size_t>(hit.primitive)], hit.point_map, fp, n);
   const Vec3& s = light.sun_dir_map;
   double lit = std::max(0.0, n.dot(s));
-  if (lit > 0.0 && config_.shadows && s.z() > 0.0) {
-    const Vec3 start = hit.point_map + hit.normal_map * 0.02;
-    if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
+  if (lit > 0.0 && config_.shadows && s.z() > 0.0 && hit.t < config_.shadow_max_distance_m) {
+    if (hit.kind == RayHit::Kind::Terrain) {
+      lit *= groundSunVisibility(hit.point_map.x(), hit.point_map.y());
+    } else {
+      const Vec3 start = hit.point_map + hit.normal_map * 0.02;
+      if (w.occluded(start, s, 1e-3, config_.shadow_range_m)) lit *= 0.12;
+    }
   }
   // Sky light from above, a little bounce from below.
   const double sky_vis = 0.55 + 0.45 * n.z();
@@ -299,8 +369,10 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
   return mix(radiance, light.horizon_rgb, haze);
 }
 
-Vec3 Renderer::shadeRay(const Vec3& o_map, const Vec3& d_map, double pixel_angle_rad, const LightingKey& lighting) const {
-  return shade(o_map, d_map, pixel_angle_rad, makeLight(lighting));
+Vec3 Renderer::shadeRay(const Vec3& o_map, const Vec3& d_map, double pixel_angle_rad, const LightingKey& lighting) {
+  const Light light = makeLight(lighting);
+  if (config_.shadows) prepareShadowCache(light.sun_dir_map);
+  return shade(o_map, d_map, pixel_angle_rad, light);
 }
 
 void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_camera, const LightingKey& lighting,
@@ -308,6 +380,7 @@ void Renderer::render(const CameraModel& camera, const Eigen::Isometry3d& T_map_
   ensureRayTable(camera);
   out_rgb.create(camera.height, camera.width, CV_8UC3);
   const Light light = makeLight(lighting);
+  if (config_.shadows) prepareShadowCache(light.sun_dir_map);
   const Eigen::Matrix3d R = T_map_camera.linear();
   const Vec3 o = T_map_camera.translation();
   const double pixel_angle = 1.0 / camera.fx;

@@ -75,9 +75,11 @@ struct Primitive {
   Eigen::Vector2d aabb_min_map = Eigen::Vector2d::Zero();
   Eigen::Vector2d aabb_max_map = Eigen::Vector2d::Zero();
   double z_max_m = 0.0;
+  double bound_radius_m = 0.0;  // bounding sphere about center_map (cheap rejection)
 
-  // Nearest intersection with t in (t_min, t_max); sets t and the outward unit
-  // normal in the map frame.
+  // Nearest intersection with t in (t_min, t_max) of the ray o + t d (d unit);
+  // sets t and the outward unit normal in the map frame. Requires
+  // updateBounds() after the geometry fields were set.
   bool intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double t_max, double& t,
                  Eigen::Vector3d& normal_map) const;
   bool contains(const Eigen::Vector3d& p_map) const;
@@ -209,6 +211,18 @@ class World {
   int hx_ = 0, hy_ = 0;                 // hash cells
   std::vector<std::uint32_t> cell_start_;  // CSR over hash cells
   std::vector<std::uint32_t> cell_items_;
+  // Bounding spheres parallel to cell_items_, so the per-ray rejection test
+  // reads 20 contiguous bytes instead of a whole Primitive.
+  struct ItemBound {
+    float cx, cy, cz, r, z_min, z_max;
+  };
+  std::vector<ItemBound> cell_bounds_;
+  // Two-level walk: super cells of kSuperCells x kSuperCells hash cells with
+  // the max top of their primitives; empty or overflown super cells are
+  // skipped whole (most of an open field is empty).
+  static constexpr int kSuperCells = 8;
+  int sx_ = 0, sy_ = 0;
+  std::vector<float> super_top_;
 };
 
 }  // namespace farsight::sim
