@@ -1,11 +1,13 @@
 # Shared libraries, one concept each:
 #   core     - Result<T>, version; no third-party dependencies
+#   config   - YAML files into Config structs, errors naming the key (no DDS: cores use it too)
 #   bus      - RAII C++ layer over the Cyclone DDS C API (the only code that calls dds_*)
 #   runtime  - config, logging, lifecycle, signals, health: what every service binary runs on
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
+add_subdirectory(config)
 add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(convert)

@@ -21,10 +21,7 @@ struct RuntimeConfig {
 
   void read(const ConfigReader& config) {
     const ConfigReader runtime = config.section("runtime");
-    runtime.read("health_period_ms", health_period_ms);
-    if (health_period_ms < 10 || health_period_ms > 60000) {
-      runtime.fail("health_period_ms", "must be within 10..60000");
-    }
+    runtime.readInRange("health_period_ms", health_period_ms, 10, 60000);
   }
 };
 

@@ -20,7 +20,7 @@
 #include "common/bus/dispatcher.hpp"
 #include "common/bus/participant.hpp"
 #include "common/core/result.hpp"
-#include "common/runtime/config.hpp"
+#include "common/config/config_reader.hpp"
 #include "common/runtime/lifecycle.hpp"
 
 namespace farsight::runtime {

@@ -9,10 +9,9 @@ void EchoConfig::read(const runtime::ConfigReader& config) {
   config.read("out_prefix", out_prefix);
   config.read("image", relay_image);
   config.read("points", relay_points);
-  config.read("depth", depth);
+  config.readInRange("depth", depth, 1, 1000);
   if (in_prefix.empty()) config.fail("in_prefix", "must not be empty");
   if (out_prefix == in_prefix) config.fail("out_prefix", "must differ from in_prefix, or the echo would feed itself");
-  if (depth < 1 || depth > 1000) config.fail("depth", "must be within 1..1000");
 }
 
 void EchoService::configure(const runtime::ConfigReader& config) { config_.read(config); }

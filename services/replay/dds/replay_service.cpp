@@ -40,15 +40,12 @@ msg::CameraInfo cameraInfo(const Intrinsics& k, int width, int height, double tx
 
 void ReplayConfig::read(const runtime::ConfigReader& c) {
   c.read("dataset", dataset);
-  c.read("rate_hz", rate_hz);
+  c.readInRange("rate_hz", rate_hz, 0.001, 1000.0);
   c.read("loop", loop);
   c.read("head", head);
-  c.read("max_depth_m", max_depth_m);
-  c.read("cloud_stride_px", cloud_stride_px);
-  if (!(rate_hz > 0.001 && rate_hz <= 1000)) c.fail("rate_hz", "must be within 0.001..1000");
+  c.readInRange("max_depth_m", max_depth_m, 0.1, 1000.0);
+  c.readInRange("cloud_stride_px", cloud_stride_px, 1, 64);
   if (head.empty()) c.fail("head", "must not be empty");
-  if (!(max_depth_m > 0)) c.fail("max_depth_m", "must be > 0");
-  if (cloud_stride_px < 1 || cloud_stride_px > 64) c.fail("cloud_stride_px", "must be within 1..64");
 }
 
 void ReplayService::addOptions(CLI::App& app) {

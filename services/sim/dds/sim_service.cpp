@@ -19,46 +19,28 @@ double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void checkRate(const runtime::ConfigReader& c, const char* key, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    c.fail(key, "must be within " + std::to_string(lo) + ".." + std::to_string(hi));
-  }
-}
-
 constexpr double kEps = 1e-9;
 
 }  // namespace
 
 void SimServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("scenario", scenario);
-  c.read("rate", rate);
   c.read("stepped", stepped);
-  c.read("duration_s", duration_s);
-  c.read("physics_dt_s", physics_dt_s);
-  c.read("camera_rate_hz", camera_rate_hz);
-  c.read("odom_rate_hz", odom_rate_hz);
-  c.read("imu_rate_hz", imu_rate_hz);
-  c.read("ground_truth_rate_hz", ground_truth_rate_hz);
-  c.read("ground_truth_extent_m", ground_truth_extent_m);
-  c.read("ground_truth_resolution_m", ground_truth_resolution_m);
-  c.read("cmd_timeout_s", cmd_timeout_s);
-  c.read("width", width);
-  c.read("height", height);
+  c.readInRange("rate", rate, 0.0, 1000.0);
+  c.readInRange("duration_s", duration_s, 0.0, 1e7);
+  c.readInRange("physics_dt_s", physics_dt_s, 1e-4, 0.05);
+  c.readInRange("camera_rate_hz", camera_rate_hz, 0.1, 100.0);
+  c.readInRange("odom_rate_hz", odom_rate_hz, 0.1, 1000.0);
+  c.readInRange("imu_rate_hz", imu_rate_hz, 0.1, 1000.0);
+  c.readInRange("ground_truth_rate_hz", ground_truth_rate_hz, 0.0, 100.0);
+  c.readInRange("ground_truth_extent_m", ground_truth_extent_m, 1.0, 500.0);
+  c.readInRange("ground_truth_resolution_m", ground_truth_resolution_m, 0.05, 5.0);
+  c.readInRange("cmd_timeout_s", cmd_timeout_s, 0.01, 60.0);
+  c.readInRange("width", width, 16, 4096);
+  c.readInRange("height", height, 16, 4096);
   c.read("head_names", head_names);
   c.read("noise_seed", noise_seed);
   if (scenario.empty()) c.fail("scenario", "must name a bundled scenario or a YAML file");
-  checkRate(c, "rate", rate, 0.0, 1000.0);
-  checkRate(c, "duration_s", duration_s, 0.0, 1e7);
-  checkRate(c, "physics_dt_s", physics_dt_s, 1e-4, 0.05);
-  checkRate(c, "camera_rate_hz", camera_rate_hz, 0.1, 100.0);
-  checkRate(c, "odom_rate_hz", odom_rate_hz, 0.1, 1000.0);
-  checkRate(c, "imu_rate_hz", imu_rate_hz, 0.1, 1000.0);
-  checkRate(c, "ground_truth_rate_hz", ground_truth_rate_hz, 0.0, 100.0);
-  checkRate(c, "ground_truth_extent_m", ground_truth_extent_m, 1.0, 500.0);
-  checkRate(c, "ground_truth_resolution_m", ground_truth_resolution_m, 0.05, 5.0);
-  checkRate(c, "cmd_timeout_s", cmd_timeout_s, 0.01, 60.0);
-  if (width < 16 || width > 4096) c.fail("width", "must be within 16..4096");
-  if (height < 16 || height > 4096) c.fail("height", "must be within 16..4096");
   if (head_names.size() != 2 || head_names[0].empty() || head_names[1].empty() || head_names[0] == head_names[1]) {
     c.fail("head_names", "must be two different names (the robot has two stereo heads)");
   }

@@ -35,8 +35,8 @@ cv::Mat toOwnedBgr(const msg::Image& image) {
 
 void StereoServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("head", head);
-  c.read("pair_tolerance_s", pair_tolerance_s);
-  c.read("min_depth_m", min_depth_m);
+  c.readInRange("pair_tolerance_s", pair_tolerance_s, 0.0, 1.0);
+  c.readInRange("min_depth_m", min_depth_m, 0.05, 100.0);
   c.read("T_base_camera", T_base_camera);
   if (const YAML::Node node = c.subtree("core"); node) {
     auto parsed = stereoCoreConfigFromYaml(node);
@@ -44,8 +44,6 @@ void StereoServiceConfig::read(const runtime::ConfigReader& c) {
     else c.fail("core", parsed.error().message);
   }
   if (head.empty()) c.fail("head", "must not be empty");
-  if (!(pair_tolerance_s >= 0 && pair_tolerance_s < 1)) c.fail("pair_tolerance_s", "must be within 0..1");
-  if (!(min_depth_m > 0.05 && min_depth_m < 100)) c.fail("min_depth_m", "must be within 0.05..100");
   if (!T_base_camera.empty() && T_base_camera.size() != 6) c.fail("T_base_camera", "must be [x, y, z, roll, pitch, yaw]");
   if (Status s = core.validate(); !s) c.fail("core", s.error().message);
 }

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <optional>
 
-#include "common/runtime/config.hpp"
+#include "common/config/config_reader.hpp"
 
 namespace farsight::runtime {
 namespace {

@@ -1,9 +1,9 @@
-#include "common/runtime/config.hpp"
+#include "common/config/config_reader.hpp"
 
 #include <fstream>
 #include <sstream>
 
-namespace farsight::runtime {
+namespace farsight::config {
 
 ConfigReader::ConfigReader() : ConfigReader(std::make_shared<State>(), YAML::Node(YAML::NodeType::Map), "") {
   state_->origin = "<defaults>";
@@ -91,4 +91,4 @@ Status ConfigReader::finish() const {
   return makeError(message);
 }
 
-}  // namespace farsight::runtime
+}  // namespace farsight::config

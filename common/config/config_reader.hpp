@@ -21,13 +21,14 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "common/core/result.hpp"
 
-namespace farsight::runtime {
+namespace farsight::config {
 
 class ConfigReader {
  public:
@@ -59,6 +60,15 @@ class ConfigReader {
   // All type errors, validation errors and unknown keys, one per line; ok if none.
   Status finish() const;
 
+  // Reads `key` like read() and records an error unless lo <= value <= hi.
+  template <typename T>
+  void readInRange(const std::string& key, T& value, T lo, T hi) const {
+    read(key, value);
+    if (!(value >= lo && value <= hi)) {
+      fail(key, "must be within " + formatNumber(lo) + ".." + formatNumber(hi) + ", got " + formatNumber(value));
+    }
+  }
+
   // Full dotted path of `key` in this section ("stereo.sgbm.block_size").
   std::string path(const std::string& key) const;
 
@@ -72,6 +82,12 @@ class ConfigReader {
   };
   ConfigReader(std::shared_ptr<State> state, YAML::Node node, std::string prefix);
 
+  template <typename T>
+  static std::string formatNumber(T v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
   template <typename T>
   static bool convert(const YAML::Node& node, T& out, std::string& expected);
   void collectUnknown(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) const;
@@ -169,4 +185,8 @@ void ConfigReader::read(const std::string& key, T& value) const {
   }
 }
 
+}  // namespace farsight::config
+
+namespace farsight::runtime {
+using config::ConfigReader;  // services know it from the runtime
 }  // namespace farsight::runtime
