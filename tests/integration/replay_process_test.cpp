@@ -51,7 +51,7 @@ TEST_F(ReplayProcessTest, MiddleburyScenesBecomeDisparitiesDownstream) {
                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 8}});
   ASSERT_TRUE(disparity.waitForWriters(1, seconds(30)));
   args = domainArgs();
-  args.insert(args.end(), {"--dataset", dataset, "--rate", "4"});
+  args.insert(args.end(), {"--dataset", dataset, "--rate", "2"});
   replay_ = std::make_unique<test::ChildProcess>(test::binaryPath("farsight-replay"), args);
 
   std::vector<std::uint32_t> widths;

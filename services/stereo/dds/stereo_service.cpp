@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -106,31 +107,39 @@ void StereoService::onImage(const msg::Image& image, bool right) {
   pending.stamp = image.header.stamp;
   pending.stamp_s = runtime::toSeconds(image.header.stamp);
   pending.frame_id = std::string(bus::view(image.header.frame_id));
-  (right ? right_ : left_) = std::move(pending);
 
-  const auto& mine = right ? right_ : left_;
+  auto& mine = right ? right_ : left_;
   auto& other = right ? left_ : right_;
-  if (!other) return;
-  const double gap = mine->stamp_s - other->stamp_s;
-  if (std::abs(gap) <= config_.pair_tolerance_s) {
-    processPair();
-    return;
+  const auto partner = std::find_if(other.begin(), other.end(), [&](const PendingImage& p) {
+    return std::abs(p.stamp_s - pending.stamp_s) <= config_.pair_tolerance_s;
+  });
+  if (partner == other.end()) {
+    mine.push_back(std::move(pending));
+    if (mine.size() <= kMaxPending) return;
+    const double dropped = mine.front().stamp_s;
+    mine.pop_front();
+    throw std::runtime_error("dropped unpaired " + std::string(right ? "right" : "left") + " frame at t=" +
+                             std::to_string(dropped) + " s: no partner within " +
+                             std::to_string(config_.pair_tolerance_s) + " s");
   }
-  if (gap > config_.pair_tolerance_s) {
-    // The partner of the other frame will not come any more: drop it, say so.
-    const double dropped = other->stamp_s;
-    other.reset();
-    throw std::runtime_error("dropped unpaired " + std::string(right ? "left" : "right") + " frame at t=" +
-                             std::to_string(dropped) + " s (newest partner at t=" + std::to_string(mine->stamp_s) +
-                             " s)");
+  PendingImage match = std::move(*partner);
+  // Frames older than the pair will not be paired any more.
+  const std::size_t stale = static_cast<std::size_t>(partner - other.begin());
+  other.erase(other.begin(), partner + 1);
+  std::size_t stale_mine = 0;
+  while (!mine.empty() && mine.front().stamp_s < pending.stamp_s) {
+    mine.pop_front();
+    ++stale_mine;
+  }
+  if (right) processPair(std::move(match), std::move(pending));
+  else processPair(std::move(pending), std::move(match));
+  if (stale + stale_mine > 0) {
+    throw std::runtime_error("dropped " + std::to_string(stale + stale_mine) + " unpaired frame(s) older than t=" +
+                             std::to_string(runtime::toSeconds(image.header.stamp)) + " s");
   }
 }
 
-void StereoService::processPair() {
-  PendingImage left = std::move(*left_);
-  PendingImage right = std::move(*right_);
-  left_.reset();
-  right_.reset();
+void StereoService::processPair(PendingImage left, PendingImage right) {
   if (!left_info_ || !right_info_) throw std::runtime_error("no camera_info for this head yet");
   if (left.bgr.size() != right.bgr.size() || left.bgr.type() != right.bgr.type()) {
     throw std::runtime_error("left and right images differ in size or encoding");

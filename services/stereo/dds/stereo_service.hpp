@@ -13,6 +13,7 @@
 // bad calibration, no pose yet) is rejected with the reason and counted in
 // health; the service keeps running.
 
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -67,14 +68,17 @@ class StereoService : public runtime::Service {
   };
 
   void onImage(const msg::Image& image, bool right);
-  void processPair();
+  void processPair(PendingImage left, PendingImage right);
 
   StereoServiceConfig config_;
   std::optional<std::string> head_override_;
   std::optional<StereoHead> head_;
   convert::StaticTransforms tf_;
 
-  std::optional<PendingImage> left_, right_;
+  // Frames waiting for their partner, oldest first; a burst that arrives
+  // side by side (all lefts, then all rights) still pairs up.
+  static constexpr std::size_t kMaxPending = 8;
+  std::deque<PendingImage> left_, right_;
   std::optional<CameraInfoCopy> left_info_, right_info_;
 
   std::unique_ptr<bus::Reader<msg::Image>> left_reader_, right_reader_;
