@@ -152,11 +152,14 @@ TEST_F(StereoProcessTest, BothHeadsCloudsAgreeWhereTheirViewsOverlap) {
   EXPECT_GT(agreement.overlap, 100u);
   EXPECT_LT(agreement.median_m, 0.05);
 
-  // The ground under the robot: base_link sits on it, so the plane is z ~ 0.
+  // Ground truth: the simulated robot rests on the terrain with base_link on
+  // it, so the true ground plane is z = 0 in base_link (issue: within 1 deg and 2 cm).
   ASSERT_TRUE(plane.has_value());
   EXPECT_TRUE(plane->valid);
-  EXPECT_GT(plane->normal[2], 0.99);
-  EXPECT_NEAR(plane->offset_m, 0.0, 0.1);
+  const double tilt_deg = std::acos(std::min(1.0, plane->normal[2])) * 180.0 / M_PI;
+  std::cout << "ground_plane_tilt_deg=" << tilt_deg << " ground_plane_offset_m=" << plane->offset_m << "\n";
+  EXPECT_LT(tilt_deg, 1.0);
+  EXPECT_NEAR(plane->offset_m, 0.0, 0.02);
 
   for (auto& [name, p] : processes_) {
     p->signal(SIGTERM);
