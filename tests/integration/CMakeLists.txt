@@ -15,7 +15,7 @@ add_dependencies(sim_process_tests farsight-sim)
 
 farsight_add_test(stereo_process_tests
   SOURCES stereo_process_test.cpp
-  DEPS farsight::bus farsight::runtime farsight::convert farsight::test_support opencv_imgproc
+  DEPS farsight::bus farsight::runtime farsight::convert farsight::sim_core farsight::test_support opencv_imgproc
   LABELS integration
   TIMEOUT 300)
 add_dependencies(stereo_process_tests farsight-stereo farsight-sim)

@@ -167,7 +167,7 @@ int runDemo(const DemoArgs& args) {
     bumper.take([&](const msg::BumperEvent&) { ++bumper_hits; });
     // Both heads' clouds of this frame (lock-step with perception too).
     int heads = 0;
-    const auto cloud_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    const auto cloud_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
     while (heads < 2 && std::chrono::steady_clock::now() < cloud_deadline) {
       auto add = [&](const msg::PointCloud2& m) {
         if (std::abs(runtime::toSeconds(m.header.stamp) - sim_time) > 1e-3) return;

@@ -129,6 +129,8 @@ Status SimService::activate(runtime::ServiceContext& context) {
 void SimService::tick() {
   if (finished_) return;
   const double frame_interval = 1.0 / config_.camera_rate_hz;
+  // Lock-step needs its consumer: hold the first frame until one is there.
+  if (config_.stepped && frame_step_ == 0 && step_reader_->matchedWriters() == 0) return;
   if (config_.stepped || config_.rate == 0.0) {
     advanceTo(sim_->simTime() + frame_interval);
     return;
