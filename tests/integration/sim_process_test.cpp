@@ -49,7 +49,7 @@ struct Stamps {
 };
 
 TEST_F(SimProcessTest, CuldesacStreamsEverySensorAtItsRateAndBumpsTheBales) {
-  start("scenario: culdesac\nwidth: 160\nheight: 120\ncamera_rate_hz: 5\nodom_rate_hz: 50\nimu_rate_hz: 100\n"
+  start("scenario: culdesac\nwidth: 96\nheight: 72\ncamera_rate_hz: 2\nodom_rate_hz: 50\nimu_rate_hz: 100\n"
         "ground_truth_rate_hz: 0.2\n",
         {"--stepped"});
   const bus::QosOptions sensor{bus::QosProfile::kSensor, 64};
@@ -73,7 +73,7 @@ TEST_F(SimProcessTest, CuldesacStreamsEverySensorAtItsRateAndBumpsTheBales) {
   double fx = 0, baseline_px = 0;
   auto drain = [&] {
     left_image.take([&](const msg::Image& m) {
-      EXPECT_EQ(m.width, 160u);
+      EXPECT_EQ(m.width, 96u);
       EXPECT_STREQ(m.encoding, "rgb8");
       stamps["image"].t.push_back(runtime::toSeconds(m.header.stamp));
     });
@@ -93,9 +93,10 @@ TEST_F(SimProcessTest, CuldesacStreamsEverySensorAtItsRateAndBumpsTheBales) {
   };
 
   // Drive at full speed towards the goal; the U of bales is in the way. Stop
-  // a few frames after the first hit.
+  // a few frames after the first hit. Small images at 2 Hz keep this quick
+  // even in the sanitizer build.
   int frames = 0, frames_after_hit = 0;
-  const auto deadline = std::chrono::steady_clock::now() + seconds(240);
+  const auto deadline = std::chrono::steady_clock::now() + seconds(270);
   while (frames < 250 && frames_after_hit < 5 && std::chrono::steady_clock::now() < deadline) {
     std::optional<std::uint64_t> last_tick;
     test::waitUntil([&] {
@@ -115,9 +116,9 @@ TEST_F(SimProcessTest, CuldesacStreamsEverySensorAtItsRateAndBumpsTheBales) {
 
   // Rates in sim time.
   ASSERT_GE(stamps["image"].t.size(), 20u);
-  EXPECT_NEAR(stamps["image"].meanInterval(), 0.2, 0.01);
+  EXPECT_NEAR(stamps["image"].meanInterval(), 0.5, 0.01);
   EXPECT_EQ(stamps["image"].t.size(), stamps["image_right_head"].t.size());
-  EXPECT_NEAR(stamps["camera_info"].meanInterval(), 0.2, 0.01);
+  EXPECT_NEAR(stamps["camera_info"].meanInterval(), 0.5, 0.01);
   EXPECT_NEAR(stamps["odom"].meanInterval(), 0.02, 0.002);
   EXPECT_NEAR(stamps["imu"].meanInterval(), 0.01, 0.001);
   // Rectified right camera: P[3] = -fx * 0.11 m.
