@@ -3,3 +3,7 @@
 farsight_add_executable(farsight-bench-bus
   SOURCES bus_bench.cpp
   DEPS farsight::runtime)
+
+farsight_add_executable(farsight-bench-stereo-service
+  SOURCES stereo_service_bench.cpp
+  DEPS farsight::stereo_dds farsight::sim_dds opencv_calib3d opencv_imgproc)
