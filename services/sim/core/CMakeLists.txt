@@ -26,7 +26,3 @@ target_compile_options(farsight_sim_core PRIVATE -fno-math-errno $<$<CONFIG:RelW
 target_compile_definitions(farsight_sim_core PUBLIC
   FARSIGHT_SIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../scenarios")
 
-# Developer tool: writes <name>_left.png and <name>_ground_truth.png.
-farsight_add_executable(farsight-sim-snapshot
-  SOURCES snapshot_main.cpp
-  DEPS farsight::sim_core)

@@ -16,11 +16,6 @@ farsight_add_library(stereo_core
   PRIVATE_DEPS
     opencv_imgcodecs opencv_ximgproc)
 
-# Development stand-in for `farsight eval stereo*` (tools/farsight/cmd_eval_stereo.cpp).
-farsight_add_executable(farsight-stereo-eval
-  SOURCES tools/stereo_eval_main.cpp ${PROJECT_SOURCE_DIR}/tools/farsight/cmd_eval_stereo.cpp
-  DEPS farsight::stereo_core opencv_imgcodecs CLI11::CLI11 yaml-cpp)
-
 # Stage timings next to bare cv::StereoSGBM (key=value output).
 farsight_add_executable(farsight-bench-stereo
   SOURCES bench/bench_stereo.cpp
