@@ -1,5 +1,5 @@
 # Conversions between bus messages of shared ROS types and core types
 # (cv::Mat, Eigen), used by every service's dds/ adapter.
 farsight_add_library(convert
-  SOURCES image.cpp point_cloud.cpp pose.cpp transforms.cpp
+  SOURCES camera_info.cpp image.cpp point_cloud.cpp pose.cpp transforms.cpp
   PUBLIC_DEPS farsight::bus farsight::core Eigen3::Eigen opencv_core)

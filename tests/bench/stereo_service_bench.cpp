@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       cv::Mat left_bgr, right_bgr;  // decode: as the service does (view + RGB -> BGR copy)
       cv::cvtColor(*convert::imageView(left_msg), left_bgr, cv::COLOR_RGB2BGR);
       cv::cvtColor(*convert::imageView(right_msg), right_bgr, cv::COLOR_RGB2BGR);
-      auto calibration = stereo::calibrationFromCameraInfo(li, ri, 0.8);
+      auto calibration = stereo::calibrationFromCameras(convert::fromCameraInfoMsg(li), convert::fromCameraInfoMsg(ri), 0.8);
       const double t_decode = msSince(t0);
       const auto t1 = Clock::now();
       auto result = head->process(left_bgr, right_bgr, *calibration, f.camera.T_base_camera.cast<float>(), f.stamp_s);

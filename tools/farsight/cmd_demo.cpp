@@ -109,8 +109,7 @@ class StereoMap {
 };
 
 int runDemo(const DemoArgs& args) {
-  auto scenario = sim::loadBundledScenario(args.scenario);
-  if (!scenario && std::filesystem::exists(args.scenario)) scenario = sim::loadScenario(args.scenario);
+  auto scenario = sim::loadScenarioByNameOrPath(args.scenario);
   if (!scenario) {
     std::fprintf(stderr, "farsight demo: %s\n", scenario.error().message.c_str());
     return 1;

@@ -20,8 +20,7 @@ void addSimSnapshotCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->scenario, "Bundled scenario name or scenario YAML file")->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (created)")->capture_default_str();
   cmd->callback([args] {
-    const bool is_file = args->scenario.find('/') != std::string::npos || args->scenario.ends_with(".yaml");
-    auto scenario = is_file ? sim::loadScenario(args->scenario) : sim::loadBundledScenario(args->scenario);
+    auto scenario = sim::loadScenarioByNameOrPath(args->scenario);
     if (!scenario) {
       std::fprintf(stderr, "farsight sim-snapshot: %s\n", scenario.error().message.c_str());
       throw CLI::RuntimeError(1);

@@ -6,6 +6,7 @@
 
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
+#include "common/convert/camera_info.hpp"
 #include "common/convert/image.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/convert/pose.hpp"
@@ -18,22 +19,9 @@ constexpr const char* kRgbdFrame = "rgbd_camera_optical_frame";
 
 msg::CameraInfo cameraInfo(const Intrinsics& k, int width, int height, double tx, const std::string& frame,
                            double stamp_s, std::vector<double>& d) {
-  static const std::string kModel = "plumb_bob";
-  msg::CameraInfo info{};
-  info.header.stamp = runtime::toTime(stamp_s);
-  info.header.frame_id = bus::borrow(frame);
-  info.width = static_cast<std::uint32_t>(width);
-  info.height = static_cast<std::uint32_t>(height);
-  info.distortion_model = bus::borrow(kModel);
-  d.assign(5, 0.0);
-  bus::borrow(info.d, d);
-  const double K[9] = {k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1};
-  const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  const double P[12] = {k.fx, 0, k.cx, tx, 0, k.fy, k.cy, 0, 0, 0, 1, 0};
-  std::copy(std::begin(K), std::end(K), info.k);
-  std::copy(std::begin(R), std::end(R), info.r);
-  std::copy(std::begin(P), std::end(P), info.p);
-  return info;
+  const convert::RectifiedCamera camera{static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
+                                        k.fx, k.fy, k.cx, k.cy, tx};
+  return convert::toCameraInfoMsg(camera, frame, runtime::toTime(stamp_s), d);
 }
 
 }  // namespace

@@ -562,4 +562,9 @@ Result<Scenario> loadBundledScenario(const std::string& name) {
   return loadScenario(bundledScenarioDir() + "/" + name + ".yaml");
 }
 
+Result<Scenario> loadScenarioByNameOrPath(const std::string& name_or_path) {
+  const bool is_path = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".yaml");
+  return is_path ? loadScenario(name_or_path) : loadBundledScenario(name_or_path);
+}
+
 }  // namespace farsight::sim

@@ -132,4 +132,8 @@ Result<Scenario> loadScenario(const std::string& path);
 std::string bundledScenarioDir();
 Result<Scenario> loadBundledScenario(const std::string& name);
 
+// What a user types for a scenario: a path (contains '/' or ends in .yaml)
+// is loaded as a file, anything else as a bundled name.
+Result<Scenario> loadScenarioByNameOrPath(const std::string& name_or_path);
+
 }  // namespace farsight::sim

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/bus/sequence.hpp"
+#include "common/convert/camera_info.hpp"
 #include "common/convert/pose.hpp"
 #include "common/runtime/clock.hpp"
 
@@ -10,26 +11,11 @@ namespace farsight::sim {
 
 msg::CameraInfo toCameraInfo(const CameraModel& camera, bool right, const std::string& frame_id, double stamp_s,
                              std::vector<double>& distortion_storage) {
-  static const std::string kPlumbBob = "plumb_bob";
-  msg::CameraInfo info{};
-  info.header.stamp = runtime::toTime(stamp_s);
-  info.header.frame_id = bus::borrow(frame_id);
-  info.width = static_cast<std::uint32_t>(camera.width);
-  info.height = static_cast<std::uint32_t>(camera.height);
-  info.distortion_model = bus::borrow(kPlumbBob);
-  distortion_storage.assign(5, 0.0);  // rectified: no distortion
-  bus::borrow(info.d, distortion_storage);
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      info.k[3 * r + c] = camera.K(r, c);
-      info.r[3 * r + c] = r == c ? 1.0 : 0.0;
-    }
-  }
   const auto& P = right ? camera.P_right : camera.P_left;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 4; ++c) info.p[4 * r + c] = P(r, c);
-  }
-  return info;
+  const convert::RectifiedCamera rectified{static_cast<std::uint32_t>(camera.width),
+                                           static_cast<std::uint32_t>(camera.height),
+                                           P(0, 0), P(1, 1), P(0, 2), P(1, 2), P(0, 3)};
+  return convert::toCameraInfoMsg(rectified, frame_id, runtime::toTime(stamp_s), distortion_storage);
 }
 
 msg::Odometry toMsg(const Odometry& odom, const std::string& odom_frame, const std::string& base_frame) {

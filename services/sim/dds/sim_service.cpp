@@ -65,8 +65,7 @@ void SimService::configure(const runtime::ConfigReader& config) {
 
 Status SimService::activate(runtime::ServiceContext& context) {
   context_ = &context;
-  const bool is_file = config_.scenario.find('/') != std::string::npos || config_.scenario.ends_with(".yaml");
-  Result<Scenario> scenario = is_file ? loadScenario(config_.scenario) : loadBundledScenario(config_.scenario);
+  Result<Scenario> scenario = loadScenarioByNameOrPath(config_.scenario);
   if (!scenario) return scenario.error();
   SimConfig sim_config;
   sim_config.cameras.width = config_.width;

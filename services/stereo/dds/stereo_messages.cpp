@@ -6,25 +6,25 @@
 
 namespace farsight::stereo {
 
-Result<StereoCalibration> calibrationFromCameraInfo(const msg::CameraInfo& left, const msg::CameraInfo& right,
-                                                    double min_depth_m) {
+Result<StereoCalibration> calibrationFromCameras(const convert::RectifiedCamera& left,
+                                                 const convert::RectifiedCamera& right, double min_depth_m) {
   if (left.width != right.width || left.height != right.height) {
     return makeError("left and right camera_info sizes differ (" + std::to_string(left.width) + "x" +
                      std::to_string(left.height) + " vs " + std::to_string(right.width) + "x" +
                      std::to_string(right.height) + ")");
   }
   StereoCalibration c;
-  c.fx_px = left.p[0];
-  c.fy_px = left.p[5];
-  c.cx_px = left.p[2];
-  c.cy_px = left.p[6];
+  c.fx_px = left.fx;
+  c.fy_px = left.fy;
+  c.cx_px = left.cx;
+  c.cy_px = left.cy;
   if (!(c.fx_px > 0.0) || !(c.fy_px > 0.0)) return makeError("camera_info P has a non-positive focal length");
-  c.baseline_m = -right.p[3] / right.p[0];
+  c.baseline_m = -right.tx / right.fx;
   if (!(c.baseline_m > 0.0) || !std::isfinite(c.baseline_m)) {
     return makeError("right camera_info P[3] gives baseline " + std::to_string(c.baseline_m) +
                      " m: expected Tx = -fx * baseline < 0");
   }
-  c.doffs_px = right.p[2] - left.p[2];
+  c.doffs_px = right.cx - left.cx;
   c.min_disparity_px = 0;
   c.max_disparity_px = static_cast<int>(std::ceil(c.fx_px * c.baseline_m / min_depth_m - c.doffs_px));
   if (Status s = c.validate(); !s) return s.error();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "common/bus/messages.hpp"
+#include "common/convert/camera_info.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "services/stereo/core/ground_plane.hpp"
 #include "services/stereo/core/point_cloud.hpp"
@@ -13,13 +14,12 @@
 
 namespace farsight::stereo {
 
-// Rectified calibration from the left and right CameraInfo (P matrices):
-// fx = P[0], fy = P[5], cx = P[2], cy = P[6], baseline = -P_right[3] / fx,
-// doffs = cx_right - cx_left. The disparity range covers depths from
-// min_depth_m out. Errors: sizes that differ, a zero or negative baseline,
-// non-positive focal length.
-Result<StereoCalibration> calibrationFromCameraInfo(const msg::CameraInfo& left, const msg::CameraInfo& right,
-                                                    double min_depth_m);
+// Rectified calibration from the left and right cameras' CameraInfo
+// projections: baseline = -tx_right / fx_right, doffs = cx_right - cx_left.
+// The disparity range covers depths from min_depth_m out. Errors: sizes that
+// differ, a zero or negative baseline, non-positive focal length.
+Result<StereoCalibration> calibrationFromCameras(const convert::RectifiedCamera& left,
+                                                 const convert::RectifiedCamera& right, double min_depth_m);
 
 // stereo_msgs/DisparityImage borrowing `disparity_px` (CV_32FC1, continuous).
 msg::DisparityImage toMsg(const cv::Mat& disparity_px, const StereoCalibration& calibration,

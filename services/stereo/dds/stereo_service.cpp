@@ -80,14 +80,8 @@ Status StereoService::activate(runtime::ServiceContext& context) {
 
   auto& d = context.dispatcher();
   // Camera info before images within one wake-up: subscription order is drain order.
-  auto keep_info = [](std::optional<CameraInfoCopy>& slot) {
-    return [&slot](const msg::CameraInfo& info) {
-      CameraInfoCopy copy;
-      copy.width = info.width;
-      copy.height = info.height;
-      std::copy(std::begin(info.p), std::end(info.p), copy.p);
-      slot = copy;
-    };
+  auto keep_info = [](std::optional<convert::RectifiedCamera>& slot) {
+    return [&slot](const msg::CameraInfo& info) { slot = convert::fromCameraInfoMsg(info); };
   };
   d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
     if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
@@ -150,14 +144,7 @@ void StereoService::processPair(PendingImage left, PendingImage right) {
                              " differs from camera_info " + std::to_string(left_info_->width) + "x" +
                              std::to_string(left_info_->height));
   }
-  msg::CameraInfo li{}, ri{};
-  li.width = left_info_->width;
-  li.height = left_info_->height;
-  ri.width = right_info_->width;
-  ri.height = right_info_->height;
-  std::copy(std::begin(left_info_->p), std::end(left_info_->p), li.p);
-  std::copy(std::begin(right_info_->p), std::end(right_info_->p), ri.p);
-  auto calibration = calibrationFromCameraInfo(li, ri, config_.min_depth_m);
+  auto calibration = calibrationFromCameras(*left_info_, *right_info_, config_.min_depth_m);
   if (!calibration) throw std::runtime_error(calibration.error().message);
 
   Eigen::Isometry3f T_base_camera;

@@ -21,6 +21,7 @@
 
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
+#include "common/convert/camera_info.hpp"
 #include "common/convert/transforms.hpp"
 #include "common/runtime/service.hpp"
 #include "services/stereo/core/stereo_config.hpp"
@@ -62,10 +63,6 @@ class StereoService : public runtime::Service {
     msg::Time stamp{};
     std::string frame_id;
   };
-  struct CameraInfoCopy {
-    std::uint32_t width = 0, height = 0;
-    double p[12] = {};
-  };
 
   void onImage(const msg::Image& image, bool right);
   void processPair(PendingImage left, PendingImage right);
@@ -79,7 +76,7 @@ class StereoService : public runtime::Service {
   // side by side (all lefts, then all rights) still pairs up.
   static constexpr std::size_t kMaxPending = 8;
   std::deque<PendingImage> left_, right_;
-  std::optional<CameraInfoCopy> left_info_, right_info_;
+  std::optional<convert::RectifiedCamera> left_info_, right_info_;
 
   std::unique_ptr<bus::Reader<msg::Image>> left_reader_, right_reader_;
   std::unique_ptr<bus::Reader<msg::CameraInfo>> left_info_reader_, right_info_reader_;

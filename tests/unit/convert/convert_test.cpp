@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/convert/camera_info.hpp"
 #include "common/convert/image.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/convert/pose.hpp"
@@ -89,6 +90,22 @@ TEST(PointCloudConversion, NeedsCoordinates) {
   auto r = readCloud(m);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("lacks an x, y or z"), std::string::npos);
+}
+
+TEST(CameraInfoConversion, RectifiedProjectionRoundTrips) {
+  const RectifiedCamera right{320, 240, 261.4, 261.4, 159.5, 119.5, -261.4 * 0.11};
+  std::vector<double> d;
+  const msg::CameraInfo info = toCameraInfoMsg(right, "optical", msg::Time{1, 2}, d);
+  EXPECT_EQ(info.k[0], 261.4);
+  EXPECT_EQ(info.r[4], 1.0);
+  EXPECT_EQ(info.p[3], -261.4 * 0.11);
+  EXPECT_EQ(info.d._length, 5u);
+  EXPECT_STREQ(info.distortion_model, "plumb_bob");
+  const RectifiedCamera back = fromCameraInfoMsg(info);
+  EXPECT_EQ(back.width, 320u);
+  EXPECT_EQ(back.cx, 159.5);
+  EXPECT_EQ(back.cy, 119.5);
+  EXPECT_EQ(back.tx, right.tx);
 }
 
 }  // namespace
