@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Protobuf 3.21 REQUIRED)  # model files, data sets, snapshots
 
 # Version and build identity shown by every binary's --version.
 execute_process(COMMAND git describe --always --dirty --tags

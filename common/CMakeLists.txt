@@ -3,6 +3,7 @@
 #   config   - YAML files into Config structs, errors naming the key (no DDS: cores use it too)
 #   bus      - RAII C++ layer over the Cyclone DDS C API (the only code that calls dds_*)
 #   runtime  - config, logging, lifecycle, signals, health: what every service binary runs on
+#   grid     - cell indices of the odom/map grids and the cost scale (H 0-255, Nav2, OccupancyGrid)
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
@@ -10,4 +11,5 @@ target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generat
 add_subdirectory(config)
 add_subdirectory(bus)
 add_subdirectory(runtime)
+add_subdirectory(grid)
 add_subdirectory(convert)
