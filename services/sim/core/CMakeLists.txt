@@ -12,7 +12,7 @@ farsight_add_library(sim_core
     simulator.cpp
     snapshot.cpp
   PUBLIC_DEPS
-    farsight::core
+    farsight::core farsight::grid
     Eigen3::Eigen
     opencv_core
   PRIVATE_DEPS

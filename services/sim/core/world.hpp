@@ -20,16 +20,17 @@
 #include <opencv2/core.hpp>
 
 #include "common/core/result.hpp"
+#include "common/grid/cost.hpp"
 #include "services/sim/core/noise.hpp"
 #include "services/sim/core/scenario.hpp"
 
 namespace farsight::sim {
 
 // Cost scale of H §II (25 low, 100 intermediate, 150 high, 255 lethal).
-inline constexpr std::uint8_t kCostLow = 25;
-inline constexpr std::uint8_t kCostIntermediate = 100;
-inline constexpr std::uint8_t kCostHigh = 150;
-inline constexpr std::uint8_t kCostLethal = 255;
+using grid::kCostLow;
+using grid::kCostIntermediate;
+using grid::kCostHigh;
+using grid::kCostLethal;
 
 // What occupies a map point. The first six mirror TerrainType.
 enum class SemanticClass : std::uint8_t {
