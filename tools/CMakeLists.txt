@@ -1,1 +1,2 @@
+add_subdirectory(offline)
 add_subdirectory(farsight)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -56,15 +57,23 @@ class RansacWedgeEstimator final : public GroundPlaneEstimator {
     // how many frames came before (replays and tests reproduce it exactly).
     rng_.seed(w.seed);
     std::uniform_int_distribution<std::size_t> pick(0, wedge.size() - 1);
+    // MSAC scoring (Torr & Zisserman): each point costs its squared distance,
+    // truncated at the threshold. Unlike counting inliers it prefers the
+    // candidate that fits the ground best among those that reach as many
+    // points, which keeps the plane from tilting to graze obstacle bases.
+    const float threshold_sq = threshold * threshold;
     std::optional<Plane> best;
-    std::size_t best_count = 0;
+    double best_cost = std::numeric_limits<double>::infinity();
     for (int it = 0; it < w.iterations; ++it) {
       auto candidate = planeThrough(wedge[pick(rng_)], wedge[pick(rng_)], wedge[pick(rng_)]);
       if (!candidate || candidate->normal_base.z() < cos_max_tilt) continue;
-      std::size_t count = 0;
-      for (const auto& p : wedge) count += std::abs(candidate->signedDistance(p)) <= threshold;
-      if (count > best_count) {
-        best_count = count;
+      double cost = 0.0;
+      for (const auto& p : wedge) {
+        const float d = candidate->signedDistance(p);
+        cost += std::min(d * d, threshold_sq);
+      }
+      if (cost < best_cost) {
+        best_cost = cost;
         best = candidate;
       }
     }

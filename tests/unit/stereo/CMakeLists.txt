@@ -12,3 +12,11 @@ farsight_add_test(stereo_core_test
   DEPS farsight::stereo_core yaml-cpp
   LABELS unit stereo
   TIMEOUT 300)
+
+# Ground plane on simulator frames of a planar world (sim and stereo cores in
+# one process, tools/offline).
+farsight_add_test(stereo_sim_plane_test
+  SOURCES ground_plane_sim_test.cpp
+  DEPS farsight::offline_pipeline
+  LABELS unit
+  TIMEOUT 120)
