@@ -9,15 +9,23 @@
 namespace farsight::convert {
 
 OutgoingCloud::OutgoingCloud(const std::vector<ColoredPoint>& points, std::string frame_id, msg::Time stamp)
-    : data_(points.size() * 16), fields_(4), frame_id_(std::move(frame_id)), stamp_(stamp), count_(points.size()) {
+    : data_(points.size() * 16), frame_id_(std::move(frame_id)), stamp_(stamp), count_(points.size()) {
   initFields();
   for (std::size_t i = 0; i < points.size(); ++i) put(i, points[i].position, points[i].r, points[i].g, points[i].b);
 }
 
 OutgoingCloud::OutgoingCloud(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
-                             std::string frame_id, msg::Time stamp)
-    : data_(n * 16), fields_(4), frame_id_(std::move(frame_id)), stamp_(stamp), count_(n) {
+                             std::string frame_id, msg::Time stamp) {
   initFields();
+  assign(n, positions, rgb_triplets, frame_id, stamp);
+}
+
+void OutgoingCloud::assign(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
+                           const std::string& frame_id, msg::Time stamp) {
+  data_.resize(n * 16);  // keeps capacity: no reallocation once the largest cloud was seen
+  frame_id_ = frame_id;
+  stamp_ = stamp;
+  count_ = n;
   for (std::size_t i = 0; i < n; ++i) {
     put(i, positions[i], rgb_triplets[3 * i], rgb_triplets[3 * i + 1], rgb_triplets[3 * i + 2]);
   }
@@ -40,6 +48,7 @@ void OutgoingCloud::put(std::size_t i, const Eigen::Vector3f& p, std::uint8_t r,
 }
 
 const msg::PointCloud2& OutgoingCloud::message() {
+  initFields();  // field names borrow names_, whose storage may have moved with this object
   message_ = msg::PointCloud2{};
   message_.header.stamp = stamp_;
   message_.header.frame_id = bus::borrow(frame_id_);

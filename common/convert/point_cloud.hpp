@@ -18,13 +18,24 @@ struct ColoredPoint {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
+// An unorganised cloud (height 1). A publisher that keeps one OutgoingCloud
+// and assign()s every frame reuses its buffer: no allocation or page faults
+// per frame once the largest cloud has been seen.
 class OutgoingCloud {
  public:
-  // An unorganised cloud (height 1) of `points` in `frame_id`.
+  OutgoingCloud() { initFields(); }
+  // `points` in `frame_id`.
   OutgoingCloud(const std::vector<ColoredPoint>& points, std::string frame_id, msg::Time stamp);
   // From parallel arrays: n positions and n packed r, g, b byte triplets.
   OutgoingCloud(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
                 std::string frame_id, msg::Time stamp);
+  // As the array constructor, reusing this cloud's storage.
+  void assign(std::size_t n, const Eigen::Vector3f* positions, const std::uint8_t* rgb_triplets,
+              const std::string& frame_id, msg::Time stamp);
+  OutgoingCloud(const OutgoingCloud&) = delete;  // message() borrows members
+  OutgoingCloud& operator=(const OutgoingCloud&) = delete;
+  OutgoingCloud(OutgoingCloud&&) = default;
+  OutgoingCloud& operator=(OutgoingCloud&&) = default;
   // Valid while this object lives and is not moved.
   const msg::PointCloud2& message();
   std::size_t size() const { return count_; }
@@ -34,7 +45,7 @@ class OutgoingCloud {
   void put(std::size_t i, const Eigen::Vector3f& p, std::uint8_t r, std::uint8_t g, std::uint8_t b);
   std::vector<std::uint8_t> data_;
   std::vector<std::string> names_{"x", "y", "z", "rgb"};
-  std::vector<msg::PointField> fields_;
+  std::vector<msg::PointField> fields_ = std::vector<msg::PointField>(4);
   std::string frame_id_;
   msg::Time stamp_{};
   std::size_t count_ = 0;

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
     }());
     if (!head) return 1;
 
-    std::vector<double> decode_ms, process_ms, encode_ms, total_ms, bare_ms;
+    convert::OutgoingCloud near_cloud, full_cloud;  // reused across frames, as the service does
+    std::vector<double> decode_ms, process_ms, encode_ms, total_ms, bare_ms, sgbm_ms, fill_ms, median_ms, cloud_ms, plane_ms;
     std::size_t points = 0;
     for (int r = 0; r < reps; ++r) {
       const sim::StereoFrame& f = frames[static_cast<std::size_t>(r) % frames.size()];
@@ -105,8 +106,8 @@ int main(int argc, char** argv) {
       msg::Header header{left_msg.header.stamp, const_cast<char*>(frame_id.c_str())};
       volatile std::size_t sink = 0;
       sink = sink + stereo::toMsg(result->disparity.disparity_px, *calibration, header).image.data._length;
-      auto near_cloud = stereo::toCloud(result->clouds->in_range_base, base, header.stamp);
-      auto full_cloud = stereo::toCloud(result->clouds->full_base, base, header.stamp);
+      stereo::toCloud(result->clouds->in_range_base, base, header.stamp, near_cloud);
+      stereo::toCloud(result->clouds->full_base, base, header.stamp, full_cloud);
       sink = sink + near_cloud.message().data._length + full_cloud.message().data._length;
       sink = sink + stereo::toMsg(result->ground_plane, stereo::GroundPlaneMethod::kRansacWedge, header).inlier_count;
       const double t_encode = msSince(t2);
@@ -122,6 +123,11 @@ int main(int argc, char** argv) {
       bare_ms.push_back(msSince(t3));
 
       decode_ms.push_back(t_decode);
+      sgbm_ms.push_back(result->disparity.timings.prepare_ms + result->disparity.timings.sgbm_ms);
+      fill_ms.push_back(result->disparity.timings.hole_fill_ms);
+      median_ms.push_back(result->disparity.timings.median_ms);
+      cloud_ms.push_back(result->cloud_ms);
+      plane_ms.push_back(result->ground_plane_ms);
       process_ms.push_back(t_process);
       encode_ms.push_back(t_encode);
       total_ms.push_back(t_decode + t_process + t_encode);
@@ -131,6 +137,8 @@ int main(int argc, char** argv) {
                 "service_hz=%.1f bare_sgbm_ms=%.2f ratio_to_bare=%.2f cloud_points=%zu\n",
                 w, h, reps, median(decode_ms), median(process_ms), median(encode_ms), total, 1000.0 / total, bare,
                 total / bare, points);
+    std::printf("size=%dx%d stages sgbm_ms=%.2f hole_fill_ms=%.2f median_ms=%.2f cloud_ms=%.2f plane_ms=%.2f\n", w, h,
+                median(sgbm_ms), median(fill_ms), median(median_ms), median(cloud_ms), median(plane_ms));
   }
   return 0;
 }

@@ -62,14 +62,16 @@ class RansacWedgeEstimator final : public GroundPlaneEstimator {
     // candidate that fits the ground best among those that reach as many
     // points, which keeps the plane from tilting to graze obstacle bases.
     const float threshold_sq = threshold * threshold;
+    const std::size_t score_stride =
+        wedge.size() / static_cast<std::size_t>(std::max(1, w.max_score_points)) + 1;
     std::optional<Plane> best;
     double best_cost = std::numeric_limits<double>::infinity();
     for (int it = 0; it < w.iterations; ++it) {
       auto candidate = planeThrough(wedge[pick(rng_)], wedge[pick(rng_)], wedge[pick(rng_)]);
       if (!candidate || candidate->normal_base.z() < cos_max_tilt) continue;
       double cost = 0.0;
-      for (const auto& p : wedge) {
-        const float d = candidate->signedDistance(p);
+      for (std::size_t i = 0; i < wedge.size(); i += score_stride) {
+        const float d = candidate->signedDistance(wedge[i]);
         cost += std::min(d * d, threshold_sq);
       }
       if (cost < best_cost) {
@@ -174,6 +176,7 @@ Status GroundPlaneConfig::validate() const {
     return makeError("ground_plane.wedge.half_angle_deg: must be in (0, 90)");
   }
   if (wedge.iterations < 1) return makeError("ground_plane.wedge.iterations: must be >= 1");
+  if (wedge.max_score_points < 3) return makeError("ground_plane.wedge.max_score_points: must be >= 3");
   if (!(hough.max_angle_deg > 0.0 && hough.max_angle_deg < 60.0)) {
     return makeError("ground_plane.hough.max_angle_deg: must be in (0, 60)");
   }

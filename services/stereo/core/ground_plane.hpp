@@ -51,6 +51,9 @@ struct GroundPlaneConfig {
     Eigen::Vector3f control_point_base = Eigen::Vector3f::Zero();  // centre of the front wheels on the ground
     double half_angle_deg = 15.0;
     int iterations = 200;
+    // Candidates are scored on an even subsample of the wedge points of at
+    // most this size (the least-squares refinement uses them all).
+    int max_score_points = 3000;
     std::uint32_t seed = 42;  // RANSAC generator, reseeded every frame
   } wedge;
   struct Hough {  // N §IV.B

@@ -58,6 +58,7 @@ Result<GroundPlaneConfig> groundPlaneConfigFromYaml(const YAML::Node& node, Grou
     }
     FARSIGHT_TRY(readScalar(w, "half_angle_deg", pw, c.wedge.half_angle_deg));
     FARSIGHT_TRY(readScalar(w, "iterations", pw, c.wedge.iterations));
+    FARSIGHT_TRY(readScalar(w, "max_score_points", pw, c.wedge.max_score_points));
     FARSIGHT_TRY(readScalar(w, "seed", pw, c.wedge.seed));
   }
   if (const YAML::Node h = node["hough"]) {

@@ -289,9 +289,9 @@ Status StereoCalibration::validate() const {
   return okStatus();
 }
 
-StereoPipelineConfig StereoPipelineConfig::fast() {
+StereoPipelineConfig StereoPipelineConfig::accurate() {
   StereoPipelineConfig c;
-  c.median.window_step_px = 2;
+  c.median.window_step_px = 1;
   return c;
 }
 
@@ -395,12 +395,12 @@ Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, Ster
     FARSIGHT_TRY(readScalar(root, "preset", "", preset));
     if (preset == "quality") {
       c = StereoPipelineConfig::quality();
-    } else if (preset == "fast") {
-      c = StereoPipelineConfig::fast();
+    } else if (preset == "accurate") {
+      c = StereoPipelineConfig::accurate();
     } else if (preset == "default") {
       c = StereoPipelineConfig{};
     } else {
-      return makeError("preset: unknown value '" + preset + "' (one of default, fast, quality)");
+      return makeError("preset: unknown value '" + preset + "' (one of default, accurate, quality)");
     }
   }
   if (const YAML::Node n = root["sgbm"]) {

@@ -115,22 +115,26 @@ struct StereoPipelineConfig {
     // disparity range exceeds edge_threshold_px, grown by dilate_px.
     double edge_threshold_px = 1.0;
     int dilate_px = 1;
-    int window_step_px = 1;  // kSparseWeighted: sample every n-th row/column of the window
+    // kSparseWeighted: sample every n-th row/column of the window. 2 is about
+    // 3x cheaper than 1 for mean bad-2 1.74 % vs 1.67 % on Middlebury, and
+    // is what keeps the service within 1.5x of bare SGBM on simulator frames.
+    int window_step_px = 2;
     double filled_weight = 1.0;  // kSparseWeighted: vote weight of hole-filled pixels, [0, 1]
   } median;
 
-  // Presets (YAML `preset:`). fast: the weighted median samples every other
-  // row/column of its window (about 3x cheaper, mean bad-2 1.74 % vs 1.67 %).
-  // quality: ximgproc weighted median over every pixel (radius 4, sigma 25):
-  // several times slower and, on Middlebury, no more accurate than default.
-  static StereoPipelineConfig fast();
+  // Presets (YAML `preset:`). accurate: the weighted median samples every
+  // row/column of its window (mean bad-2 1.67 % vs 1.74 %, about 3x the
+  // median's cost). quality: ximgproc weighted median over every pixel
+  // (radius 4, sigma 25): several times slower and, on Middlebury, no more
+  // accurate than default.
+  static StereoPipelineConfig accurate();
   static StereoPipelineConfig quality();
 
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
   Status validate() const;
 };
 
-// Overrides fields present in `node` (optional `preset: default|fast|quality`
+// Overrides fields present in `node` (optional `preset: default|accurate|quality`
 // applied first, then nested maps sgbm, lr_check, speckle, hole_fill, median). Unknown keys are errors so typos do not pass silently.
 Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
                                                     StereoPipelineConfig base = {});

@@ -52,10 +52,10 @@ msg::DisparityImage toMsg(const cv::Mat& disparity_px, const StereoCalibration& 
   return m;
 }
 
-convert::OutgoingCloud toCloud(const ColoredPointCloud& cloud, const std::string& frame_id, msg::Time stamp) {
+void toCloud(const ColoredPointCloud& cloud, const std::string& frame_id, msg::Time stamp, convert::OutgoingCloud& out) {
   static_assert(sizeof(Rgb8) == 3, "Rgb8 must be three packed bytes");
-  return convert::OutgoingCloud(cloud.size(), cloud.points_base.data(),
-                                reinterpret_cast<const std::uint8_t*>(cloud.colours.data()), frame_id, stamp);
+  out.assign(cloud.size(), cloud.points_base.data(), reinterpret_cast<const std::uint8_t*>(cloud.colours.data()),
+             frame_id, stamp);
 }
 
 msg::GroundPlane toMsg(const GroundPlaneResult& result, GroundPlaneMethod method, const msg::Header& header) {

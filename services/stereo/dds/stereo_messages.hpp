@@ -25,7 +25,8 @@ Result<StereoCalibration> calibrationFromCameras(const convert::RectifiedCamera&
 msg::DisparityImage toMsg(const cv::Mat& disparity_px, const StereoCalibration& calibration,
                           const msg::Header& header);
 
-convert::OutgoingCloud toCloud(const ColoredPointCloud& cloud, const std::string& frame_id, msg::Time stamp);
+// Fills `out` (reusing its buffer) with `cloud` as x, y, z, rgb.
+void toCloud(const ColoredPointCloud& cloud, const std::string& frame_id, msg::Time stamp, convert::OutgoingCloud& out);
 
 msg::GroundPlane toMsg(const GroundPlaneResult& result, GroundPlaneMethod method, const msg::Header& header);
 

@@ -166,11 +166,11 @@ void StereoService::processPair(PendingImage left, PendingImage right) {
   msg::Header camera_header{left.stamp, bus::borrow(left.frame_id)};
   msg::Header base_header{left.stamp, bus::borrow(base)};
   (void)disparity_writer_->write(toMsg(frame->disparity.disparity_px, *calibration, camera_header));
-  auto near_cloud = toCloud(clouds.in_range_base, base, left.stamp);
-  (void)points_writer_->write(near_cloud.message());
+  toCloud(clouds.in_range_base, base, left.stamp, near_cloud_);
+  (void)points_writer_->write(near_cloud_.message());
   if (config_.core.point_cloud.build_full) {
-    auto full_cloud = toCloud(clouds.full_base, base, left.stamp);
-    (void)points_full_writer_->write(full_cloud.message());
+    toCloud(clouds.full_base, base, left.stamp, full_cloud_);
+    (void)points_full_writer_->write(full_cloud_.message());
   }
   (void)ground_writer_->write(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
 }

@@ -22,6 +22,7 @@
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
 #include "common/convert/camera_info.hpp"
+#include "common/convert/point_cloud.hpp"
 #include "common/convert/transforms.hpp"
 #include "common/runtime/service.hpp"
 #include "services/stereo/core/stereo_config.hpp"
@@ -84,6 +85,7 @@ class StereoService : public runtime::Service {
   std::unique_ptr<bus::Writer<msg::DisparityImage>> disparity_writer_;
   std::unique_ptr<bus::Writer<msg::PointCloud2>> points_writer_, points_full_writer_;
   std::unique_ptr<bus::Writer<msg::GroundPlane>> ground_writer_;
+  convert::OutgoingCloud near_cloud_, full_cloud_;  // reused: no per-frame allocation of the clouds
 };
 
 }  // namespace farsight::stereo

@@ -177,9 +177,10 @@ median: {method: weighted, radius_px: 6, sigma: 10})"));
   EXPECT_NE(err("hole_fill: {method: magic}").find("hole_fill.method"), std::string::npos);
   EXPECT_NE(err("wls: {}").find("wls: unknown key"), std::string::npos);
   EXPECT_NE(err("preset: turbo").find("preset: unknown value"), std::string::npos);
-  auto fast = pipelineConfigFromYaml(YAML::Load("preset: fast"));
-  ASSERT_TRUE(fast.ok());
-  EXPECT_EQ(fast->median.window_step_px, 2);
+  auto accurate = pipelineConfigFromYaml(YAML::Load("preset: accurate"));
+  ASSERT_TRUE(accurate.ok());
+  EXPECT_EQ(accurate->median.window_step_px, 1);
+  EXPECT_EQ(StereoPipelineConfig{}.median.window_step_px, 2);
 }
 
 TEST(StereoCalibrationTest, YamlRequiredKeysAndValidation) {

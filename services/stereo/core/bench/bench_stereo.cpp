@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
   // Each refinement on its own on top of the raw matcher, to isolate its cost.
   std::vector<Named> variants;
   variants.push_back({"default", StereoPipelineConfig{}});
-  variants.push_back({"fast", StereoPipelineConfig::fast()});
+  variants.push_back({"accurate", StereoPipelineConfig::accurate()});
   variants.push_back({"quality", StereoPipelineConfig::quality()});
   variants.push_back({"raw", bareConfig()});
   {
