@@ -695,6 +695,8 @@ GroundTruth World::groundTruth(double x, double y) const {
   gt.slope_deg = std::atan(groundGradient(x, y).norm()) / kDegToRad;
   gt.slip = slipCurveFor(gt.terrain);
   gt.cost = std::max(terrainCost(gt.terrain), slopeCost(gt.slope_deg));
+  gt.geometric_cost = std::max(gt.terrain == TerrainType::TallGrass ? kCostIntermediate : kCostLow,
+                               slopeCost(gt.slope_deg));
   // A solid crossing the vertical band the robot body sweeps makes the point lethal.
   const double cs = config_.hash_cell_m;
   const int i = static_cast<int>(std::floor((x - scenario_.bounds_min_map.x()) / cs));
@@ -712,6 +714,7 @@ GroundTruth World::groundTruth(double x, double y) const {
     if (p.contains(o) || p.intersect(o, Eigen::Vector3d::UnitZ(), 0.0, band, t, n)) {
       gt.cls = p.cls;
       gt.cost = kCostLethal;
+      gt.geometric_cost = kCostLethal;
       break;
     }
   }

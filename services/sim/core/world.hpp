@@ -56,6 +56,10 @@ struct GroundTruth {
   TerrainType terrain = TerrainType::Grass;  // the ground under any obstacle
   int variant = 0;
   std::uint8_t cost = kCostLow;              // H scale
+  // What shape alone says, the truth a geometry classifier is trained on:
+  // solids lethal, slope classes, tall grass intermediate (it yields); terrain
+  // types that only look or slip different (sand, mud) stay low here.
+  std::uint8_t geometric_cost = kCostLow;
   double height_m = 0.0;                     // ground height (under grass and objects)
   double slope_deg = 0.0;                    // ground slope magnitude
   SlipCurve slip;
