@@ -64,6 +64,7 @@ VelocityCommand fromMsg(const msg::Twist& twist) { return VelocityCommand{twist.
 
 msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage) {
   storage.layer = "ground_truth";
+  storage.source = "sim";
   storage.frame = kMapFrame;
   const int w = grid.cost.cols, h = grid.cost.rows;
   storage.cost.assign(grid.cost.begin<std::uint8_t>(), grid.cost.end<std::uint8_t>());
@@ -76,6 +77,7 @@ msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& stora
   m.header.stamp = runtime::toTime(stamp_s);
   m.header.frame_id = bus::borrow(storage.frame);
   m.layer = bus::borrow(storage.layer);
+  m.source = bus::borrow(storage.source);
   m.resolution_m = static_cast<float>(grid.resolution_m);
   m.origin_ix = static_cast<std::int32_t>(std::lround(grid.origin_map.x() / grid.resolution_m));
   m.origin_iy = static_cast<std::int32_t>(std::lround(grid.origin_map.y() / grid.resolution_m));

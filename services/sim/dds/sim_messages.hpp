@@ -35,7 +35,7 @@ VelocityCommand fromMsg(const msg::Twist& twist);
 // cells flagged. The message borrows `storage`.
 struct CostGridStorage {
   std::vector<std::uint8_t> cost, flags;
-  std::string layer, frame;
+  std::string layer, source, frame;
 };
 msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage);
 
