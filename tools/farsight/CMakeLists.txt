@@ -5,6 +5,8 @@ farsight_add_executable(farsight
     cmd_eval_stereo.cpp
     cmd_health.cpp
     cmd_sim_snapshot.cpp
+    cmd_sim_test.cpp
+    closed_loop.cpp
     local_system.cpp
   DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -16,6 +16,7 @@ struct CommandGroups {
 void addHealthCommand(CLI::App& app);  // farsight health
 void addDemoCommand(CLI::App& app);    // farsight demo
 void addSimSnapshotCommand(CLI::App& app);  // farsight sim-snapshot
+void addSimTestCommand(CLI::App& app);      // farsight sim-test
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
 
 }  // namespace farsight::cli

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   farsight::cli::addEvalStereoCommands(*groups.eval);
   farsight::cli::addHealthCommand(app);
   farsight::cli::addSimSnapshotCommand(app);
+  farsight::cli::addSimTestCommand(app);
   farsight::cli::addDemoCommand(app);
 
   try {

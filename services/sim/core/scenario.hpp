@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,9 @@ struct Scenario {
   double start_yaw_deg = 0.0;
   Eigen::Vector2d goal_map{30.0, 0.0};
   std::vector<LightingKey> lighting{LightingKey{}};
+  // Evaluation only (farsight sim-test): a region the robot should never
+  // enter, such as the cul-de-sac of H §III.E. YAML `trap: <shape>`.
+  std::optional<Shape> trap;
 
   // Interpolated lighting at sim time t (held constant after the last key).
   LightingKey lightingAt(double time_s) const;

@@ -1,0 +1,205 @@
+#include "tools/farsight/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "common/bus/participant.hpp"
+#include "common/bus/reader.hpp"
+#include "common/bus/topics.hpp"
+#include "common/bus/writer.hpp"
+#include "common/convert/pose.hpp"
+#include "common/grid/cell_index.hpp"
+#include "common/grid/cost.hpp"
+#include "common/runtime/clock.hpp"
+#include "services/sim/core/scenario.hpp"
+#include "services/sim/core/simulator.hpp"
+#include "tools/farsight/local_system.hpp"
+
+namespace farsight::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The trap's walls: cells around the trap region (grown by 1.5 m) that the
+// world's truth makes lethal. "Fully marked" = at least 90 % of them are
+// lethal or high in the merged costmap (a few wall cells are always hidden
+// behind others).
+class TrapWatch {
+ public:
+  TrapWatch(const sim::Scenario& scenario, const sim::World& world, double resolution_m) : res_(resolution_m) {
+    if (!scenario.trap) return;
+    trap_ = *scenario.trap;
+    const double reach = 1.5 + std::max(trap_->radius_m, trap_->size_m.maxCoeff());
+    for (double x = trap_->center_map.x() - reach; x <= trap_->center_map.x() + reach; x += res_) {
+      for (double y = trap_->center_map.y() - reach; y <= trap_->center_map.y() + reach; y += res_) {
+        const Eigen::Vector2d p(x, y);
+        if (trap_->signedDistance(p) > 1.5) continue;
+        if (world.groundTruth(x, y).geometric_cost >= grid::kCostLethal) walls_.push_back(grid::cellOf(p, res_));
+      }
+    }
+  }
+  bool active() const { return trap_.has_value() && !walls_.empty(); }
+  bool contains(const Eigen::Vector2d& p_map) const { return trap_ && trap_->contains(p_map); }
+  double distance(const Eigen::Vector2d& p_map) const { return trap_ ? std::max(0.0, trap_->signedDistance(p_map)) : 0; }
+
+  // Share of wall cells the costmap marks high or lethal (Nav2 values).
+  double markedShare(const msg::Costmap& map) const {
+    if (walls_.empty()) return 0.0;
+    const auto& md = map.metadata;
+    int marked = 0;
+    for (const auto& c : walls_) {
+      const Eigen::Vector2d p = grid::cellCenter(c, res_);
+      const int mx = static_cast<int>(std::floor((p.x() - md.origin.position.x) / md.resolution));
+      const int my = static_cast<int>(std::floor((p.y() - md.origin.position.y) / md.resolution));
+      if (mx < 0 || my < 0 || mx >= static_cast<int>(md.size_x) || my >= static_cast<int>(md.size_y)) continue;
+      const std::uint8_t v = map.data._buffer[static_cast<std::size_t>(my) * md.size_x + static_cast<std::size_t>(mx)];
+      if (v != grid::kNav2Unknown && v >= grid::toNav2Cost(grid::kCostHigh, true, false)) ++marked;
+    }
+    return static_cast<double>(marked) / static_cast<double>(walls_.size());
+  }
+
+ private:
+  double res_;
+  std::optional<sim::Shape> trap_;
+  std::vector<grid::CellIndex> walls_;
+};
+
+std::string path(const std::string& dir, const std::string& file) { return (std::filesystem::path(dir) / file).string(); }
+
+}  // namespace
+
+Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
+  auto scenario = sim::loadScenarioByNameOrPath(config.scenario);
+  if (!scenario) return scenario.error();
+  auto world_sim = sim::Simulator::create(*scenario);  // truth for the trap's walls
+  if (!world_sim) return world_sim.error();
+  std::filesystem::create_directories(config.out_dir);
+  const bool all = config.layers == LayerSet::kAll;
+
+  // Every service's configuration, written where the user can read it.
+  const std::string sim_yaml = path(config.out_dir, "sim.yaml");
+  std::ofstream(sim_yaml) << "scenario: " << config.scenario << "\nstepped: true\nground_truth_rate_hz: 0\n"
+                          << "camera_rate_hz: " << config.camera_rate_hz << "\nwidth: " << config.width
+                          << "\nheight: " << config.height << "\nnoise_seed: " << config.run_seed << "\n";
+  const std::string geometry_yaml = path(config.out_dir, "geometry.yaml");
+  {
+    std::ofstream g(geometry_yaml);
+    g << "heads: [left, right]\n";
+    if (!config.model_path.empty()) g << "model_path: " << config.model_path << "\n";
+  }
+  const std::string map_yaml = path(config.out_dir, "map.yaml");
+  std::ofstream(map_yaml) << "layers: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
+                          << "frame_sources: "
+                          << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]"
+                                  : "[geometry:left, geometry:right]")
+                          << "\nsnapshot_dir: " << path(config.out_dir, "map-snapshots") << "\n";
+  const std::string planner_yaml = path(config.out_dir, "planner.yaml");
+  std::ofstream(planner_yaml) << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
+                              << "goal_tolerance_m: " << config.goal_tolerance_m << "\nplan_on: map_update\n";
+
+  LocalSystem system(config.domain, path(config.out_dir, "logs"));
+  system.start("sim", "farsight-sim", {"--config", sim_yaml});
+  system.start("stereo-left", "farsight-stereo", {"--head", "left"});
+  system.start("stereo-right", "farsight-stereo", {"--head", "right"});
+  system.start("geometry", "farsight-geometry", {"--config", geometry_yaml});
+  if (all) system.start("appearance", "farsight-appearance", {});
+  system.start("map", "farsight-map", {"--config", map_yaml});
+  system.start("planner", "farsight-planner", {"--config", planner_yaml});
+
+  bus::Participant participant(bus::ParticipantOptions{static_cast<dds_domainid_t>(config.domain), "farsight-sim-test"});
+  const bus::QosOptions event{bus::QosProfile::kEvent};
+  const bus::ReaderOptions deep{bus::QosOptions{bus::QosProfile::kSensor, 64}};
+  bus::Reader<msg::SimStep> tick(participant, topics::kSimTick, bus::ReaderOptions{event});
+  bus::Writer<msg::SimStep> step(participant, topics::kSimStep, event);
+  bus::Reader<msg::PoseStamped> truth(participant, topics::kGroundTruthPose, deep);
+  bus::Reader<msg::BumperEvent> bumper(participant, topics::kBumper, bus::ReaderOptions{event});
+  bus::Reader<msg::Path> plan(participant, topics::kPlan, deep);
+  bus::Reader<msg::Twist> cmd_vel(participant, topics::kCmdVel, deep);
+  bus::Reader<msg::Costmap> costmap(participant, topics::kGlobalCostmap,
+                                    bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState}});
+  if (!step.waitForReaders(1, std::chrono::seconds(60)) || !plan.waitForWriters(1, std::chrono::seconds(60))) {
+    return makeError("the services did not come up within 60 s; see " + system.logDir());
+  }
+
+  ClosedLoopResult result;
+  const TrapWatch trap(*scenario, world_sim->world(), 0.2);
+  Eigen::Vector2d xy = scenario->start_map;
+  msg::Twist last_cmd{};
+  const auto wall_start = Clock::now();
+  std::uint64_t plans_seen = 0, cmds_seen = 0;
+  result.outcome = "time limit";
+  while (true) {
+    std::optional<msg::SimStep> frame;
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    while (!frame && Clock::now() < deadline) {
+      tick.take([&](const msg::SimStep& s) { frame = s; });
+      if (!frame) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!frame) {
+      result.outcome = "simulator stopped answering";
+      break;
+    }
+    if (const auto gone = system.exited(); !gone.empty()) {
+      result.outcome = "service " + gone.begin()->first + " exited (code " + std::to_string(gone.begin()->second) + ")";
+      break;
+    }
+    const double t = frame->sim_time_s;
+    truth.take([&](const msg::PoseStamped& p) {
+      if (auto T = convert::fromMsg(p.pose)) {
+        const Eigen::Vector2d next = T->translation().head<2>();
+        result.path_length_m += (next - xy).norm();
+        xy = next;
+      }
+    });
+    bumper.take([&](const msg::BumperEvent&) { ++result.bumper_hits; });
+    result.path_map.push_back(xy);
+    ++result.frames;
+    if (trap.contains(xy)) result.entered_trap = true;
+    if (trap.active()) {
+      costmap.take([&](const msg::Costmap& m) {
+        if (!result.trap_marked_range_m && trap.markedShare(m) >= 0.9) result.trap_marked_range_m = trap.distance(xy);
+      });
+    }
+    if ((scenario->goal_map - xy).norm() < config.goal_tolerance_m) {
+      result.reached = true;
+      result.outcome = "reached the goal";
+      result.time_to_goal_s = t;
+      break;
+    }
+    if (t >= config.max_sim_s) {
+      result.time_to_goal_s = t;
+      break;
+    }
+    // The planner's answer to this frame: a plan stamped with its time, and
+    // the cmd_vel published with it (one per plan, counted, since the two
+    // topics' samples may arrive in either order).
+    bool answered = false;
+    const auto frame_deadline = Clock::now() + std::chrono::duration<double>(config.frame_timeout_s);
+    while (Clock::now() < frame_deadline) {
+      plan.take([&](const msg::Path& p) {
+        ++plans_seen;
+        if (std::abs(runtime::toSeconds(p.header.stamp) - t) < 1e-6) answered = true;
+      });
+      cmd_vel.take([&](const msg::Twist& c) {
+        ++cmds_seen;
+        last_cmd = c;
+      });
+      if (answered && cmds_seen >= plans_seen) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    if (!answered) ++result.late_frames;
+    msg::SimStep reply{};
+    reply.step = frame->step;
+    reply.cmd_vel = last_cmd;
+    (void)step.write(reply);
+    result.time_to_goal_s = t;
+  }
+  result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  system.stopAll();
+  return result;
+}
+
+}  // namespace farsight::cli

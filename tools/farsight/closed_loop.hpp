@@ -1,0 +1,57 @@
+#pragma once
+// One closed-loop run of the whole system on the simulator, the LAGR-style
+// test harness behind `farsight sim-test` and `farsight demo`:
+//   farsight-sim --stepped, farsight-stereo per head, farsight-geometry,
+//   farsight-appearance (layers = all), farsight-map, farsight-planner,
+// each a process on a private DDS domain over loopback (LocalSystem). The
+// harness is the simulator's lock-step consumer: after frame k it waits until
+// the planner has answered that frame (a plan stamped with the frame's time
+// and the cmd_vel published with it), then lets the simulator advance under
+// that cmd_vel. So a run is as fast as the machine allows and gives the same
+// answer twice. Truth (pose, bumper) comes from the simulator's topics.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/core/result.hpp"
+
+namespace farsight::cli {
+
+enum class LayerSet { kStereo, kAll };  // --layers stereo: the geometry-only baseline
+
+struct ClosedLoopConfig {
+  std::string scenario = "open_field";
+  LayerSet layers = LayerSet::kAll;
+  double max_sim_s = 240.0;         // give up after this much sim time
+  std::uint64_t run_seed = 0;       // simulator noise seed: runs differ by it
+  double camera_rate_hz = 5.0;      // frames per sim second (LAGR ran its perception at ~5 Hz)
+  int width = 320, height = 240;
+  double goal_tolerance_m = 2.0;
+  double frame_timeout_s = 20.0;    // wall time to wait for the planner's answer to one frame
+  std::string out_dir = "sim-test"; // configs and logs/<name>.log of every service
+  int domain = 0;
+  std::string model_path;           // geometry model; empty = the service's default
+};
+
+struct ClosedLoopResult {
+  bool reached = false;
+  std::string outcome;              // "reached the goal", "time limit", ...
+  double time_to_goal_s = 0.0;      // sim time at the end
+  double path_length_m = 0.0;       // along the true path
+  int bumper_hits = 0;
+  int frames = 0;
+  int late_frames = 0;              // frames the planner did not answer in time (the last command was held)
+  bool entered_trap = false;        // the scenario's trap region (cul-de-sac), if it has one
+  std::optional<double> trap_marked_range_m;  // robot-to-trap distance when its walls were first fully marked
+  double wall_s = 0.0;
+  std::vector<Eigen::Vector2d> path_map;      // true positions, one per frame
+};
+
+// Errors: the scenario cannot be loaded or the services do not come up
+// (the message points at the logs).
+Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config);
+
+}  // namespace farsight::cli

@@ -1,0 +1,80 @@
+// farsight sim-test: the LAGR-style test harness. N closed-loop runs of the
+// whole system on one scenario (runs differ by the simulator's noise seed),
+// one line per run, then totals as key=value. --layers stereo is the
+// geometry-only baseline the full system is compared against (H §III.E,
+// N Table II).
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <numeric>
+
+#include "tools/farsight/closed_loop.hpp"
+#include "tools/farsight/commands.hpp"
+
+namespace farsight::cli {
+
+void addSimTestCommand(CLI::App& app) {
+  struct Args {
+    ClosedLoopConfig config;
+    int runs = 1;
+    std::string layers = "all";
+    std::optional<int> domain;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("sim-test", "Closed-loop runs of the whole system on a scenario, with figures");
+  cmd->add_option("--scenario", args->config.scenario, "Bundled scenario name or scenario YAML file")
+      ->capture_default_str();
+  cmd->add_option("--runs", args->runs, "Runs (noise seeds 0..N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--layers", args->layers, "stereo (geometry only) or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"stereo", "all"}));
+  cmd->add_option("--max-time", args->config.max_sim_s, "Sim seconds per run at most")->capture_default_str();
+  cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
+  cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");
+  cmd->add_option("-d,--domain", args->domain, "DDS domain id (default: a free one in 200..229)")->check(CLI::Range(0, 232));
+  cmd->callback([args] {
+    ClosedLoopConfig config = args->config;
+    config.layers = args->layers == "stereo" ? LayerSet::kStereo : LayerSet::kAll;
+    config.domain = args->domain.value_or(200 + static_cast<int>(getpid() % 30));
+    int reached = 0, bumps = 0, entered = 0, late = 0;
+    double time_sum = 0, length_sum = 0, wall_sum = 0;
+    std::optional<double> first_marked;
+    const std::string base_out = config.out_dir;
+    for (int run = 0; run < args->runs; ++run) {
+      config.run_seed = static_cast<std::uint64_t>(run);
+      config.out_dir = base_out + "/run" + std::to_string(run);
+      auto r = runClosedLoop(config);
+      if (!r) {
+        std::fprintf(stderr, "farsight sim-test: run %d: %s\n", run, r.error().message.c_str());
+        throw CLI::RuntimeError(1);
+      }
+      std::printf("run=%d reached=%d outcome=\"%s\" time_s=%.1f path_length_m=%.1f bumper_hits=%d entered_trap=%d "
+                  "trap_marked_m=%.1f frames=%d late_frames=%d wall_s=%.1f\n",
+                  run, r->reached ? 1 : 0, r->outcome.c_str(), r->time_to_goal_s, r->path_length_m, r->bumper_hits,
+                  r->entered_trap ? 1 : 0, r->trap_marked_range_m.value_or(-1.0), r->frames, r->late_frames, r->wall_s);
+      std::fflush(stdout);
+      reached += r->reached;
+      bumps += r->bumper_hits;
+      entered += r->entered_trap;
+      late += r->late_frames;
+      time_sum += r->time_to_goal_s;
+      length_sum += r->path_length_m;
+      wall_sum += r->wall_s;
+      if (r->trap_marked_range_m && (!first_marked || *r->trap_marked_range_m < *first_marked)) {
+        first_marked = r->trap_marked_range_m;  // the worst (shortest) range over the runs
+      }
+    }
+    const double n = args->runs;
+    std::printf("scenario=%s\nlayers=%s\nruns=%d\nreached=%d\ntime_to_goal_s=%.1f\npath_length_m=%.1f\n"
+                "bumper_hits=%d\nbumper_hits_per_run=%.2f\nlate_frames=%d\nwall_s=%.1f\n",
+                config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,
+                bumps, bumps / n, late, wall_sum / n);
+    if (config.scenario == "culdesac") {
+      std::printf("entered_culdesac=%d\nculdesac_detected_m=%.1f\n", entered, first_marked.value_or(-1.0));
+    }
+  });
+}
+
+}  // namespace farsight::cli
