@@ -79,11 +79,25 @@ endfunction()
 function(farsight_add_proto_library name)
   cmake_parse_arguments(ARG "" "" "PROTOS" ${ARGN})
   set(target farsight_${name})
-  add_library(${target} STATIC ${ARG_PROTOS})
-  protobuf_generate(TARGET ${target} LANGUAGE cpp
-    IMPORT_DIRS ${PROJECT_SOURCE_DIR}
-    PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated)
-  target_include_directories(${target} PUBLIC ${PROJECT_BINARY_DIR}/generated)
+  set(out_dir ${PROJECT_BINARY_DIR}/generated)
+  # protoc runs with the repository root as its only import path, so the
+  # generated files (and proto imports) are named by their path from the root;
+  # protobuf_generate(TARGET) would name them from the calling directory.
+  set(sources)
+  foreach(proto IN LISTS ARG_PROTOS)
+    get_filename_component(abs ${proto} ABSOLUTE)
+    file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${abs})
+    string(REGEX REPLACE "[.]proto$" "" stem ${rel})
+    set(outputs ${out_dir}/${stem}.pb.h ${out_dir}/${stem}.pb.cc)
+    add_custom_command(OUTPUT ${outputs}
+      COMMAND protobuf::protoc --cpp_out ${out_dir} -I ${PROJECT_SOURCE_DIR} ${abs}
+      DEPENDS ${abs} protobuf::protoc
+      COMMENT "protoc ${rel}"
+      VERBATIM)
+    list(APPEND sources ${outputs})
+  endforeach()
+  add_library(${target} STATIC ${sources})
+  target_include_directories(${target} PUBLIC ${out_dir})
   target_link_libraries(${target} PUBLIC protobuf::libprotobuf)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_library(farsight::${name} ALIAS ${target})

@@ -5,6 +5,7 @@
 #   runtime  - config, logging, lifecycle, signals, health: what every service binary runs on
 #   grid     - cell indices of the odom/map grids and the cost scale (H 0-255, Nav2, OccupancyGrid)
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
+#   learn    - MLP + SCG, baseline classifiers, cross-validation, saliency, model/data-set files (no DDS)
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
@@ -13,3 +14,4 @@ add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(grid)
 add_subdirectory(convert)
+add_subdirectory(learn)
