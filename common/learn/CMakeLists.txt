@@ -31,4 +31,4 @@ farsight_add_library(learn
 # MLP classification time for one and two frames next to the RBF SVM's (key=value).
 farsight_add_executable(farsight-bench-learn
   SOURCES bench/bench_learn.cpp
-  DEPS farsight::learn)
+  DEPS farsight::learn opencv_core CLI11::CLI11)

@@ -15,8 +15,8 @@ Eigen::VectorXd diagonalHessian(const Mlp& mlp, const Eigen::MatrixXd& inputs, S
   const Eigen::RowVectorXd h_b2 = h_out.colwise().sum();
   // Hidden pre-activation curvature (LeCun OBD back-propagation, Gauss-Newton):
   // g_nj = (1 - z_nj^2)^2 sum_k W2_jk^2 h_nk.
-  const Eigen::MatrixXd g = (h_out * mlp.w2().array().square().matrix().transpose()).array() *
-                            (1.0 - hidden.array().square()).square();  // N x H
+  Eigen::MatrixXd g = h_out * mlp.w2().array().square().matrix().transpose();  // N x H
+  g.array() *= (1.0 - hidden.array().square()).square();
   const Eigen::MatrixXd h_w1 = inputs.array().square().matrix().transpose() * g;  // D x H
   const Eigen::RowVectorXd h_b1 = g.colwise().sum();
 

@@ -35,7 +35,7 @@ Standardizer::Standardizer(Eigen::VectorXd mean, Eigen::VectorXd stddev)
   scale_f_ = scale_.cast<float>();
 }
 
-Result<Standardizer> Standardizer::fit(const Eigen::MatrixXd& samples) {
+Result<Standardizer> Standardizer::fit(const Eigen::MatrixXd& samples, const Eigen::VectorXd& weights) {
   if (samples.rows() == 0) return makeError("standardizer: no samples to fit");
   if (samples.cols() == 0) return makeError("standardizer: samples have no inputs");
   for (Eigen::Index c = 0; c < samples.cols(); ++c) {
@@ -46,11 +46,17 @@ Result<Standardizer> Standardizer::fit(const Eigen::MatrixXd& samples) {
       }
     }
   }
-  const Eigen::VectorXd mean = samples.colwise().mean().transpose();
+  Eigen::VectorXd w = weights.size() == 0 ? Eigen::VectorXd::Ones(samples.rows()) : weights;
+  if (w.size() != samples.rows()) {
+    return makeError("standardizer: " + std::to_string(w.size()) + " weights for " + std::to_string(samples.rows()) +
+                     " samples");
+  }
+  if (!w.allFinite() || (w.array() < 0.0).any()) return makeError("standardizer: weights must be finite and >= 0");
+  const double total = w.sum();
+  if (!(total > 0.0)) return makeError("standardizer: the sample weights sum to 0");
+  const Eigen::VectorXd mean = samples.transpose() * w / total;
   const Eigen::VectorXd stddev =
-      ((samples.rowwise() - mean.transpose()).array().square().colwise().sum() / static_cast<double>(samples.rows()))
-          .sqrt()
-          .transpose();
+      ((samples.rowwise() - mean.transpose()).array().square().matrix().transpose() * w / total).array().sqrt();
   return Standardizer(mean, stddev);
 }
 

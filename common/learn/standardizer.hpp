@@ -19,9 +19,11 @@ class Standardizer {
  public:
   Standardizer() = default;
 
-  // Population mean and standard deviation of each column of `samples`.
-  // Errors: no rows, no columns, a non-finite value (names row and column).
-  static Result<Standardizer> fit(const Eigen::MatrixXd& samples);
+  // Population mean and standard deviation of each column of `samples`,
+  // weighted by `weights` (one >= 0 per row; empty = all 1, so a zero-weight
+  // sample has no influence). Errors: no rows, no columns, a non-finite
+  // value (names row and column), bad weights or a zero weight sum.
+  static Result<Standardizer> fit(const Eigen::MatrixXd& samples, const Eigen::VectorXd& weights = {});
   // From stored moments (model files): equal lengths, finite, stddev >= 0.
   static Result<Standardizer> fromMoments(const Eigen::VectorXd& mean, const Eigen::VectorXd& stddev);
 

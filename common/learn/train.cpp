@@ -91,12 +91,12 @@ Result<TrainedModel> train(const LabelledSet& set, const TrainConfig& config, co
   }
 
   const Eigen::MatrixXd raw = set.featureMatrix();
-  auto standardizer = Standardizer::fit(raw);
-  if (!standardizer) return standardizer.error();
+  const Eigen::VectorXd weights = config.use_sample_weights ? set.weights() : Eigen::VectorXd();
+  auto standardizer = Standardizer::fit(raw, weights);
+  if (!standardizer) return makeError("train: " + standardizer.error().message);
   const Eigen::MatrixXd x = std::move(standardizer->apply(raw).value());
   const Eigen::VectorXi labels = set.labels();
   const Eigen::MatrixXd t = oneHot(labels, k);
-  const Eigen::VectorXd weights = config.use_sample_weights ? set.weights() : Eigen::VectorXd();
 
   auto mlp = Mlp::create(set.featureCount(), config.hidden_units, k);
   if (!mlp) return mlp.error();

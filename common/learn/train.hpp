@@ -25,7 +25,9 @@ struct TrainConfig {
   std::uint32_t seed = 1;      // weight initialisation
   double x_tolerance = 1e-7;   // SCG stopping tolerances (see ScgConfig)
   double f_tolerance = 1e-7;
-  bool use_sample_weights = true;  // weight each sample's error by LabelledSample::weight
+  // Weight each sample's error and its share of the standardiser's moments by
+  // LabelledSample::weight (weight 0 = ignored).
+  bool use_sample_weights = true;
   // One per class; empty means common/grid kClassCosts (needs 4 classes).
   std::vector<double> class_costs;
   Status validate() const;  // errors name the field ("train.hidden_units: ...")
