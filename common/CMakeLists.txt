@@ -6,6 +6,7 @@
 #   grid     - cell indices of the odom/map grids and the cost scale (H 0-255, Nav2, OccupancyGrid)
 #   spatial  - pose history (pose at a sensor stamp) and frame helpers; Eigen only
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
+#   learn    - MLP + SCG, baseline classifiers, cross-validation, saliency, model/data-set files (no DDS)
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
@@ -15,3 +16,4 @@ add_subdirectory(runtime)
 add_subdirectory(grid)
 add_subdirectory(spatial)
 add_subdirectory(convert)
+add_subdirectory(learn)
