@@ -1,0 +1,14 @@
+# farsight::geometry_core: cells, ray traces and H's eight features, J's voxel
+# density grid and its RBF-SVM look-up table, H eq. 5-8 confidence, bumper-
+# adapted lethality. Pure algorithms: Eigen, OpenCV ml; no DDS header.
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core ml)
+
+farsight_add_library(geometry_core
+  SOURCES
+    geometry_config.cpp
+    confidence.cpp
+    geometry_frame_processor.cpp
+  PUBLIC_DEPS
+    farsight::core farsight::grid farsight::config Eigen3::Eigen)
+# The ray traces are the hot path: optimise fully even in RelWithDebInfo.
+target_compile_options(farsight_geometry_core PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)

@@ -1,0 +1,406 @@
+#include "services/geometry/core/geometry_frame_processor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+
+#include "services/geometry/core/confidence.hpp"
+#include "services/geometry/core/ray_trace.hpp"
+
+namespace farsight::geometry {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+bool finite(const Eigen::Vector3f& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
+
+// Seed of a cell's RANSAC generator: the configured seed mixed with the
+// cell's global index, so a cell's slope does not depend on which other
+// cells the frame has or the order they are processed in.
+std::uint32_t cellSeed(std::uint32_t seed, grid::CellIndex c) {
+  std::uint64_t h = grid::CellIndexHash{}(c) ^ (static_cast<std::uint64_t>(seed) * 0xD1B54A32D192ED03ull);
+  h ^= h >> 31;
+  return static_cast<std::uint32_t>(h) | 1u;  // minstd_rand needs a non-zero state
+}
+
+}  // namespace
+
+Result<GeometryFrameProcessor> GeometryFrameProcessor::create(const GeometryConfig& config) {
+  if (Status st = config.validate(); !st) return st.error();
+  return GeometryFrameProcessor(config);
+}
+
+GeometryFrameProcessor::GeometryFrameProcessor(const GeometryConfig& config) : config_(config) {
+  // The control point lies anywhere in its cell, so a cell whose centre is
+  // within the extent can be up to extent / resolution + 1/2 cells away.
+  const int half = static_cast<int>(std::ceil(config_.grid_extent_m / config_.resolution_m + 0.5));
+  window_ = 2 * half + 1;
+  ground_layer_ = static_cast<int>(std::lround(config_.voxel.below_ground_m / config_.voxel.height_m));
+  layers_ = ground_layer_ + static_cast<int>(std::lround(config_.voxel.above_ground_m / config_.voxel.height_m)) + 1;
+  const std::size_t cells = static_cast<std::size_t>(window_) * static_cast<std::size_t>(window_);
+  count_.resize(cells);
+  offset_.resize(cells + 1);
+  passes_.resize(cells);
+  top_layer_.resize(cells);
+  in_grid_.resize(cells);
+  hits_.resize(cells * static_cast<std::size_t>(layers_));
+  pass_diff_.resize(cells * static_cast<std::size_t>(layers_ + 1));
+  column_passes_.resize(static_cast<std::size_t>(layers_));
+  sample_.reserve(static_cast<std::size_t>(config_.slope.max_points));
+}
+
+GroundPlane GeometryFrameProcessor::resolvePlane(const GeometryFrameInput& input, GeometryFrameOutput& out) {
+  if (input.ground_plane_odom) {
+    GroundPlane plane = *input.ground_plane_odom;
+    const float norm = plane.normal_odom.norm();
+    bool ok = finite(plane.normal_odom) && std::isfinite(plane.offset_m) && norm > 1e-6f;
+    if (ok) {
+      const float sign = plane.normal_odom.z() < 0.0f ? -1.0f : 1.0f;  // keep the normal pointing up
+      plane.normal_odom *= sign / norm;
+      plane.offset_m *= sign / norm;
+      ok = plane.normal_odom.z() >= std::cos(config_.max_plane_tilt_deg * std::numbers::pi / 180.0);
+    }
+    if (ok) {
+      last_plane_ = plane;
+      last_plane_stamp_s_ = input.stamp_s;
+      out.plane_source = PlaneSource::kGiven;
+      return plane;
+    }
+    out.counters.rejected_plane = 1;
+  } else {
+    out.counters.missing_plane = 1;
+  }
+  const double age_s = input.stamp_s - last_plane_stamp_s_;
+  if (last_plane_ && age_s >= 0.0 && age_s <= config_.plane_max_age_s) {
+    out.plane_source = PlaneSource::kLast;
+    return *last_plane_;
+  }
+  // The control point is on the ground (H: centre of the front wheels on the ground).
+  out.plane_source = PlaneSource::kFlat;
+  return GroundPlane{Eigen::Vector3f::UnitZ(), -input.T_odom_base.translation().z()};
+}
+
+Status GeometryFrameProcessor::process(const GeometryFrameInput& input, GeometryFrameOutput& out) {
+  const auto t_start = Clock::now();
+  if (!input.T_odom_camera.matrix().allFinite()) return makeError("T_odom_camera: not finite");
+  if (!input.T_odom_base.matrix().allFinite()) return makeError("T_odom_base: not finite");
+  out.cells.clear();
+  out.counters = FrameCounters{};
+  out.timings = StageTimings{};
+  out.plane_odom = resolvePlane(input, out);
+  const GroundPlane& plane = out.plane_odom;
+
+  const int n = window_;
+  const int layers = layers_;
+  const double res = config_.resolution_m;
+  const Eigen::Vector3f cp = input.T_odom_base.translation();
+  const Eigen::Vector3f cam = input.T_odom_camera.translation();
+  const grid::CellIndex cp_cell = grid::cellOf(cp.x(), cp.y(), res);
+  const grid::CellIndex origin{cp_cell.ix - n / 2, cp_cell.iy - n / 2};
+  const double x0 = origin.ix * res;
+  const double y0 = origin.iy * res;
+  const float inv_res = static_cast<float>(1.0 / res);
+  const float inv_layer = static_cast<float>(1.0 / config_.voxel.height_m);
+  // Layer ground_layer_ is centred on the plane's height under the control point.
+  const float z_bottom = plane.heightAt(cp.x(), cp.y()) -
+                         static_cast<float>((ground_layer_ + 0.5) * config_.voxel.height_m);
+
+  // Window-local coordinates: small numbers, so float keeps mm precision far from the odom origin.
+  const auto localU = [&](float x) { return static_cast<float>((x - x0) * inv_res); };
+  const auto localV = [&](float y) { return static_cast<float>((y - y0) * inv_res); };
+  const auto localLayer = [&](float z) { return (z - z_bottom) * inv_layer; };
+
+  std::fill(count_.begin(), count_.end(), 0u);
+  std::fill(passes_.begin(), passes_.end(), 0u);
+  std::fill(top_layer_.begin(), top_layer_.end(), -std::numeric_limits<float>::infinity());
+  std::fill(hits_.begin(), hits_.end(), 0u);
+  std::fill(pass_diff_.begin(), pass_diff_.end(), 0);
+  const double extent2 = config_.grid_extent_m * config_.grid_extent_m;
+  for (int iy = 0; iy < n; ++iy) {
+    for (int ix = 0; ix < n; ++ix) {
+      const Eigen::Vector2d c = grid::cellCenter({origin.ix + ix, origin.iy + iy}, res);
+      const double dx = c.x() - cp.x();
+      const double dy = c.y() - cp.y();
+      in_grid_[static_cast<std::size_t>(iy * n + ix)] = dx * dx + dy * dy <= extent2 ? 1 : 0;
+    }
+  }
+
+  // 1. Range checks and binning.
+  FrameCounters& counters = out.counters;
+  counters.points_in = static_cast<std::uint32_t>(input.points_odom.size());
+  const float max_range2 = static_cast<float>(config_.max_point_range_m * config_.max_point_range_m);
+  const float size = static_cast<float>(n);
+  trace_.clear();
+  for (std::size_t i = 0; i < input.points_odom.size(); ++i) {
+    const Eigen::Vector3f& p = input.points_odom[i];
+    if (!finite(p)) {
+      ++counters.non_finite;
+      continue;
+    }
+    const float range2 = (p - cam).squaredNorm();
+    if (!(range2 <= max_range2)) {
+      ++counters.beyond_range;
+      continue;
+    }
+    TracePoint tp{localU(p.x()), localV(p.y()), localLayer(p.z()), std::sqrt(range2), -1,
+                  static_cast<std::uint32_t>(i)};
+    if (tp.u >= 0.0f && tp.u < size && tp.v >= 0.0f && tp.v < size) {
+      const int c = static_cast<int>(tp.v) * n + static_cast<int>(tp.u);
+      if (in_grid_[static_cast<std::size_t>(c)]) {
+        tp.cell = c;
+        ++count_[static_cast<std::size_t>(c)];
+        top_layer_[static_cast<std::size_t>(c)] = std::max(top_layer_[static_cast<std::size_t>(c)], tp.layer);
+      }
+    }
+    if (tp.cell < 0) ++counters.outside_grid;
+    trace_.push_back(tp);
+  }
+  // Counting sort: each cell's points contiguous, in input order.
+  offset_[0] = 0;
+  for (std::size_t c = 0; c < count_.size(); ++c) offset_[c + 1] = offset_[c] + count_[c];
+  counters.points_binned = offset_.back();
+  binned_.resize(offset_.back());
+  {
+    std::uint32_t* cursor = passes_.data();  // zero here; reused as the scatter cursor, then cleared
+    for (const TracePoint& tp : trace_) {
+      if (tp.cell < 0) continue;
+      const auto c = static_cast<std::size_t>(tp.cell);
+      binned_[offset_[c] + cursor[c]++] = BinnedPoint{input.points_odom[tp.index], tp.range_m};
+    }
+    std::fill(passes_.begin(), passes_.end(), 0u);
+  }
+  const auto t_binned = Clock::now();
+
+  // 2. Ray traces: one 2-D traversal per point gives both the cells' pass-throughs
+  // and the voxel columns' passes (the ray's height range within each column).
+  const float cam_u = localU(cam.x());
+  const float cam_v = localV(cam.y());
+  const float cam_layer = localLayer(cam.z());
+  const float layers_f = static_cast<float>(layers);
+  const bool infinite_columns = config_.pass_through == PassThroughRule::kInfiniteColumn;
+  const std::size_t diff_stride = static_cast<std::size_t>(layers + 1);
+  std::uint32_t* passes = passes_.data();
+  const float* top = top_layer_.data();
+  std::uint32_t* hits = hits_.data();
+  std::int32_t* diff = pass_diff_.data();
+  for (const TracePoint& tp : trace_) {
+    const float dz = tp.layer - cam_layer;
+    traverseCells(cam_u, cam_v, tp.u, tp.v, n, [&](int ix, int iy, float t_in, float t_out, bool at_point) {
+      const std::size_t c = static_cast<std::size_t>(iy * n + ix);
+      const float za = cam_layer + dz * t_in;
+      const float zb = at_point ? tp.layer : cam_layer + dz * t_out;  // exact at the point: hit within its passes
+      const float lo = std::min(za, zb);
+      const float hi = std::max(za, zb);
+      if (!at_point && (infinite_columns || lo < top[c])) ++passes[c];
+      if (hi >= 0.0f && lo < layers_f) {
+        const int k_lo = lo <= 0.0f ? 0 : static_cast<int>(lo);
+        const int k_hi = hi >= layers_f ? layers - 1 : static_cast<int>(hi);
+        std::int32_t* column = diff + c * diff_stride;
+        ++column[k_lo];
+        --column[k_hi + 1];
+      }
+      if (at_point && tp.layer >= 0.0f && tp.layer < layers_f) {
+        ++hits[c * static_cast<std::size_t>(layers) + static_cast<std::size_t>(tp.layer)];
+      }
+    });
+  }
+  const auto t_traced = Clock::now();
+
+  // 3. Features of every cell with points.
+  for (int c = 0; c < n * n; ++c) {
+    if (count_[static_cast<std::size_t>(c)] == 0) continue;
+    CellRecord& record = out.cells.emplace_back();
+    record.cell = {origin.ix + c % n, origin.iy + c / n};
+    computeCellFeatures(c, plane, record);
+    record.confidence =
+        static_cast<float>(cellConfidence(grid::cellCenter(record.cell, res), input.T_odom_camera, config_.confidence));
+  }
+  const auto t_features = Clock::now();
+  std::size_t r = 0;
+  for (int c = 0; c < n * n; ++c) {
+    if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, out.cells[r++]);
+  }
+  const auto t_end = Clock::now();
+
+  out.timings.bin_ms = msBetween(t_start, t_binned);
+  out.timings.trace_ms = msBetween(t_binned, t_traced);
+  out.timings.cell_features_ms = msBetween(t_traced, t_features);
+  out.timings.voxel_features_ms = msBetween(t_features, t_end);
+  out.timings.total_ms = msBetween(t_start, t_end);
+  return okStatus();
+}
+
+void GeometryFrameProcessor::computeCellFeatures(int cell, const GroundPlane& plane, CellRecord& record) {
+  const auto c = static_cast<std::size_t>(cell);
+  const std::uint32_t begin = offset_[c];
+  const std::uint32_t end = offset_[c + 1];
+  const std::uint32_t count = end - begin;
+  const double inv_ref = 1.0 / config_.range_reference_m;
+  const float above_m = static_cast<float>(config_.above_ground_m);
+  float z_min = std::numeric_limits<float>::infinity();
+  float z_max = -std::numeric_limits<float>::infinity();
+  double count_adj = 0.0, above_adj = 0.0, sum_z = 0.0, sum_z2 = 0.0;
+  std::uint32_t above = 0;
+  for (std::uint32_t i = begin; i < end; ++i) {
+    const BinnedPoint& b = binned_[i];
+    z_min = std::min(z_min, b.p_odom.z());
+    z_max = std::max(z_max, b.p_odom.z());
+    const double weight = b.range_m * inv_ref;  // H: compensate the lateral spread at range
+    count_adj += weight;
+    const float h = plane.heightAbove(b.p_odom);
+    if (h >= above_m) {
+      ++above;
+      above_adj += weight;
+      sum_z += h;
+      sum_z2 += static_cast<double>(h) * h;
+    }
+  }
+  const std::uint32_t passes = passes_[c];
+  CellFeatures& f = record.features;
+  f[kHeightVariation] = z_max - z_min;
+  f[kSlope] = fitSlopeDeg(cell, record.cell);
+  f[kPointCount] = static_cast<float>(count_adj);
+  f[kPointCountAboveGround] = static_cast<float>(above_adj);
+  f[kDensity] = static_cast<float>(static_cast<double>(count) / (static_cast<double>(count) + passes));
+  if (above > 0) {
+    const double mean = sum_z / above;
+    f[kMeanZ] = static_cast<float>(mean);
+    f[kStdZ] = static_cast<float>(std::sqrt(std::max(0.0, sum_z2 / above - mean * mean)));
+  } else {
+    f[kMeanZ] = 0.0f;
+    f[kStdZ] = 0.0f;
+  }
+  f[kNgp] = static_cast<float>(100.0 * above / count);
+  record.point_count = count;
+  record.pass_count = passes;
+}
+
+float GeometryFrameProcessor::fitSlopeDeg(int cell, grid::CellIndex index) {
+  const auto c = static_cast<std::size_t>(cell);
+  const std::uint32_t begin = offset_[c];
+  const std::uint32_t count = offset_[c + 1] - begin;
+  if (count < 3) return 0.0f;
+  // Evenly spaced subsample, relative to the first point (float precision).
+  const Eigen::Vector3f ref = binned_[begin].p_odom;
+  const auto max_points = static_cast<std::uint32_t>(config_.slope.max_points);
+  const std::uint32_t m = std::min(count, max_points);
+  sample_.clear();
+  for (std::uint32_t i = 0; i < m; ++i) {
+    const std::uint32_t k = count <= max_points ? i : static_cast<std::uint32_t>(std::uint64_t{i} * count / m);
+    sample_.push_back(binned_[begin + k].p_odom - ref);
+  }
+
+  std::minstd_rand rng(cellSeed(config_.slope.seed, index));
+  const float threshold = static_cast<float>(config_.slope.inlier_threshold_m);
+  Eigen::Vector3f best_normal = Eigen::Vector3f::UnitZ();
+  Eigen::Vector3f best_point = Eigen::Vector3f::Zero();
+  std::uint32_t best_inliers = 0;
+  for (int it = 0; it < config_.slope.iterations; ++it) {
+    const std::uint32_t a = static_cast<std::uint32_t>(rng() % m);
+    const std::uint32_t b = static_cast<std::uint32_t>(rng() % m);
+    const std::uint32_t d = static_cast<std::uint32_t>(rng() % m);
+    if (a == b || b == d || a == d) continue;
+    Eigen::Vector3f normal = (sample_[b] - sample_[a]).cross(sample_[d] - sample_[a]);
+    const float length = normal.norm();
+    if (!(length > 1e-9f)) continue;  // collinear sample
+    normal /= length;
+    std::uint32_t inliers = 0;
+    for (const Eigen::Vector3f& p : sample_) inliers += std::fabs(normal.dot(p - sample_[a])) < threshold ? 1u : 0u;
+    if (inliers > best_inliers) {
+      best_inliers = inliers;
+      best_normal = normal;
+      best_point = sample_[a];
+    }
+  }
+  if (best_inliers < 3) return 0.0f;  // no plane: every sample was collinear
+
+  // Least-squares refinement on the inliers (total least squares: the
+  // covariance's smallest eigenvector).
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  std::uint32_t k = 0;
+  for (const Eigen::Vector3f& p : sample_) {
+    if (std::fabs(best_normal.dot(p - best_point)) < threshold) {
+      mean += p;
+      ++k;
+    }
+  }
+  mean /= static_cast<float>(k);
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (const Eigen::Vector3f& p : sample_) {
+    if (std::fabs(best_normal.dot(p - best_point)) < threshold) {
+      const Eigen::Vector3f q = p - mean;
+      cov += q * q.transpose();
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig;
+  eig.computeDirect(cov);
+  Eigen::Vector3f normal = best_normal;
+  // Collinear inliers leave the normal undetermined: keep RANSAC's.
+  if (eig.eigenvalues()(1) > 1e-6f * std::max(eig.eigenvalues()(2), 1e-12f)) normal = eig.eigenvectors().col(0);
+  const float cos_tilt = std::min(1.0f, std::fabs(normal.z()));
+  return static_cast<float>(std::acos(cos_tilt) * 180.0 / std::numbers::pi);
+}
+
+void GeometryFrameProcessor::computeVoxelFeatures(int cell, CellRecord& record) {
+  const auto c = static_cast<std::size_t>(cell);
+  const int layers = layers_;
+  const std::int32_t* diff = pass_diff_.data() + c * static_cast<std::size_t>(layers + 1);
+  const std::uint32_t* hits = hits_.data() + c * static_cast<std::size_t>(layers);
+  std::uint32_t* passes = column_passes_.data();
+  std::int32_t running = 0;
+  for (int k = 0; k < layers; ++k) {
+    running += diff[k];
+    passes[k] = static_cast<std::uint32_t>(running);
+  }
+  const double threshold = config_.voxel.ground_density_threshold;
+  int ground = -1;
+  for (int k = 0; k < layers && ground < 0; ++k) {
+    if (passes[k] > 0 && hits[k] > threshold * passes[k]) ground = k;
+  }
+  for (int k = 0; k < layers && ground < 0; ++k) {
+    if (hits[k] > 0) ground = k;
+  }
+  VoxelFeatures& v = record.voxel_features;
+  v.fill(0.0f);
+  if (ground < 0) return;
+
+  struct Candidate {
+    int layer = -1;
+    float density = 0.0f;
+    std::uint32_t passes = 0;
+  };
+  // Higher density first; ties: more passes, then lower (the scan goes up, so strict > keeps the lower).
+  const auto better = [](const Candidate& a, const Candidate& b) {
+    return b.layer < 0 || a.density > b.density || (a.density == b.density && a.passes > b.passes);
+  };
+  Candidate first, second;
+  for (int k = ground + 1; k < layers; ++k) {
+    if (passes[k] == 0) continue;
+    const Candidate candidate{k, static_cast<float>(hits[k]) / static_cast<float>(passes[k]), passes[k]};
+    if (better(candidate, first)) {
+      second = first;
+      first = candidate;
+    } else if (better(candidate, second)) {
+      second = candidate;
+    }
+  }
+  if (first.layer < 0) return;
+  const float layer_m = static_cast<float>(config_.voxel.height_m);
+  v[kRhoMax] = first.density;
+  v[kHeightRhoMax] = first.density > 0.0f ? static_cast<float>(first.layer - ground) * layer_m : 0.0f;
+  v[kPassesRhoMax] = static_cast<float>(first.passes);
+  if (second.layer >= 0) {
+    v[kRhoSecond] = second.density;
+    v[kHeightRhoSecond] = second.density > 0.0f ? static_cast<float>(second.layer - ground) * layer_m : 0.0f;
+  }
+}
+
+}  // namespace farsight::geometry
