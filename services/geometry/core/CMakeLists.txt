@@ -12,3 +12,8 @@ farsight_add_library(geometry_core
     farsight::core farsight::grid farsight::config Eigen3::Eigen)
 # The ray traces are the hot path: optimise fully even in RelWithDebInfo.
 target_compile_options(farsight_geometry_core PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
+
+# The whole per-head step on simulator stereo clouds (key=value output).
+farsight_add_executable(farsight-bench-geometry
+  SOURCES bench/bench_geometry.cpp
+  DEPS farsight::geometry_core farsight::sim_core farsight::stereo_core opencv_imgproc CLI11::CLI11)

@@ -32,6 +32,7 @@ Status GeometryConfig::validate() const {
                      " cells of resolution_m from the control point");
   }
   if (!positive(max_point_range_m)) return makeError("max_point_range_m: must be > 0");
+  if (!nonNegative(pass_margin_m)) return makeError("pass_margin_m: must be >= 0");
   if (!nonNegative(above_ground_m)) return makeError("above_ground_m: must be >= 0");
   if (!positive(range_reference_m)) return makeError("range_reference_m: must be > 0");
   if (!nonNegative(plane_max_age_s)) return makeError("plane_max_age_s: must be >= 0");
@@ -68,6 +69,7 @@ void GeometryConfig::read(const config::ConfigReader& reader) {
   } else {
     reader.fail("pass_through", "must be below_cell_top or infinite_column, got '" + rule + "'");
   }
+  reader.read("pass_margin_m", pass_margin_m);
   reader.read("above_ground_m", above_ground_m);
   reader.read("range_reference_m", range_reference_m);
   reader.read("plane_max_age_s", plane_max_age_s);

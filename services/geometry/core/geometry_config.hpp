@@ -5,7 +5,7 @@
 //
 // YAML shape (every key optional; GeometryConfig::read):
 //   resolution_m: 0.2          grid_extent_m: 5.5        max_point_range_m: 10
-//   pass_through: below_cell_top | infinite_column
+//   pass_through: below_cell_top | infinite_column          pass_margin_m: 0.05
 //   above_ground_m: 0.10       range_reference_m: 1.0
 //   plane_max_age_s: 2.0       max_plane_tilt_deg: 45
 //   slope:      {iterations: 16, max_points: 64, inlier_threshold_m: 0.03, seed: 1}
@@ -23,11 +23,15 @@ namespace farsight::geometry {
 // Which ray crossings of a cell count as its pass-throughs (H feature 5,
 // density = points / (points + pass-throughs)).
 enum class PassThroughRule {
-  // A ray counts when it crosses the cell's column lower than the cell's
-  // highest point: it went through the space the cell's contents claim.
-  // A ray passing above everything in the cell says nothing about whether
-  // the cell can be seen through, and counting it makes a solid 0.5 m box
-  // seen over from a 1 m camera as "penetrable" as a bush. The default.
+  // A ray counts when it crosses the cell's column more than pass_margin_m
+  // below the cell's highest point: it went through the space the cell's
+  // contents claim. A ray passing above everything in the cell says nothing
+  // about whether the cell can be seen through, and counting it makes a
+  // solid 0.5 m box seen over from a 1 m camera as "penetrable" as a bush.
+  // The margin keeps rays grazing flat ground within the stereo height noise
+  // of its top from counting (on simulator clouds, cells with under 10 cm
+  // of height variation have mean density 0.49 without it, 0.81 with the
+  // 5 cm default; H's infinite columns give them 0.07). The default.
   // (The top is the whole cell's: a ray skimming a surface that rises away
   // from the camera, where it is lower than at the cell's far side, counts.)
   kBelowCellTop,
@@ -70,6 +74,7 @@ struct GeometryConfig {
   double grid_extent_m = 5.5;      // cells whose centre lies within this of the control point
   double max_point_range_m = 10.0;  // points farther from the camera are not used at all
   PassThroughRule pass_through = PassThroughRule::kBelowCellTop;
+  double pass_margin_m = 0.05;      // kBelowCellTop: how far below the top a ray must pass [m]
   double above_ground_m = 0.10;     // H features 4, 6, 7, 8: points at least this far above the plane
   double range_reference_m = 1.0;   // H features 3, 4: each point counts range / this
   double plane_max_age_s = 2.0;     // a missing plane falls back to the last one if at most this old

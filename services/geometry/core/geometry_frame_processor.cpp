@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -16,8 +17,11 @@ namespace farsight::geometry {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msBetween(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 bool finite(const Eigen::Vector3f& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
@@ -89,7 +93,8 @@ GroundPlane GeometryFrameProcessor::resolvePlane(const GeometryFrameInput& input
 }
 
 Status GeometryFrameProcessor::process(const GeometryFrameInput& input, GeometryFrameOutput& out) {
-  const auto t_start = Clock::now();
+  const auto wall_start = Clock::now();
+  const double t_start = threadCpuMs();
   if (!input.T_odom_camera.matrix().allFinite()) return makeError("T_odom_camera: not finite");
   if (!input.T_odom_base.matrix().allFinite()) return makeError("T_odom_base: not finite");
   out.cells.clear();
@@ -139,6 +144,10 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   const float max_range2 = static_cast<float>(config_.max_point_range_m * config_.max_point_range_m);
   const float size = static_cast<float>(n);
   trace_.clear();
+  // Box of the cells that got points: only their columns are reported, so
+  // rays are clipped to it (the empty stretch in front of the camera and
+  // beyond the grid's edge is not walked).
+  CellBox occupied{n, n, 0, 0};
   for (std::size_t i = 0; i < input.points_odom.size(); ++i) {
     const Eigen::Vector3f& p = input.points_odom[i];
     if (!finite(p)) {
@@ -153,9 +162,15 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
     TracePoint tp{localU(p.x()), localV(p.y()), localLayer(p.z()), std::sqrt(range2), -1,
                   static_cast<std::uint32_t>(i)};
     if (tp.u >= 0.0f && tp.u < size && tp.v >= 0.0f && tp.v < size) {
-      const int c = static_cast<int>(tp.v) * n + static_cast<int>(tp.u);
+      const int ix = static_cast<int>(tp.u);
+      const int iy = static_cast<int>(tp.v);
+      const int c = iy * n + ix;
       if (in_grid_[static_cast<std::size_t>(c)]) {
         tp.cell = c;
+        occupied.x0 = std::min(occupied.x0, ix);
+        occupied.y0 = std::min(occupied.y0, iy);
+        occupied.x1 = std::max(occupied.x1, ix + 1);
+        occupied.y1 = std::max(occupied.y1, iy + 1);
         ++count_[static_cast<std::size_t>(c)];
         top_layer_[static_cast<std::size_t>(c)] = std::max(top_layer_[static_cast<std::size_t>(c)], tp.layer);
       }
@@ -163,6 +178,9 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
     if (tp.cell < 0) ++counters.outside_grid;
     trace_.push_back(tp);
   }
+  // A ray must pass this far below a cell's top to count (kBelowCellTop).
+  const float margin_layers = static_cast<float>(config_.pass_margin_m) * inv_layer;
+  for (float& t : top_layer_) t -= margin_layers;
   // Counting sort: each cell's points contiguous, in input order.
   offset_[0] = 0;
   for (std::size_t c = 0; c < count_.size(); ++c) offset_[c + 1] = offset_[c] + count_[c];
@@ -177,7 +195,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
     }
     std::fill(passes_.begin(), passes_.end(), 0u);
   }
-  const auto t_binned = Clock::now();
+  const double t_binned = threadCpuMs();
 
   // 2. Ray traces: one 2-D traversal per point gives both the cells' pass-throughs
   // and the voxel columns' passes (the ray's height range within each column).
@@ -187,14 +205,16 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   const float layers_f = static_cast<float>(layers);
   const bool infinite_columns = config_.pass_through == PassThroughRule::kInfiniteColumn;
   const std::size_t diff_stride = static_cast<std::size_t>(layers + 1);
+  const std::uint32_t* count = count_.data();
   std::uint32_t* passes = passes_.data();
   const float* top = top_layer_.data();
   std::uint32_t* hits = hits_.data();
   std::int32_t* diff = pass_diff_.data();
-  for (const TracePoint& tp : trace_) {
+  for (const TracePoint& tp : offset_.back() > 0 ? std::span<const TracePoint>(trace_) : std::span<const TracePoint>()) {
     const float dz = tp.layer - cam_layer;
-    traverseCells(cam_u, cam_v, tp.u, tp.v, n, [&](int ix, int iy, float t_in, float t_out, bool at_point) {
+    traverseCells(cam_u, cam_v, tp.u, tp.v, occupied, [&](int ix, int iy, float t_in, float t_out, bool at_point) {
       const std::size_t c = static_cast<std::size_t>(iy * n + ix);
+      if (count[c] == 0) return;  // no record for this column
       const float za = cam_layer + dz * t_in;
       const float zb = at_point ? tp.layer : cam_layer + dz * t_out;  // exact at the point: hit within its passes
       const float lo = std::min(za, zb);
@@ -212,7 +232,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
       }
     });
   }
-  const auto t_traced = Clock::now();
+  const double t_traced = threadCpuMs();
 
   // 3. Features of every cell with points.
   for (int c = 0; c < n * n; ++c) {
@@ -223,18 +243,19 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
     record.confidence =
         static_cast<float>(cellConfidence(grid::cellCenter(record.cell, res), input.T_odom_camera, config_.confidence));
   }
-  const auto t_features = Clock::now();
+  const double t_features = threadCpuMs();
   std::size_t r = 0;
   for (int c = 0; c < n * n; ++c) {
     if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, out.cells[r++]);
   }
-  const auto t_end = Clock::now();
+  const double t_end = threadCpuMs();
 
-  out.timings.bin_ms = msBetween(t_start, t_binned);
-  out.timings.trace_ms = msBetween(t_binned, t_traced);
-  out.timings.cell_features_ms = msBetween(t_traced, t_features);
-  out.timings.voxel_features_ms = msBetween(t_features, t_end);
-  out.timings.total_ms = msBetween(t_start, t_end);
+  out.timings.bin_ms = t_binned - t_start;
+  out.timings.trace_ms = t_traced - t_binned;
+  out.timings.cell_features_ms = t_features - t_traced;
+  out.timings.voxel_features_ms = t_end - t_features;
+  out.timings.total_ms = t_end - t_start;
+  out.timings.total_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_start).count();
   return okStatus();
 }
 

@@ -58,12 +58,15 @@ struct FrameCounters {
   std::uint32_t rejected_plane = 0;  // 1 when the input's plane was non-finite or too tilted
 };
 
+// Stage costs in CPU time of the calling thread [ms] (comparable on a busy
+// machine), and the whole call's wall time (its latency).
 struct StageTimings {
   double bin_ms = 0.0;             // range checks, binning, per-cell point lists
   double trace_ms = 0.0;           // 2-D cell and 3-D voxel ray traces
   double cell_features_ms = 0.0;   // the eight H features (RANSAC slope included) and confidence
   double voxel_features_ms = 0.0;  // J's column features
-  double total_ms = 0.0;
+  double total_ms = 0.0;           // CPU, all stages
+  double total_wall_ms = 0.0;
 };
 
 struct GeometryFrameOutput {
@@ -122,7 +125,7 @@ class GeometryFrameProcessor {
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> offset_;  // window_^2 + 1 prefix sums of count_
   std::vector<std::uint32_t> passes_;
-  std::vector<float> top_layer_;       // highest binned point, in voxel-layer units
+  std::vector<float> top_layer_;       // highest binned point less pass_margin_m, in voxel-layer units
   std::vector<std::uint8_t> in_grid_;  // centre within grid_extent_m of the control point
   // Per voxel: hits, and pass counts as a difference array along each column
   // (a ray adds +1 at its lowest layer and -1 above its highest in a column).

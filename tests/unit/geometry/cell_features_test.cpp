@@ -201,10 +201,10 @@ TEST(CellFeatures, PlaneTiltedTwentyDegrees) {
   }
 }
 
-// A column of cells along y = 0.1 (the camera's y), so every ray stays in row iy = 0:
-// in cell x in [2.0, 2.2) `above` points at (2.1, 0.1, top_m) and 3 ground points at
-// (2.1, 0.1, 0); 12 ground points far behind at (4.1, 0.1, 0) whose rays cross the
-// cell at heights 0.463..0.512 m.
+// A sight line along y = 0.1 (the camera's y), so every ray stays in row iy = 0.
+// In the cell x in [2.0, 2.2): 3 ground points at (2.1, 0.1, 0) and `above`
+// points at (2.1, 0.1, top_m); 12 ground points far behind at (4.1, 0.1, 0)
+// whose rays cross that cell at heights 0.463 .. 0.512 m (layer 15).
 Points sightLine(float top_m, int above) {
   Points p;
   for (int i = 0; i < above; ++i) p.emplace_back(2.1f, 0.1f, top_m);
@@ -214,53 +214,64 @@ Points sightLine(float top_m, int above) {
 }
 
 TEST(CellFeatures, SparsePenetrableBush) {
-  // Bush top at 0.5 m: the far rays pass through it, below its top.
-  const Points points = sightLine(0.5f, 5);
+  // A bush: 5 leaves at 0.5 m and its top at 0.7 m; the far rays pass
+  // through it, more than pass_margin_m below its top.
+  Points points = sightLine(0.5f, 5);
+  points.emplace_back(2.1f, 0.1f, 0.7f);
   const auto cells = byCell(run(points));
   const CellRecord& r = cells.at({10, 0});
   const auto& f = r.features;
-  EXPECT_EQ(r.point_count, 8u);
+  EXPECT_EQ(r.point_count, 9u);
   EXPECT_EQ(r.pass_count, 12u);
-  EXPECT_FLOAT_EQ(f[kDensity], 8.0f / 20.0f);
-  EXPECT_NEAR(f[kHeightVariation], 0.5f, 1e-6);
-  EXPECT_EQ(f[kSlope], 0.0f);  // only two distinct points: no plane
-  const double r_top = std::hypot(2.1, 0.5), r_ground = std::hypot(2.1, 1.0);
-  EXPECT_NEAR(f[kPointCount], 5 * r_top + 3 * r_ground, 1e-4);
-  EXPECT_NEAR(f[kPointCountAboveGround], 5 * r_top, 1e-4);
-  EXPECT_NEAR(f[kMeanZ], 0.5f, 1e-6);
-  EXPECT_NEAR(f[kStdZ], 0.0f, 1e-6);
-  EXPECT_FLOAT_EQ(f[kNgp], 62.5f);
-  // J: ground voxel layer 10 (3 hits, 3 passes); layer 15 (0.45-0.55 m) has
-  // 5 hits and 5 + 12 passes; no other layer above ground is crossed.
+  EXPECT_FLOAT_EQ(f[kDensity], 9.0f / 21.0f);
+  EXPECT_NEAR(f[kHeightVariation], 0.7f, 1e-6);
+  EXPECT_EQ(f[kSlope], 0.0f);  // all on one vertical line: no plane
+  const double r_leaf = std::hypot(2.1, 0.5), r_top = std::hypot(2.1, 0.3), r_ground = std::hypot(2.1, 1.0);
+  EXPECT_NEAR(f[kPointCount], 5 * r_leaf + r_top + 3 * r_ground, 1e-4);
+  EXPECT_NEAR(f[kPointCountAboveGround], 5 * r_leaf + r_top, 1e-4);
+  const double mean = (5 * 0.5 + 0.7) / 6.0;
+  EXPECT_NEAR(f[kMeanZ], mean, 1e-6);
+  EXPECT_NEAR(f[kStdZ], std::sqrt((5 * 0.25 + 0.49) / 6.0 - mean * mean), 1e-5);
+  EXPECT_NEAR(f[kNgp], 100.0 * 6.0 / 9.0, 1e-4);
+  // J: ground voxel layer 10 (3 hits, 3 passes). Above it the rays cross
+  // only layer 15 (the leaves: 5 hits, 5 + 12 passes) and layer 17 (the top:
+  // 1 hit, 1 pass).
   const auto& v = r.voxel_features;
-  EXPECT_FLOAT_EQ(v[kRhoMax], 5.0f / 17.0f);
-  EXPECT_NEAR(v[kHeightRhoMax], 0.5f, 1e-6);
-  EXPECT_FLOAT_EQ(v[kPassesRhoMax], 17.0f);
-  EXPECT_EQ(v[kRhoSecond], 0.0f);
-  EXPECT_EQ(v[kHeightRhoSecond], 0.0f);
+  EXPECT_FLOAT_EQ(v[kRhoMax], 1.0f);
+  EXPECT_NEAR(v[kHeightRhoMax], 0.7f, 1e-6);
+  EXPECT_FLOAT_EQ(v[kPassesRhoMax], 1.0f);
+  EXPECT_FLOAT_EQ(v[kRhoSecond], 5.0f / 17.0f);
+  EXPECT_NEAR(v[kHeightRhoSecond], 0.5f, 1e-6);
   // The far ground cell is solid: density 1.
   EXPECT_FLOAT_EQ(cells.at({20, 0}).features[kDensity], 1.0f);
 
   // H's literal infinite columns count the same crossings here.
   GeometryConfig infinite;
   infinite.pass_through = PassThroughRule::kInfiniteColumn;
-  EXPECT_FLOAT_EQ(byCell(run(points, infinite)).at({10, 0}).features[kDensity], 8.0f / 20.0f);
+  EXPECT_FLOAT_EQ(byCell(run(points, infinite)).at({10, 0}).features[kDensity], 9.0f / 21.0f);
 }
 
 TEST(CellFeatures, SolidBoxSeenOverIsNotPenetrable) {
-  // The same sight line with the top at 0.4 m: the far rays pass above it.
+  // The same sight line with a 0.4 m block: the far rays pass above it.
   const Points points = sightLine(0.4f, 5);
   const CellRecord box = byCell(run(points)).at({10, 0});
   EXPECT_EQ(box.pass_count, 0u);
   EXPECT_FLOAT_EQ(box.features[kDensity], 1.0f);
   EXPECT_FLOAT_EQ(box.voxel_features[kRhoMax], 1.0f);  // layer 14: 5 hits, 5 passes
   EXPECT_NEAR(box.voxel_features[kHeightRhoMax], 0.4f, 1e-6);
+  EXPECT_EQ(box.voxel_features[kRhoSecond], 0.0f);  // layer 15: the far rays, no hit
   // H's infinite columns make it look like the bush.
   GeometryConfig infinite;
   infinite.pass_through = PassThroughRule::kInfiniteColumn;
   const CellRecord literal = byCell(run(points, infinite)).at({10, 0});
   EXPECT_EQ(literal.pass_count, 12u);
   EXPECT_FLOAT_EQ(literal.features[kDensity], 8.0f / 20.0f);
+  // So does the rule without its noise margin when the rays graze the top:
+  // a 0.48 m block under rays at 0.463 m and up.
+  GeometryConfig no_margin;
+  no_margin.pass_margin_m = 0.0;
+  EXPECT_EQ(byCell(run(sightLine(0.48f, 5), no_margin)).at({10, 0}).pass_count, 12u);
+  EXPECT_EQ(byCell(run(sightLine(0.48f, 5))).at({10, 0}).pass_count, 0u);
 }
 
 TEST(CellFeatures, Wall) {

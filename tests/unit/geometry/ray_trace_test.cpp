@@ -22,7 +22,7 @@ struct Visit {
 
 std::vector<Visit> trace(float ax, float ay, float bx, float by, int n, bool* hit_window = nullptr) {
   std::vector<Visit> visits;
-  const bool hit = traverseCells(ax, ay, bx, by, n, [&](int ix, int iy, float t0, float t1, bool at_b) {
+  const bool hit = traverseCells(ax, ay, bx, by, CellBox::square(n), [&](int ix, int iy, float t0, float t1, bool at_b) {
     visits.push_back({ix, iy, t0, t1, at_b});
   });
   if (hit_window) *hit_window = hit;
@@ -76,6 +76,21 @@ TEST(TraverseCells, MissingSegmentVisitsNothing) {
   EXPECT_FALSE(hit);
   EXPECT_TRUE(trace(6.0f, 1.0f, 9.0f, 1.0f, 5, &hit).empty());
   EXPECT_FALSE(hit);
+}
+
+TEST(TraverseCells, ClipsToABoxOffTheOrigin) {
+  std::vector<Visit> v;
+  const bool hit = traverseCells(0.5f, 3.5f, 9.5f, 3.5f, CellBox{2, 3, 6, 5}, [&](int ix, int iy, float t0, float t1, bool b) {
+    v.push_back({ix, iy, t0, t1, b});
+  });
+  EXPECT_TRUE(hit);
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v.front().ix, 2);
+  EXPECT_EQ(v.back().ix, 5);
+  EXPECT_EQ(v.back().iy, 3);
+  EXPECT_NEAR(v.front().t_in, 1.5f / 9.0f, 1e-6);
+  EXPECT_NEAR(v.back().t_out, 5.5f / 9.0f, 1e-6);
+  EXPECT_FALSE(v.back().at_b);
 }
 
 TEST(TraverseCells, DegenerateSegmentVisitsItsCell) {

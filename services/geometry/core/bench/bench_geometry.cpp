@@ -1,0 +1,216 @@
+// farsight-bench-geometry: the geometry core's whole per-head step (ray
+// traces + H's eight features + J's voxel features + confidence) on
+// realistic stereo clouds, on one core. The clouds come from the simulator
+// and the stereo core run offline in-process, as the services would produce
+// them: render a head, SGBM + refinements, measured-only cloud in base_link,
+// ground plane, all moved into odom with the frame's odometry.
+// Side by side in one run: the stereo step that made the cloud (context),
+// and H's literal infinite-column pass-through rule.
+// Output: key=value lines; times are medians over frames x repetitions [ms]
+// of the thread's CPU time (the machine is shared: wall time also counts
+// other processes' turns on the core), step_wall_ms beside it. step_cpu_ms
+// is the figure the 15 ms target is checked against.
+//
+// usage: farsight-bench-geometry [--scenario NAME] [--frames N] [--reps N] [--width W --height H]
+
+// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
+// splitting (CLI/StringTools.hpp), not in this file's code.
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "services/geometry/core/geometry_frame_processor.hpp"
+#include "services/sim/core/scenario.hpp"
+#include "services/sim/core/simulator.hpp"
+#include "services/stereo/core/stereo_head.hpp"
+
+namespace {
+
+using namespace farsight;
+
+// CPU time of this thread [ms]: on a shared machine the wall clock also
+// counts time other processes had the core.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// One head's frame as the geometry service receives it.
+struct HeadFrame {
+  std::vector<Eigen::Vector3f> points_odom;
+  Eigen::Isometry3f T_odom_camera;
+  Eigen::Isometry3f T_odom_base;
+  std::optional<geometry::GroundPlane> plane_odom;
+  double stamp_s = 0.0;
+};
+
+stereo::StereoCalibration calibrationOf(const sim::CameraModel& camera) {
+  stereo::StereoCalibration c;
+  c.fx_px = camera.fx;
+  c.fy_px = camera.fy;
+  c.cx_px = camera.cx;
+  c.cy_px = camera.cy;
+  c.baseline_m = camera.baseline_m;
+  c.max_disparity_px = static_cast<int>(std::ceil(camera.fx * camera.baseline_m / 0.8));  // 0.8 m nearest depth
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("Geometry core per-head step on simulator stereo clouds", "farsight-bench-geometry");
+  std::string scenario_name = "culdesac";
+  int frames_per_head = 6;
+  int reps = 5;
+  int width = 320;
+  int height = 240;
+  app.add_option("--scenario", scenario_name, "Simulator scenario the frames come from");
+  app.add_option("--frames", frames_per_head, "Frames per head (the robot drives between them)")->check(CLI::Range(1, 100));
+  app.add_option("--reps", reps, "Repetitions of each frame")->check(CLI::Range(1, 1000));
+  app.add_option("--width", width, "Image width [px]")->check(CLI::Range(64, 2048));
+  app.add_option("--height", height, "Image height [px]")->check(CLI::Range(48, 2048));
+  CLI11_PARSE(app, argc, argv);
+  cv::setNumThreads(1);
+
+  auto scenario = sim::loadBundledScenario(scenario_name);
+  if (!scenario) {
+    std::fprintf(stderr, "%s\n", scenario.error().message.c_str());
+    return 1;
+  }
+  sim::SimConfig sim_config;
+  sim_config.cameras.width = width;
+  sim_config.cameras.height = height;
+  auto simulator = sim::Simulator::create(*scenario, sim_config);
+  if (!simulator) {
+    std::fprintf(stderr, "%s\n", simulator.error().message.c_str());
+    return 1;
+  }
+  stereo::StereoCoreConfig stereo_config;
+  stereo_config.point_cloud_measured_only = true;  // as farsight-stereo
+  std::vector<stereo::StereoHead> heads;
+  for (int h = 0; h < simulator->headCount(); ++h) {
+    auto head = stereo::StereoHead::create(stereo_config);
+    if (!head) {
+      std::fprintf(stderr, "%s\n", head.error().message.c_str());
+      return 1;
+    }
+    heads.push_back(std::move(*head));
+  }
+
+  // Frames: both heads every 0.5 s of driving.
+  std::vector<HeadFrame> frames;
+  std::vector<double> stereo_ms;
+  for (int f = 0; f < frames_per_head; ++f) {
+    for (int h = 0; h < simulator->headCount(); ++h) {
+      const sim::StereoFrame sf = simulator->renderHead(h);
+      cv::Mat left_bgr, right_bgr;
+      cv::cvtColor(sf.left, left_bgr, cv::COLOR_RGB2BGR);
+      cv::cvtColor(sf.right, right_bgr, cv::COLOR_RGB2BGR);
+      const double c0 = threadCpuMs();
+      auto result = heads[static_cast<std::size_t>(h)].process(left_bgr, right_bgr, calibrationOf(sf.camera),
+                                                               sf.camera.T_base_camera.cast<float>(), sf.stamp_s);
+      stereo_ms.push_back(threadCpuMs() - c0);
+      if (!result) {
+        std::fprintf(stderr, "%s\n", result.error().message.c_str());
+        return 1;
+      }
+      HeadFrame frame;
+      frame.T_odom_base = simulator->odometry().T_odom_base.cast<float>();
+      frame.T_odom_camera = frame.T_odom_base * sf.camera.T_base_camera.cast<float>();
+      frame.stamp_s = sf.stamp_s;
+      for (const Eigen::Vector3f& p : result->clouds->in_range_base.points_base) {
+        frame.points_odom.push_back(frame.T_odom_base * p);
+      }
+      if (result->ground_plane.valid) {
+        const stereo::Plane& b = result->ground_plane.plane;
+        const Eigen::Vector3f n = frame.T_odom_base.linear() * b.normal_base;
+        frame.plane_odom = geometry::GroundPlane{n, b.offset_m - n.dot(frame.T_odom_base.translation())};
+      }
+      frames.push_back(std::move(frame));
+    }
+    for (int k = 0; k < 50; ++k) simulator->step(0.01, sim::VelocityCommand{0.8, 0.15});
+  }
+
+  struct Variant {
+    const char* name;
+    geometry::PassThroughRule rule;
+  };
+  std::printf("scenario=%s size=%dx%d frames=%zu reps=%d stereo_head_cpu_ms=%.2f\n", scenario_name.c_str(), width, height,
+              frames.size(), reps, median(stereo_ms));
+  for (const Variant& variant : {Variant{"below_cell_top", geometry::PassThroughRule::kBelowCellTop},
+                                 Variant{"infinite_column", geometry::PassThroughRule::kInfiniteColumn}}) {
+    geometry::GeometryConfig config;
+    config.pass_through = variant.rule;
+    auto processor = geometry::GeometryFrameProcessor::create(config);
+    if (!processor) {
+      std::fprintf(stderr, "%s\n", processor.error().message.c_str());
+      return 1;
+    }
+    geometry::GeometryFrameOutput out;
+    std::vector<double> bin, trace, cell, voxel, wall, cpu;
+    double points = 0.0, binned = 0.0, cells = 0.0, density = 0.0, rho = 0.0, confident = 0.0;
+    double flat_density = 0.0, flat_cells = 0.0, tall_density = 0.0, tall_cells = 0.0;
+    std::size_t cell_samples = 0;
+    for (int r = 0; r < reps; ++r) {
+      for (const HeadFrame& f : frames) {
+        geometry::GeometryFrameInput in{f.points_odom, f.T_odom_camera, f.T_odom_base, f.plane_odom, f.stamp_s};
+        if (Status st = processor->process(in, out); !st) {
+          std::fprintf(stderr, "%s\n", st.error().message.c_str());
+          return 1;
+        }
+        wall.push_back(out.timings.total_wall_ms);
+        cpu.push_back(out.timings.total_ms);
+        bin.push_back(out.timings.bin_ms);
+        trace.push_back(out.timings.trace_ms);
+        cell.push_back(out.timings.cell_features_ms);
+        voxel.push_back(out.timings.voxel_features_ms);
+        if (r == 0) {
+          points += out.counters.points_in;
+          binned += out.counters.points_binned;
+          cells += static_cast<double>(out.cells.size());
+          for (const geometry::CellRecord& c : out.cells) {
+            density += c.features[geometry::kDensity];
+            rho += c.voxel_features[geometry::kRhoMax];
+            confident += c.confidence >= 0.25f ? 1.0 : 0.0;
+            // Density by what the cell holds: flat ground vs something tall.
+            const float hv = c.features[geometry::kHeightVariation];
+            if (hv < 0.1f) {
+              flat_density += c.features[geometry::kDensity];
+              flat_cells += 1.0;
+            } else if (hv > 0.3f) {
+              tall_density += c.features[geometry::kDensity];
+              tall_cells += 1.0;
+            }
+          }
+          cell_samples += out.cells.size();
+        }
+      }
+    }
+    const double n = static_cast<double>(frames.size());
+    const double step = median(cpu);
+    std::printf("pass_through=%s points=%.0f binned=%.0f cells=%.0f mean_density=%.3f flat_cell_density=%.3f "
+                "tall_cell_density=%.3f mean_rho_max=%.3f confident_cells_pct=%.1f bin_ms=%.2f trace_ms=%.2f cell_features_ms=%.2f voxel_features_ms=%.2f "
+                "step_wall_ms=%.2f step_cpu_ms=%.2f step_hz=%.1f target_ms=15 within_target=%d\n",
+                variant.name, points / n, binned / n, cells / n, density / static_cast<double>(cell_samples),
+                flat_density / std::max(1.0, flat_cells), tall_density / std::max(1.0, tall_cells), rho / static_cast<double>(cell_samples), 100.0 * confident / static_cast<double>(cell_samples),
+                median(bin), median(trace), median(cell), median(voxel), median(wall), step, 1000.0 / step, step <= 15.0 ? 1 : 0);
+  }
+  return 0;
+}
