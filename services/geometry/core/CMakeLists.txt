@@ -8,8 +8,9 @@ farsight_add_library(geometry_core
     geometry_config.cpp
     confidence.cpp
     geometry_frame_processor.cpp
+    voxel_classifier.cpp
   PUBLIC_DEPS
-    farsight::core farsight::grid farsight::config Eigen3::Eigen)
+    farsight::core farsight::grid farsight::config Eigen3::Eigen opencv_core opencv_ml)
 # The ray traces are the hot path: optimise fully even in RelWithDebInfo.
 target_compile_options(farsight_geometry_core PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
 
