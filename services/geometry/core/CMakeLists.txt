@@ -9,6 +9,7 @@ farsight_add_library(geometry_core
     confidence.cpp
     geometry_frame_processor.cpp
     voxel_classifier.cpp
+    lethal_threshold.cpp
   PUBLIC_DEPS
     farsight::core farsight::grid farsight::config Eigen3::Eigen opencv_core opencv_ml)
 # The ray traces are the hot path: optimise fully even in RelWithDebInfo.

@@ -6,6 +6,7 @@ farsight_add_test(geometry_core_test
     cell_features_test.cpp
     frame_processor_test.cpp
     voxel_classifier_test.cpp
+    lethal_threshold_test.cpp
   DEPS farsight::geometry_core
   LABELS unit
   TIMEOUT 120)
