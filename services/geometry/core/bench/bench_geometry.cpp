@@ -5,7 +5,10 @@
 // them: render a head, SGBM + refinements, measured-only cloud in base_link,
 // ground plane, all moved into odom with the frame's odometry.
 // Side by side in one run: the stereo step that made the cloud (context),
-// and H's literal infinite-column pass-through rule.
+// H's literal infinite-column pass-through rule, and J's voxel classifier
+// as the RBF-SVM itself vs its look-up table (trained on the cells of half
+// the frames, labelled lethal / not by the simulator's ground truth, tested
+// on the other half).
 // Output: key=value lines; times are medians over frames x repetitions [ms]
 // of the thread's CPU time (the machine is shared: wall time also counts
 // other processes' turns on the core), step_wall_ms beside it. step_cpu_ms
@@ -30,6 +33,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "services/geometry/core/geometry_frame_processor.hpp"
+#include "services/geometry/core/voxel_classifier.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "services/stereo/core/stereo_head.hpp"
@@ -59,6 +63,14 @@ struct HeadFrame {
   Eigen::Isometry3f T_odom_base;
   std::optional<geometry::GroundPlane> plane_odom;
   double stamp_s = 0.0;
+  Eigen::Isometry3d T_map_odom;  // for the simulator's ground truth
+};
+
+// Cells of one frame for the voxel classifier: J's five features and the
+// simulator's ground truth (lethal = not traversable).
+struct LabelledCells {
+  std::vector<geometry::VoxelFeatures> features;
+  std::vector<std::uint8_t> non_traversable;
 };
 
 stereo::StereoCalibration calibrationOf(const sim::CameraModel& camera) {
@@ -70,6 +82,61 @@ stereo::StereoCalibration calibrationOf(const sim::CameraModel& camera) {
   c.baseline_m = camera.baseline_m;
   c.max_disparity_px = static_cast<int>(std::ceil(camera.fx * camera.baseline_m / 0.8));  // 0.8 m nearest depth
   return c;
+}
+
+// Trains on the even frames' cells, tests on the odd ones; prints the
+// per-frame classification time of the SVM and of its table, their
+// agreement and their accuracy against the ground truth.
+int benchVoxelClassifier(const std::vector<LabelledCells>& frames) {
+  LabelledCells train;
+  std::size_t lethal = 0;
+  for (std::size_t i = 0; i < frames.size(); i += 2) {
+    train.features.insert(train.features.end(), frames[i].features.begin(), frames[i].features.end());
+    train.non_traversable.insert(train.non_traversable.end(), frames[i].non_traversable.begin(),
+                                 frames[i].non_traversable.end());
+  }
+  for (std::uint8_t l : train.non_traversable) lethal += l;
+  auto svm = geometry::VoxelSvm::train(train.features, train.non_traversable);
+  if (!svm) {
+    std::printf("voxel_classifier=skipped reason=\"%s\" train_cells=%zu lethal_cells=%zu\n",
+                svm.error().message.c_str(), train.features.size(), lethal);
+    return 0;
+  }
+  const double c0 = threadCpuMs();
+  auto lut = geometry::VoxelLut::compile(*svm);
+  const double compile_ms = threadCpuMs() - c0;
+  if (!lut) {
+    std::fprintf(stderr, "%s\n", lut.error().message.c_str());
+    return 1;
+  }
+  std::vector<double> svm_ms, lut_ms;
+  std::size_t tested = 0, agree = 0, svm_right = 0, lut_right = 0, test_lethal = 0;
+  for (std::size_t i = 1; i < frames.size(); i += 2) {
+    const LabelledCells& f = frames[i];
+    std::vector<float> by_svm(f.features.size()), by_lut(f.features.size());
+    double t = threadCpuMs();
+    for (std::size_t k = 0; k < f.features.size(); ++k) by_svm[k] = svm->margin(f.features[k]);
+    svm_ms.push_back(threadCpuMs() - t);
+    t = threadCpuMs();
+    for (std::size_t k = 0; k < f.features.size(); ++k) by_lut[k] = lut->margin(f.features[k]);
+    lut_ms.push_back(threadCpuMs() - t);
+    for (std::size_t k = 0; k < f.features.size(); ++k) {
+      const bool s = by_svm[k] > 0.0f, l = by_lut[k] > 0.0f, truth = f.non_traversable[k] == 1;
+      agree += s == l;
+      svm_right += s == truth;
+      lut_right += l == truth;
+      test_lethal += truth;
+    }
+    tested += f.features.size();
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(tested, 1));
+  std::printf("voxel_classifier=rbf_svm_lut train_cells=%zu lethal_cells=%zu support_vectors=%d lut_nodes=%zu "
+              "lut_compile_ms=%.0f test_cells=%zu svm_frame_ms=%.3f lut_frame_ms=%.3f speedup=%.0f "
+              "lut_svm_agreement_pct=%.2f svm_accuracy_pct=%.2f lut_accuracy_pct=%.2f all_traversable_accuracy_pct=%.2f\n",
+              train.features.size(), lethal, svm->supportVectorCount(), lut->size(), compile_ms, tested,
+              median(svm_ms), median(lut_ms), median(svm_ms) / std::max(median(lut_ms), 1e-6), 100.0 * agree / n,
+              100.0 * svm_right / n, 100.0 * lut_right / n, 100.0 - 100.0 * static_cast<double>(test_lethal) / n);
+  return 0;
 }
 
 }  // namespace
@@ -135,6 +202,7 @@ int main(int argc, char** argv) {
       frame.T_odom_base = simulator->odometry().T_odom_base.cast<float>();
       frame.T_odom_camera = frame.T_odom_base * sf.camera.T_base_camera.cast<float>();
       frame.stamp_s = sf.stamp_s;
+      frame.T_map_odom = simulator->truePose().T_map_base * simulator->odometry().T_odom_base.inverse();
       for (const Eigen::Vector3f& p : result->clouds->in_range_base.points_base) {
         frame.points_odom.push_back(frame.T_odom_base * p);
       }
@@ -164,12 +232,14 @@ int main(int argc, char** argv) {
       return 1;
     }
     geometry::GeometryFrameOutput out;
+    std::vector<LabelledCells> labelled(frames.size());
     std::vector<double> bin, trace, cell, voxel, wall, cpu;
     double points = 0.0, binned = 0.0, cells = 0.0, density = 0.0, rho = 0.0, confident = 0.0;
     double flat_density = 0.0, flat_cells = 0.0, tall_density = 0.0, tall_cells = 0.0;
     std::size_t cell_samples = 0;
     for (int r = 0; r < reps; ++r) {
-      for (const HeadFrame& f : frames) {
+      for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+        const HeadFrame& f = frames[fi];
         geometry::GeometryFrameInput in{f.points_odom, f.T_odom_camera, f.T_odom_base, f.plane_odom, f.stamp_s};
         if (Status st = processor->process(in, out); !st) {
           std::fprintf(stderr, "%s\n", st.error().message.c_str());
@@ -200,17 +270,30 @@ int main(int argc, char** argv) {
             }
           }
           cell_samples += out.cells.size();
+          for (const geometry::CellRecord& c : out.cells) {
+            const Eigen::Vector2d center = grid::cellCenter(c.cell, config.resolution_m);
+            const Eigen::Vector3d map = f.T_map_odom * Eigen::Vector3d(center.x(), center.y(), 0.0);
+            labelled[fi].features.push_back(c.voxel_features);
+            labelled[fi].non_traversable.push_back(
+                simulator->world().groundTruth(map.x(), map.y()).cost >= grid::kCostLethal ? 1 : 0);
+          }
         }
       }
     }
     const double n = static_cast<double>(frames.size());
+    const double per_cell = 1.0 / static_cast<double>(std::max<std::size_t>(cell_samples, 1));
     const double step = median(cpu);
     std::printf("pass_through=%s points=%.0f binned=%.0f cells=%.0f mean_density=%.3f flat_cell_density=%.3f "
-                "tall_cell_density=%.3f mean_rho_max=%.3f confident_cells_pct=%.1f bin_ms=%.2f trace_ms=%.2f cell_features_ms=%.2f voxel_features_ms=%.2f "
-                "step_wall_ms=%.2f step_cpu_ms=%.2f step_hz=%.1f target_ms=15 within_target=%d\n",
-                variant.name, points / n, binned / n, cells / n, density / static_cast<double>(cell_samples),
-                flat_density / std::max(1.0, flat_cells), tall_density / std::max(1.0, tall_cells), rho / static_cast<double>(cell_samples), 100.0 * confident / static_cast<double>(cell_samples),
-                median(bin), median(trace), median(cell), median(voxel), median(wall), step, 1000.0 / step, step <= 15.0 ? 1 : 0);
+                "tall_cell_density=%.3f mean_rho_max=%.3f confident_cells_pct=%.1f bin_ms=%.2f trace_ms=%.2f "
+                "cell_features_ms=%.2f voxel_features_ms=%.2f step_wall_ms=%.2f step_cpu_ms=%.2f step_hz=%.1f "
+                "target_ms=15 within_target=%d\n",
+                variant.name, points / n, binned / n, cells / n, density * per_cell,
+                flat_density / std::max(1.0, flat_cells), tall_density / std::max(1.0, tall_cells), rho * per_cell,
+                100.0 * confident * per_cell, median(bin), median(trace), median(cell), median(voxel), median(wall),
+                step, 1000.0 / step, step <= 15.0 ? 1 : 0);
+    if (variant.rule == geometry::PassThroughRule::kBelowCellTop) {
+      if (int rc = benchVoxelClassifier(labelled); rc != 0) return rc;
+    }
   }
   return 0;
 }
