@@ -10,7 +10,10 @@ namespace farsight::cli {
 // Parent subcommands ("eval", "train", ...) are created once in main.cpp and
 // passed to the functions that add children to them.
 struct CommandGroups {
-  CLI::App* eval = nullptr;  // farsight eval <what>
+  CLI::App* eval = nullptr;      // farsight eval <what>
+  CLI::App* train = nullptr;     // farsight train <what>
+  CLI::App* cv = nullptr;        // farsight cv <what>
+  CLI::App* saliency = nullptr;  // farsight saliency <what>
 };
 
 void addHealthCommand(CLI::App& app);  // farsight health
@@ -18,5 +21,7 @@ void addDemoCommand(CLI::App& app);    // farsight demo
 void addSimSnapshotCommand(CLI::App& app);  // farsight sim-snapshot
 void addSimTestCommand(CLI::App& app);      // farsight sim-test
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
+// farsight label, train geometry, cv geometry, saliency geometry
+void addGeometryCommands(CLI::App& app, const CommandGroups& groups);
 
 }  // namespace farsight::cli

@@ -25,7 +25,14 @@ int main(int argc, char** argv) {
   farsight::cli::CommandGroups groups;
   groups.eval = app.add_subcommand("eval", "Evaluate a component against ground truth");
   groups.eval->require_subcommand(1);
+  groups.train = app.add_subcommand("train", "Train a model offline");
+  groups.train->require_subcommand(1);
+  groups.cv = app.add_subcommand("cv", "Cross-validate a classifier against baselines");
+  groups.cv->require_subcommand(1);
+  groups.saliency = app.add_subcommand("saliency", "Saliency of a model's inputs");
+  groups.saliency->require_subcommand(1);
   farsight::cli::addEvalStereoCommands(*groups.eval);
+  farsight::cli::addGeometryCommands(app, groups);
   farsight::cli::addHealthCommand(app);
   farsight::cli::addSimSnapshotCommand(app);
   farsight::cli::addSimTestCommand(app);

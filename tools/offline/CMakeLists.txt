@@ -4,3 +4,10 @@ farsight_add_library(offline_pipeline
   SOURCES sim_stereo_run.cpp
   PUBLIC_DEPS farsight::sim_core farsight::stereo_core
   PRIVATE_DEPS opencv_imgproc)
+
+# farsight::offline_labelling - labelled geometry cells from simulator runs
+# (farsight label --sim), the training data of the geometry classifier.
+farsight_add_library(offline_labelling
+  SOURCES sim_cell_labeler.cpp
+  PUBLIC_DEPS farsight::offline_pipeline farsight::geometry_core farsight::learn
+  PRIVATE_DEPS farsight::grid)

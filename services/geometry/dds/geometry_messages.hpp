@@ -1,0 +1,53 @@
+#pragma once
+// Message <-> core conversions of farsight-geometry (no participant needed,
+// tested round-trip in tests/unit/geometry_dds).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "common/bus/messages.hpp"
+#include "services/geometry/core/cell_record.hpp"
+
+namespace farsight::geometry {
+
+// A classified cell: the core's record plus what the classifier and the
+// lethal threshold said about it.
+struct ClassifiedCell {
+  CellRecord record;
+  std::array<float, 4> activations{};  // low, intermediate, high, lethal
+  std::uint8_t cost = 0;               // H scale
+  bool lethal = false;
+};
+
+// Storage the CellFeatures message borrows (keep it alive until written).
+struct CellFeaturesStorage {
+  std::string frame_id = "odom";
+  std::string source;
+  std::vector<msg::Cell> cells;
+};
+
+msg::CellFeatures toMsg(const std::vector<ClassifiedCell>& cells, double resolution_m,
+                        const Eigen::Isometry3d& T_odom_base, msg::Time stamp, const std::string& source,
+                        CellFeaturesStorage& storage);
+
+// Back to classified cells (the map, tests). Non-finite features are kept as
+// they are; the caller validates.
+std::vector<ClassifiedCell> fromMsg(const msg::CellFeatures& message);
+
+// The local cost grid of one frame: the bounding box of `cells`, unknown
+// where no cell was seen.
+struct CostGridStorage {
+  std::string frame_id = "odom", layer = "stereo", source;
+  std::vector<std::uint8_t> cost, confidence, flags;
+};
+msg::CostGrid toCostGrid(const std::vector<ClassifiedCell>& cells, double resolution_m, msg::Time stamp,
+                         const std::string& source, CostGridStorage& storage);
+
+// The stereo head's GroundPlane (base_link) in odom at the frame's pose.
+// nullopt when the message says the plane is not valid or is non-finite.
+std::optional<GroundPlane> planeInOdom(const msg::GroundPlane& plane_base, const Eigen::Isometry3d& T_odom_base);
+
+}  // namespace farsight::geometry

@@ -1,0 +1,250 @@
+#include "services/geometry/dds/geometry_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/bus/sequence.hpp"
+#include "common/bus/topics.hpp"
+#include "common/convert/point_cloud.hpp"
+#include "common/convert/pose.hpp"
+#include "common/learn/model_io.hpp"
+#include "common/runtime/clock.hpp"
+
+namespace farsight::geometry {
+namespace {
+
+// Feature columns of a cell, in the order a data set from `farsight label` has them.
+std::vector<std::string> allFeatureNames() {
+  std::vector<std::string> names;
+  for (auto n : kCellFeatureNames) names.emplace_back(n);
+  for (auto n : kVoxelFeatureNames) names.emplace_back(n);
+  return names;
+}
+
+float featureColumn(const CellRecord& r, int column) {
+  return column < kCellFeatureCount ? r.features[static_cast<std::size_t>(column)]
+                                    : r.voxel_features[static_cast<std::size_t>(column - kCellFeatureCount)];
+}
+
+// Written to a temporary file and renamed: a crash never leaves half a file.
+Status writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out.flush()) return makeError("cannot write " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return makeError("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  return okStatus();
+}
+
+}  // namespace
+
+std::string defaultModelPath() { return FARSIGHT_DEFAULT_GEOMETRY_MODEL; }
+
+void GeometryServiceConfig::read(const runtime::ConfigReader& c) {
+  c.read("heads", heads);
+  c.read("model_path", model_path);
+  c.read("state_path", state_path);
+  c.readInRange("max_pose_gap_s", max_pose_gap_s, 0.001, 5.0);
+  core.read(c.section("core"));
+  const auto l = c.section("lethal");
+  l.readInRange("initial_threshold", lethal.initial_threshold, 0.0, 255.0);
+  l.readInRange("floor", lethal.floor, 0.0, 255.0);
+  l.readInRange("margin", lethal.margin, 0.0, 255.0);
+  l.readInRange("bumper_front_m", lethal.bumper_front_m, -5.0, 5.0);
+  l.readInRange("reach_ahead_m", lethal.reach_ahead_m, 0.0, 5.0);
+  l.readInRange("depth_behind_m", lethal.depth_behind_m, 0.0, 5.0);
+  l.readInRange("half_width_m", lethal.half_width_m, 0.0, 5.0);
+  l.readInRange("contact_radius_m", lethal.contact_radius_m, 0.0, 5.0);
+  l.readInRange("history_s", lethal.history_s, 0.0, 3600.0);
+  lethal.resolution_m = core.resolution_m;
+  if (heads.empty()) c.fail("heads", "at least one head is needed");
+  if (Status s = lethal.validate(); !s) c.fail("lethal", s.error().message);
+}
+
+void GeometryService::configure(const runtime::ConfigReader& config) { config_.read(config); }
+
+Status GeometryService::activate(runtime::ServiceContext& context) {
+  instance_ = context.instance();
+  auto processor = GeometryFrameProcessor::create(config_.core);
+  if (!processor) return processor.error();
+  processor_.emplace(std::move(*processor));
+
+  const std::string model_path = config_.model_path.empty() ? defaultModelPath() : config_.model_path;
+  auto model = learn::loadMlpModel(model_path);
+  if (!model) return makeError("model_path: " + model.error().message);
+  const auto names = allFeatureNames();
+  for (const auto& input : model->input_names) {
+    const auto it = std::find(names.begin(), names.end(), input);
+    if (it == names.end()) return makeError("model " + model_path + ": unknown input feature '" + input + "'");
+    model_columns_.push_back(static_cast<int>(it - names.begin()));
+  }
+  if (model->class_costs.size() != 4) return makeError("model " + model_path + ": expected 4 classes");
+  model_.emplace(std::move(*model));
+
+  std::optional<LethalThresholdState> restored;
+  if (!config_.state_path.empty() && std::filesystem::exists(config_.state_path)) {
+    std::ifstream in(config_.state_path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (auto s = LethalThresholdState::fromYaml(text.str())) {
+      restored = *s;
+      spdlog::info("restored the lethal threshold {:.1f} from {}", s->threshold, config_.state_path);
+    } else {
+      spdlog::warn("ignoring {}: {}", config_.state_path, s.error().message);
+    }
+  }
+  auto lethal = LethalThreshold::create(config_.lethal, restored);
+  if (!lethal) return lethal.error();
+  lethal_.emplace(std::move(*lethal));
+  odom_ = spatial::PoseHistory(10.0, config_.max_pose_gap_s);
+
+  auto& p = context.participant();
+  const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor, 4}};
+  const bus::QosOptions state{bus::QosProfile::kState};
+  tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
+                                                             bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
+  odom_reader_ = std::make_unique<bus::Reader<msg::Odometry>>(p, topics::kOdom,
+                                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
+  bumper_reader_ = std::make_unique<bus::Reader<msg::BumperEvent>>(p, topics::kBumper,
+                                                                   bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent}});
+  cells_writer_ = std::make_unique<bus::Writer<msg::CellFeatures>>(p, topics::kGeometryCells, bus::QosOptions{bus::QosProfile::kSensor, 8});
+  grid_writer_ = std::make_unique<bus::Writer<msg::CostGrid>>(p, topics::kGeometryLocalCostmap);
+  threshold_writer_ = std::make_unique<bus::Writer<msg::LethalThreshold>>(p, topics::kLethalThreshold, state);
+
+  auto& d = context.dispatcher();
+  // Poses and transforms before clouds within one wake-up (subscription order is drain order).
+  d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
+    if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
+  });
+  d.subscribe(*odom_reader_, [this](const msg::Odometry& m) {
+    auto T = convert::fromMsg(m.pose.pose);
+    if (!T) throw std::runtime_error("odom: " + T.error().message);
+    if (!odom_.add(runtime::toSeconds(m.header.stamp), *T)) throw std::runtime_error("odom: out of order or non-finite");
+  });
+  for (const auto& name : config_.heads) {
+    auto head = std::make_unique<Head>();
+    head->name = name;
+    head->optical_frame = topics::opticalFrame(name, "left");
+    head->points = std::make_unique<bus::Reader<msg::PointCloud2>>(p, topics::stereoPoints(name), sensor);
+    head->plane_reader = std::make_unique<bus::Reader<msg::GroundPlane>>(p, topics::stereoGroundPlane(name),
+                                                                         bus::ReaderOptions{state});
+    Head& h = *head;
+    d.subscribe(*h.plane_reader, [&h](const msg::GroundPlane& m) { h.plane = m; });
+    d.subscribe(*h.points, [this, &h](const msg::PointCloud2& m) { onPoints(h, m); });
+    heads_.push_back(std::move(head));
+  }
+  d.subscribe(*bumper_reader_, [this](const msg::BumperEvent& m) { onBumper(m); });
+  publishThreshold(0.0);
+  spdlog::info("classifying cells of {} head(s) with {} ({} inputs, {} hidden); lethal threshold {:.1f} (floor {:.1f})",
+               config_.heads.size(), model_path, model_->input_names.size(), model_->mlp.hiddenCount(),
+               lethal_->threshold(), config_.lethal.floor);
+  return okStatus();
+}
+
+void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
+  const double stamp_s = runtime::toSeconds(cloud.header.stamp);
+  const std::string_view frame = bus::view(cloud.header.frame_id);
+  if (frame != "base_link") throw std::runtime_error("points in '" + std::string(frame) + "', expected base_link");
+  const auto T_odom_base = odom_.at(stamp_s);
+  if (!T_odom_base) throw std::runtime_error("no odometry at the cloud's stamp " + std::to_string(stamp_s) + " s");
+  const auto T_base_camera = tf_.lookup("base_link", head.optical_frame);
+  if (!T_base_camera) throw std::runtime_error("no transform base_link -> " + head.optical_frame + " on tf_static yet");
+
+  std::size_t skipped = 0;
+  auto points = convert::readCloud(cloud, &skipped);
+  if (!points) throw std::runtime_error(points.error().message);
+  points_odom_.clear();
+  const Eigen::Isometry3f T = T_odom_base->cast<float>();
+  for (const auto& q : *points) points_odom_.push_back(T * q.position);
+
+  GeometryFrameInput input;
+  input.points_odom = points_odom_;
+  input.T_odom_base = T;
+  input.T_odom_camera = (*T_odom_base * *T_base_camera).cast<float>();
+  input.stamp_s = stamp_s;
+  if (head.plane) input.ground_plane_odom = planeInOdom(*head.plane, *T_odom_base);
+  if (Status s = processor_->process(input, frame_); !s) throw std::runtime_error(s.error().message);
+
+  // H §II.A: standardised features -> MLP activations -> cost = sum a_i s_i / sum a_i.
+  const auto n = static_cast<Eigen::Index>(frame_.cells.size());
+  Eigen::MatrixXf features(n, static_cast<Eigen::Index>(model_columns_.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < model_columns_.size(); ++j) {
+      features(i, static_cast<Eigen::Index>(j)) = featureColumn(frame_.cells[static_cast<std::size_t>(i)], model_columns_[j]);
+    }
+  }
+  classified_.resize(frame_.cells.size());
+  if (n > 0) {
+    auto activations = model_->activations(features);
+    if (!activations) throw std::runtime_error("classifier: " + activations.error().message);
+    const Eigen::VectorXf costs = learn::costsFromActivations(*activations, model_->class_costs);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      ClassifiedCell& c = classified_[static_cast<std::size_t>(i)];
+      c.record = frame_.cells[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 4; ++k) c.activations[static_cast<std::size_t>(k)] = (*activations)(i, k);
+      c.cost = static_cast<std::uint8_t>(std::lround(std::clamp(costs(i), 0.0f, 255.0f)));
+      lethal_->observe(stamp_s, c.record.cell, c.cost, c.record.confidence);
+      c.lethal = lethal_->isLethal(c.cost);
+    }
+  }
+  // One message per head frame, even with no cells: the map counts frames.
+  const std::string source = instance_ + ":" + head.name;
+  (void)cells_writer_->write(toMsg(classified_, config_.core.resolution_m, *T_odom_base, cloud.header.stamp,
+                                   source, cells_storage_));
+  (void)grid_writer_->write(toCostGrid(classified_, config_.core.resolution_m, cloud.header.stamp, source, grid_storage_));
+  if (skipped > 0 || frame_.counters.non_finite > 0) {
+    throw std::runtime_error(std::to_string(skipped + frame_.counters.non_finite) +
+                             " non-finite point(s) dropped from stereo/" + head.name + "/points");
+  }
+}
+
+void GeometryService::onBumper(const msg::BumperEvent& event) {
+  if (!event.pressed) return;
+  auto T_odom_base = convert::fromMsg(event.robot_pose);
+  if (!T_odom_base) throw std::runtime_error("bumper: " + T_odom_base.error().message);
+  BumperContact contact;
+  contact.stamp_s = runtime::toSeconds(event.header.stamp);
+  contact.T_odom_base = *T_odom_base;
+  contact.contact_odom = *T_odom_base * Eigen::Vector3d(event.contact_point.x, event.contact_point.y, event.contact_point.z);
+  const BlameResult blame = lethal_->onBumper(contact);
+  if (blame.found) {
+    last_blamed_ = std::to_string(blame.culprit.ix) + "," + std::to_string(blame.culprit.iy) +
+                   " cost=" + std::to_string(static_cast<int>(std::lround(blame.culprit_cost)));
+  }
+  spdlog::info("bumper hit at t={:.2f} s: {} of {} candidate cell(s); threshold {:.1f} -> {:.1f}", contact.stamp_s,
+               blame.found ? "blamed " + last_blamed_ : std::string("no remembered cell"), blame.candidates,
+               blame.threshold_before, blame.threshold_after);
+  publishThreshold(contact.stamp_s);
+  persistThreshold();
+}
+
+void GeometryService::publishThreshold(double stamp_s) {
+  msg::LethalThreshold m{};
+  m.header.stamp = runtime::toTime(stamp_s);
+  static const std::string odom = "odom";
+  m.header.frame_id = bus::borrow(odom);
+  m.source = bus::borrow(instance_);
+  m.threshold = static_cast<float>(lethal_->threshold());
+  m.floor = static_cast<float>(config_.lethal.floor);
+  m.bumper_hits = static_cast<std::uint32_t>(lethal_->state().bumper_events);
+  m.last_blamed = bus::borrow(last_blamed_);
+  (void)threshold_writer_->write(m);
+}
+
+void GeometryService::persistThreshold() const {
+  if (config_.state_path.empty()) return;
+  if (Status s = writeAtomically(config_.state_path, lethal_->state().toYaml()); !s) {
+    spdlog::warn("lethal threshold not persisted: {}", s.error().message);
+  }
+}
+
+}  // namespace farsight::geometry

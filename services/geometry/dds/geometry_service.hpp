@@ -1,0 +1,88 @@
+#pragma once
+// farsight-geometry: stereo points -> per-cell features, class activations,
+// cost, lethal flag and confidence (H §II.A, J Lf3D), published as
+// CellFeatures batches (one per head frame) and a local CostGrid.
+//
+// Config (YAML, every key optional):
+//   heads: [left, right]          stereo heads whose points/ground plane it reads
+//   model_path: <file>            geometry MLP (farsight train geometry); default: the shipped model
+//   state_path: <file>            lethal threshold persisted here across restarts ("" = not persisted)
+//   core: {...}                   GeometryConfig (services/geometry/core/geometry_config.hpp)
+//   lethal: {initial_threshold, floor, margin, ...}   LethalThresholdConfig
+//   max_pose_gap_s: 0.25          odometry must cover a frame's stamp within this
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/bus/reader.hpp"
+#include "common/bus/writer.hpp"
+#include "common/convert/transforms.hpp"
+#include "common/learn/mlp_model.hpp"
+#include "common/runtime/service.hpp"
+#include "common/spatial/pose_history.hpp"
+#include "services/geometry/core/geometry_frame_processor.hpp"
+#include "services/geometry/core/lethal_threshold.hpp"
+#include "services/geometry/dds/geometry_messages.hpp"
+
+namespace farsight::geometry {
+
+struct GeometryServiceConfig {
+  std::vector<std::string> heads{"left", "right"};
+  std::string model_path;  // empty: defaultModelPath()
+  std::string state_path;
+  GeometryConfig core;
+  LethalThresholdConfig lethal;
+  double max_pose_gap_s = 0.25;
+
+  void read(const runtime::ConfigReader& reader);
+};
+
+// The model shipped with the sources (models/geometry_mlp.pb, built by `make models`).
+std::string defaultModelPath();
+
+class GeometryService final : public runtime::Service {
+ public:
+  void configure(const runtime::ConfigReader& config) override;
+  Status activate(runtime::ServiceContext& context) override;
+
+ private:
+  struct Head {
+    std::string name;
+    std::string optical_frame;
+    std::unique_ptr<bus::Reader<msg::PointCloud2>> points;
+    std::unique_ptr<bus::Reader<msg::GroundPlane>> plane_reader;
+    std::optional<msg::GroundPlane> plane;
+  };
+  void onPoints(Head& head, const msg::PointCloud2& cloud);
+  void onBumper(const msg::BumperEvent& event);
+  void publishThreshold(double stamp_s);
+  void persistThreshold() const;
+
+  GeometryServiceConfig config_;
+  std::optional<GeometryFrameProcessor> processor_;
+  std::optional<learn::MlpModel> model_;
+  std::vector<int> model_columns_;  // model input i = feature column model_columns_[i] of the 13
+  std::optional<LethalThreshold> lethal_;
+  convert::StaticTransforms tf_;
+  spatial::PoseHistory odom_;
+  std::vector<std::unique_ptr<Head>> heads_;
+  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::unique_ptr<bus::Reader<msg::Odometry>> odom_reader_;
+  std::unique_ptr<bus::Reader<msg::BumperEvent>> bumper_reader_;
+  std::unique_ptr<bus::Writer<msg::CellFeatures>> cells_writer_;
+  std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
+  std::unique_ptr<bus::Writer<msg::LethalThreshold>> threshold_writer_;
+  std::string instance_;
+
+  // Per-frame buffers, reused.
+  std::vector<Eigen::Vector3f> points_odom_;
+  GeometryFrameOutput frame_;
+  std::vector<ClassifiedCell> classified_;
+  CellFeaturesStorage cells_storage_;
+  CostGridStorage grid_storage_;
+  std::string last_blamed_;
+};
+
+}  // namespace farsight::geometry

@@ -1,0 +1,204 @@
+// The geometry classifier's offline tools (H §II.A, §III.B):
+//   farsight label --sim ...             labelled cells from simulator runs
+//   farsight train geometry --data ...   the MLP, by scaled conjugate gradient
+//   farsight cv geometry --data ...      4-fold comparison with the baselines (H Fig. 4)
+//   farsight saliency geometry ...       Optimal Cell Damage per input (H Table I)
+// Every command ends with key=value lines.
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/learn/cross_validation.hpp"
+#include "common/learn/model_io.hpp"
+#include "common/learn/saliency.hpp"
+#include "common/learn/train.hpp"
+#include "tools/farsight/commands.hpp"
+#include "tools/farsight/progress_bar.hpp"
+#include "tools/offline/sim_cell_labeler.hpp"
+
+namespace farsight::cli {
+namespace {
+
+[[noreturn]] void fail(const std::string& command, const std::string& message) {
+  std::fprintf(stderr, "farsight %s: %s\n", command.c_str(), message.c_str());
+  throw CLI::RuntimeError(1);
+}
+
+// Feature columns a model is trained on: H's eight (the default, as H), J's
+// five voxel features, or all thirteen.
+Result<learn::LabelledSet> withFeatures(const learn::LabelledSet& set, const std::string& which) {
+  std::size_t first = 0, count = set.feature_names.size();
+  if (which == "h") {
+    count = 8;
+  } else if (which == "j") {
+    first = 8;
+    count = 5;
+  } else if (which != "all") {
+    return makeError("--features: unknown value '" + which + "' (one of h, j, all)");
+  }
+  if (set.feature_names.size() < first + count) {
+    return makeError("data set has " + std::to_string(set.feature_names.size()) + " features, '" + which +
+                     "' needs " + std::to_string(first + count));
+  }
+  learn::LabelledSet out;
+  out.name = set.name;
+  out.class_names = set.class_names;
+  out.feature_names.assign(set.feature_names.begin() + static_cast<std::ptrdiff_t>(first),
+                           set.feature_names.begin() + static_cast<std::ptrdiff_t>(first + count));
+  out.samples.reserve(set.samples.size());
+  for (const auto& s : set.samples) {
+    learn::LabelledSample t = s;
+    t.features.assign(s.features.begin() + static_cast<std::ptrdiff_t>(first),
+                      s.features.begin() + static_cast<std::ptrdiff_t>(first + count));
+    out.samples.push_back(std::move(t));
+  }
+  return out;
+}
+
+learn::LabelledSet loadSet(const std::string& command, const std::string& path, const std::string& features) {
+  auto set = learn::loadLabelledSet(path);
+  if (!set) fail(command, set.error().message);
+  auto selected = withFeatures(*set, features);
+  if (!selected) fail(command, selected.error().message);
+  return std::move(*selected);
+}
+
+void printClassCounts(const learn::LabelledSet& set) {
+  const auto counts = set.classCounts();
+  std::printf("samples=%d\n", set.size());
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    std::printf("class_%s=%d\n", set.class_names[k].c_str(), counts[k]);
+  }
+}
+
+void addLabel(CLI::App& app) {
+  struct Args {
+    bool sim = false;
+    std::vector<std::string> scenarios;
+    double seconds = 60.0;
+    double period = 0.5;
+    int max_per_class = 0;
+    int width = 320, height = 240;
+    std::uint32_t seed = 1;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("label", "Collect labelled geometry cells (from simulator ground truth)");
+  cmd->add_flag("--sim", args->sim, "Label cells of simulator runs from the world's ground truth")->required();
+  cmd->add_option("--scenario", args->scenarios, "Scenario(s) to drive through (default: all bundled)");
+  cmd->add_option("--seconds", args->seconds, "Simulated seconds per scenario")->capture_default_str();
+  cmd->add_option("--period", args->period, "Seconds between labelled frames")->capture_default_str();
+  cmd->add_option("--max-per-class", args->max_per_class, "Keep at most this many cells per class per scenario (0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--width", args->width, "Image width [px]")->capture_default_str();
+  cmd->add_option("--height", args->height, "Image height [px]")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Wandering and subsampling seed")->capture_default_str();
+  cmd->add_option("--out", args->out, "Labelled-cell data set to write (Protobuf)")->required();
+  cmd->callback([args] {
+    offline::SimLabelConfig config;
+    if (!args->scenarios.empty()) config.scenarios = args->scenarios;
+    config.seconds_per_scenario = args->seconds;
+    config.frame_period_s = args->period;
+    config.max_per_class_per_scenario = args->max_per_class;
+    config.seed = args->seed;
+    config.sim_stereo.sim.cameras.width = args->width;
+    config.sim_stereo.sim.cameras.height = args->height;
+    ProgressBar bar("label");
+    auto set = offline::collectSimLabels(config, [&](const offline::SimLabelProgress& p) {
+      bar.update(p.sim_time_s / p.scenario_seconds, p.scenario + " cells=" + std::to_string(p.cells));
+    });
+    bar.finish();
+    if (!set) fail("label", set.error().message);
+    if (Status s = learn::saveLabelledSet(*set, args->out); !s) fail("label", s.error().message);
+    std::printf("out=%s\n", args->out.c_str());
+    printClassCounts(*set);
+  });
+}
+
+void addTrain(CLI::App& train) {
+  struct Args {
+    std::string data, out, features = "h";
+    learn::TrainConfig config;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = train.add_subcommand("geometry", "Train the geometry MLP (H §II.A) by scaled conjugate gradient");
+  cmd->add_option("--data", args->data, "Labelled-cell data set (farsight label)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "Model file to write (Protobuf)")->required();
+  cmd->add_option("--features", args->features, "Inputs: h (H's eight), j (J's five), all")->capture_default_str();
+  cmd->add_option("--hidden", args->config.hidden_units, "Hidden tanh units")->capture_default_str();
+  cmd->add_option("--decay", args->config.weight_decay, "Weight decay alpha")->capture_default_str();
+  cmd->add_option("--iterations", args->config.iterations, "SCG iterations")->capture_default_str();
+  cmd->add_option("--seed", args->config.seed, "Weight initialisation seed")->capture_default_str();
+  cmd->callback([args] {
+    const learn::LabelledSet set = loadSet("train geometry", args->data, args->features);
+    printClassCounts(set);
+    ProgressBar bar("train");
+    auto trained = learn::train(set, args->config, [&](const learn::TrainProgress& p) {
+      bar.update(static_cast<double>(p.iteration) / p.max_iterations, "error " + std::to_string(p.error));
+      return true;
+    });
+    bar.finish();
+    if (!trained) fail("train geometry", trained.error().message);
+    if (Status s = learn::saveMlpModel(trained->model, args->out); !s) fail("train geometry", s.error().message);
+    std::printf("%s", trained->report.text(set.class_names).c_str());
+    std::printf("out=%s\ntraining_error_pct=%.2f\nerror_per_sample=%.4f\niterations=%d\n", args->out.c_str(),
+                trained->report.training_error_pct, trained->report.error_per_sample, trained->report.iterations);
+  });
+}
+
+void addCrossValidate(CLI::App& cv) {
+  struct Args {
+    std::string data, features = "h";
+    learn::CrossValidationConfig config;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = cv.add_subcommand("geometry", "4-fold cross-validation of the MLP against the baselines (H Fig. 4)");
+  cmd->add_option("--data", args->data, "Labelled-cell data set (farsight label)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--features", args->features, "Inputs: h (H's eight), j (J's five), all")->capture_default_str();
+  cmd->add_option("--folds", args->config.folds, "Folds")->capture_default_str();
+  cmd->add_option("--seed", args->config.seed, "Fold assignment seed")->capture_default_str();
+  cmd->add_option("--hidden", args->config.mlp_hidden_units, "MLP hidden sizes to compare")->capture_default_str();
+  cmd->add_option("--frame-cells", args->config.frame_cells, "Cells per frame for the timing")->capture_default_str();
+  cmd->callback([args] {
+    const learn::LabelledSet set = loadSet("cv geometry", args->data, args->features);
+    printClassCounts(set);
+    auto report = learn::crossValidate(set, args->config, [](const learn::CrossValidationProgress& p) {
+      std::fprintf(stderr, "\r%-14s fold %d/%d", p.classifier.c_str(), p.fold + 1, p.folds);
+    });
+    std::fprintf(stderr, "\n");
+    if (!report) fail("cv geometry", report.error().message);
+    std::printf("%s%s", report->table().c_str(), report->keyValues().c_str());
+  });
+}
+
+void addSaliency(CLI::App& saliency) {
+  struct Args {
+    std::string data, model, features = "h";
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = saliency.add_subcommand("geometry", "Optimal Cell Damage saliency of each input (H Table I)");
+  cmd->add_option("--model", args->model, "Model file (farsight train geometry)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--data", args->data, "Labelled-cell data set")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--features", args->features, "Inputs the model was trained on")->capture_default_str();
+  cmd->callback([args] {
+    auto model = learn::loadMlpModel(args->model);
+    if (!model) fail("saliency geometry", model.error().message);
+    const learn::LabelledSet set = loadSet("saliency geometry", args->data, args->features);
+    auto s = learn::ocdSaliency(*model, set);
+    if (!s) fail("saliency geometry", s.error().message);
+    std::printf("%s", s->keyValues().c_str());
+  });
+}
+
+}  // namespace
+
+void addGeometryCommands(CLI::App& app, const CommandGroups& groups) {
+  addLabel(app);
+  addTrain(*groups.train);
+  addCrossValidate(*groups.cv);
+  addSaliency(*groups.saliency);
+}
+
+}  // namespace farsight::cli

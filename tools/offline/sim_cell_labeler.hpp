@@ -1,0 +1,54 @@
+#pragma once
+// Labelled geometry cells from the simulator (`farsight label --sim`): the
+// robot wanders through scenarios while the stereo and geometry cores run on
+// its frames, and every cell the geometry core describes is labelled with the
+// simulator's closed-form truth. These are the data the geometry MLP is
+// trained and cross-validated on (H §II.A trained on expert-labelled cells;
+// here the expert is the world model).
+//
+// Label of a cell: the highest GroundTruth::geometric_cost over a 3x3 grid of
+// points inside it (solids lethal, slope classes, tall grass intermediate),
+// as the class index 0..3 of H's costs 25/100/150/255. Poses are the true
+// ones so that cells and truth line up exactly (the live service works in
+// odom, which drifts). Deterministic for a given config.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/core/result.hpp"
+#include "common/learn/labelled_set.hpp"
+#include "services/geometry/core/geometry_config.hpp"
+#include "tools/offline/sim_stereo_run.hpp"
+
+namespace farsight::offline {
+
+struct SimLabelConfig {
+  std::vector<std::string> scenarios{"open_field", "forest_path", "culdesac", "tall_grass", "slopes"};
+  double seconds_per_scenario = 60.0;  // simulated driving per scenario
+  double frame_period_s = 0.5;         // label one frame per head this often
+  int min_points_per_cell = 3;         // cells with fewer points are left out (their features are noise)
+  // Keep at most this many cells per class per scenario (0 = all), chosen at
+  // random with `seed`: flat low-cost ground would otherwise swamp the set.
+  int max_per_class_per_scenario = 0;
+  std::uint32_t seed = 1;              // wandering and subsampling
+  SimStereoConfig sim_stereo;
+  geometry::GeometryConfig geometry;
+  Status validate() const;
+};
+
+struct SimLabelProgress {
+  std::string scenario;
+  double sim_time_s = 0.0;
+  double scenario_seconds = 0.0;
+  int cells = 0;  // labelled so far, all scenarios
+};
+using SimLabelCallback = std::function<void(const SimLabelProgress&)>;
+
+// Feature names of the collected sets: H's eight, then J's five.
+std::vector<std::string> cellFeatureNames();
+
+// Errors: a bad config, an unknown scenario, a stereo or geometry failure.
+Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const SimLabelCallback& progress = {});
+
+}  // namespace farsight::offline
