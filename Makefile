@@ -18,7 +18,7 @@ BUILD_DIR := build/$(PRESET)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test test-debug demo bench clean
+.PHONY: deps build test test-debug demo bench models clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -48,6 +48,15 @@ test-debug:
 
 demo: deps build
 	$(BUILD_DIR)/bin/farsight demo
+
+# The shipped models, rebuilt reproducibly from simulator data (fixed seeds):
+# labelled cells from every bundled scenario -> the geometry MLP.
+MODEL_DATA := build/models
+models: deps build
+	mkdir -p $(MODEL_DATA) models
+	$(BUILD_DIR)/bin/farsight label --sim --seconds 40 --period 0.5 --max-per-class 1500 --seed 1 --out $(MODEL_DATA)/sim-cells.pb
+	$(BUILD_DIR)/bin/farsight train geometry --data $(MODEL_DATA)/sim-cells.pb --hidden 10 --seed 1 \
+	  --out models/geometry_mlp.pb
 
 bench: deps build
 	tests/bench/bus_vs_ddsperf.sh $(BUILD_DIR)/bin
