@@ -80,10 +80,15 @@ function(farsight_add_proto_library name)
   cmake_parse_arguments(ARG "" "" "PROTOS" ${ARGN})
   set(target farsight_${name})
   add_library(${target} STATIC ${ARG_PROTOS})
+  # protobuf_generate (CMake 3.25) names outputs relative to the calling
+  # folder and puts it first on protoc's path; writing them under that
+  # folder's path from the root gives generated/<path from root>/x.pb.h.
+  file(RELATIVE_PATH _rel ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   protobuf_generate(TARGET ${target} LANGUAGE cpp
     IMPORT_DIRS ${PROJECT_SOURCE_DIR}
-    PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated)
-  target_include_directories(${target} PUBLIC ${PROJECT_BINARY_DIR}/generated)
+    PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/generated/${_rel})
+  target_include_directories(${target} PUBLIC ${PROJECT_BINARY_DIR}/generated
+    PRIVATE ${PROJECT_BINARY_DIR}/generated/${_rel})
   target_link_libraries(${target} PUBLIC protobuf::libprotobuf)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_library(farsight::${name} ALIAS ${target})

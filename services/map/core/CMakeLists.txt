@@ -1,0 +1,23 @@
+# farsight::map_core: the map-fusion service's algorithms without DDS:
+# tiled cost layers merged per H §II.C, the OctoMap global map, snapshots and
+# export. farsight::map_proto: the snapshot format (Protobuf).
+find_package(octomap 1.9 REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32 of snapshot files
+
+farsight_add_proto_library(map_proto PROTOS proto/map_snapshot.proto)
+
+farsight_add_library(map_core
+  SOURCES
+    cell_layers.cpp
+    layered_map.cpp
+    global_map.cpp
+    octree_compare.cpp
+  PUBLIC_DEPS
+    farsight::core farsight::grid farsight::map_proto Eigen3::Eigen octomap
+  PRIVATE_DEPS
+    ZLIB::ZLIB)
+
+# GlobalMap insertion vs OcTree::insertPointCloud, and one frame's fusion.
+farsight_add_executable(farsight-bench-map
+  SOURCES bench/bench_map.cpp bench/synthetic_scene.cpp
+  DEPS farsight::map_core)
