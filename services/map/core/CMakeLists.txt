@@ -3,6 +3,7 @@
 # export. farsight::map_proto: the snapshot format (Protobuf).
 find_package(octomap 1.9 REQUIRED)
 find_package(ZLIB REQUIRED)  # crc32 of snapshot files
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)  # costmap.png
 
 farsight_add_proto_library(map_proto PROTOS proto/map_snapshot.proto)
 
@@ -12,10 +13,13 @@ farsight_add_library(map_core
     layered_map.cpp
     global_map.cpp
     octree_compare.cpp
+    snapshot_store.cpp
+    map_export.cpp
+    map_config.cpp
   PUBLIC_DEPS
-    farsight::core farsight::grid farsight::map_proto Eigen3::Eigen octomap
+    farsight::core farsight::config farsight::grid farsight::map_proto Eigen3::Eigen octomap
   PRIVATE_DEPS
-    ZLIB::ZLIB)
+    ZLIB::ZLIB opencv_core opencv_imgproc opencv_imgcodecs)
 
 # GlobalMap insertion vs OcTree::insertPointCloud, and one frame's fusion.
 farsight_add_executable(farsight-bench-map

@@ -193,12 +193,12 @@ using detail::BatchOcTree;
 using detail::VoxelMarks;
 
 Status GlobalMapConfig::validate() const {
-  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return makeError("global_map.resolution_m: must be > 0");
-  if (!(max_range_m > 0.0) || !std::isfinite(max_range_m)) return makeError("global_map.max_range_m: must be > 0");
-  if (!(prob_hit > 0.5 && prob_hit < 1.0)) return makeError("global_map.prob_hit: must be within (0.5, 1)");
-  if (!(prob_miss > 0.0 && prob_miss < 0.5)) return makeError("global_map.prob_miss: must be within (0, 0.5)");
-  if (!(clamp_min > 0.0 && clamp_min < 0.5)) return makeError("global_map.clamp_min: must be within (0, 0.5)");
-  if (!(clamp_max > 0.5 && clamp_max < 1.0)) return makeError("global_map.clamp_max: must be within (0.5, 1)");
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return makeError("octree.resolution_m: must be > 0");
+  if (!(max_range_m > 0.0) || !std::isfinite(max_range_m)) return makeError("octree.max_range_m: must be > 0");
+  if (!(prob_hit > 0.5 && prob_hit < 1.0)) return makeError("octree.prob_hit: must be within (0.5, 1)");
+  if (!(prob_miss > 0.0 && prob_miss < 0.5)) return makeError("octree.prob_miss: must be within (0, 0.5)");
+  if (!(clamp_min > 0.0 && clamp_min < 0.5)) return makeError("octree.clamp_min: must be within (0, 0.5)");
+  if (!(clamp_max > 0.5 && clamp_max < 1.0)) return makeError("octree.clamp_max: must be within (0.5, 1)");
   return okStatus();
 }
 

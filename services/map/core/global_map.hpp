@@ -49,7 +49,7 @@ struct GlobalMapConfig {
   double clamp_min = 0.1192;
   double clamp_max = 0.971;
 
-  Status validate() const;  // errors name the field: "global_map.max_range_m: must be > 0"
+  Status validate() const;  // errors name the field: "octree.max_range_m: must be > 0"
 };
 
 struct InsertStats {
