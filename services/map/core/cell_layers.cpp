@@ -19,20 +19,24 @@ double stereoConfidence(double x_m, double r_m, double fov_rad, double fov_start
   return g / u;                                                           // H eq. 5
 }
 
+Status DecayConfig::validate(const std::string& prefix) const {
+  if (!(max_age_s >= 0.0) || !std::isfinite(max_age_s)) {
+    return makeError(prefix + ".max_age_s: must be >= 0 (0 keeps cells forever)");
+  }
+  if (!(confidence_half_life_s >= 0.0) || !std::isfinite(confidence_half_life_s)) {
+    return makeError(prefix + ".confidence_half_life_s: must be >= 0 (0 disables the decay)");
+  }
+  return okStatus();
+}
+
 Status LayerConfig::validate(const std::string& prefix) const {
   if (tile_size_cells < 8 || tile_size_cells > 1024 || (tile_size_cells & (tile_size_cells - 1)) != 0) {
     return makeError(prefix + ".tile_size_cells: must be a power of two within 8..1024");
   }
-  if (!(decay.max_age_s >= 0.0) || !std::isfinite(decay.max_age_s)) {
-    return makeError(prefix + ".decay.max_age_s: must be >= 0 (0 keeps cells forever)");
-  }
-  if (!(decay.confidence_half_life_s >= 0.0) || !std::isfinite(decay.confidence_half_life_s)) {
-    return makeError(prefix + ".decay.confidence_half_life_s: must be >= 0 (0 disables the decay)");
-  }
   if (!(height_variation_threshold_m >= 0.0) || !std::isfinite(height_variation_threshold_m)) {
     return makeError(prefix + ".height_variation_threshold_m: must be >= 0");
   }
-  return okStatus();
+  return decay.validate(prefix);
 }
 
 // ---------------------------------------------------------------- GridLayer

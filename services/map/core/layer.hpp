@@ -64,6 +64,9 @@ struct DecayConfig {
   // Stereo only: the stored confidence halves every this many seconds when
   // an update is compared against it; 0 disables the decay.
   double confidence_half_life_s = 0.0;
+
+  // Errors name the key under `prefix` ("layers.stereo.max_age_s: must be >= 0 ...").
+  Status validate(const std::string& prefix) const;
 };
 
 // What a layer's initialize() takes. LayeredMap fills tile_size_cells from
@@ -75,7 +78,7 @@ struct LayerConfig {
   // higher appearance cost replaces the stereo cost.
   double height_variation_threshold_m = 0.1;
 
-  // Errors name the field under `prefix` ("layers.stereo.decay.max_age_s: must be >= 0").
+  // Errors name the field under `prefix` ("stereo.tile_size_cells: ...").
   Status validate(const std::string& prefix) const;
 };
 

@@ -12,17 +12,14 @@ namespace farsight::map {
 
 Status LayeredMapConfig::validate() const {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) return makeError("layers.resolution_m: must be > 0");
-  LayerConfig c;
-  c.tile_size_cells = tile_size_cells;
-  c.height_variation_threshold_m = height_variation_threshold_m;
-  for (const auto& [name, decay] : {std::pair<const char*, DecayConfig>{"stereo", stereo_decay},
-                                    {"appearance", appearance_decay},
-                                    {"slip", slip_decay},
-                                    {"lip", lip_decay}}) {
-    c.decay = decay;
-    if (auto st = c.validate(std::string("layers.") + name); !st) return st;
-  }
-  return okStatus();
+  LayerConfig common;
+  common.tile_size_cells = tile_size_cells;
+  common.height_variation_threshold_m = height_variation_threshold_m;
+  if (auto st = common.validate("layers"); !st) return st;
+  if (auto st = stereo_decay.validate("layers.stereo"); !st) return st;
+  if (auto st = appearance_decay.validate("layers.appearance"); !st) return st;
+  if (auto st = slip_decay.validate("layers.slip"); !st) return st;
+  return lip_decay.validate("layers.lip");
 }
 
 LayeredMap::LayeredMap(const LayeredMapConfig& config) : config_(config), master_(config.tile_size_cells) {}
