@@ -129,6 +129,65 @@ void radixSortCodes(std::vector<std::uint64_t>& codes, std::vector<std::uint64_t
 
 }  // namespace
 
+// 3-D DDA (Amanatides & Woo) with OcTreeBaseImpl::computeRayKeys' steps
+// and stopping rules, so the voxels match it exactly: visit(x, y, z) for
+// every voxel from the origin's up to, not including, the end's. Scalar
+// state instead of computeRayKeys' per-axis arrays keeps the loop in
+// registers. Returns the number of voxels visited.
+template <typename Visit>
+std::size_t castRay(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::OcTreeKey& key_origin,
+                    const octomap::point3d& end, const octomap::OcTreeKey& key_end, double voxel_m, Visit&& visit) {
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  constexpr double kNever = std::numeric_limits<double>::max();
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0f ? 1 : (direction(i) < 0.0f ? -1 : 0);
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(key_origin[i]);
+      border += static_cast<float>(step[i] * voxel_m * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = voxel_m / std::fabs(direction(i));
+    } else {
+      t_max[i] = kNever;
+      t_delta[i] = kNever;
+    }
+  }
+  int x = key_origin[0], y = key_origin[1], z = key_origin[2];
+  const int ex = key_end[0], ey = key_end[1], ez = key_end[2];
+  const int sx = step[0], sy = step[1], sz = step[2];
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+  visit(x, y, z);
+  std::size_t visited = 1;
+  for (;;) {
+    if (tx < ty) {
+      if (tx < tz) {
+        x += sx;
+        tx += dx;
+      } else {
+        z += sz;
+        tz += dz;
+      }
+    } else if (ty < tz) {
+      y += sy;
+      ty += dy;
+    } else {
+      z += sz;
+      tz += dz;
+    }
+    if (x == ex && y == ey && z == ez) break;
+    // Discretisation can step past the end voxel; stop at the ray's length.
+    const double t_next = tx < ty ? (tx < tz ? tx : tz) : (ty < tz ? ty : tz);
+    if (t_next > length) break;
+    visit(x, y, z);
+    ++visited;
+  }
+  return visited;
+}
+
 // OcTree with one extra operation: apply a sorted batch of updates in a
 // single descent. Its tree type stays "OcTree", so .bt files are plain.
 class BatchOcTree : public octomap::OcTree {
@@ -279,44 +338,16 @@ Result<InsertStats> GlobalMap::insertCloud(std::span<const Eigen::Vector3f> poin
   stats.occupied_voxels = updates_.size();
 
   if (config_.ray_cast_free_space) {
-    // 3-D DDA (Amanatides & Woo) as OcTreeBaseImpl::computeRayKeys: every
-    // voxel from the origin's up to, not including, the end's.
     const double voxel_m = tree_->getResolution();
     for (const Eigen::Vector3f& t : targets_) {
       const octomap::point3d end(t.x(), t.y(), t.z());
       const octomap::OcTreeKey key_end = tree_->coordToKey(end);
       if (key_end == key_origin) continue;
-      octomap::point3d direction = end - origin;
-      const float length = static_cast<float>(direction.norm());
-      direction /= length;
-      int step[3];
-      double t_max[3];
-      double t_delta[3];
-      for (unsigned i = 0; i < 3; ++i) {
-        step[i] = direction(i) > 0.0f ? 1 : (direction(i) < 0.0f ? -1 : 0);
-        if (step[i] != 0) {
-          double border = tree_->keyToCoord(key_origin[i]);
-          border += static_cast<float>(step[i] * voxel_m * 0.5);
-          t_max[i] = (border - origin(i)) / direction(i);
-          t_delta[i] = voxel_m / std::fabs(direction(i));
-        } else {
-          t_max[i] = std::numeric_limits<double>::max();
-          t_delta[i] = std::numeric_limits<double>::max();
-        }
-      }
-      octomap::OcTreeKey current = key_origin;
-      if (marks_->mark(current)) updates_.push_back(detail::mortonCode(current));
-      ++stats.ray_steps;
-      for (;;) {
-        const unsigned dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0u : 2u) : (t_max[1] < t_max[2] ? 1u : 2u);
-        current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
-        t_max[dim] += t_delta[dim];
-        if (current == key_end) break;
-        // Discretisation can step past the end voxel; stop at the ray's length.
-        if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
-        ++stats.ray_steps;
-        if (marks_->mark(current)) updates_.push_back(detail::mortonCode(current));
-      }
+      stats.ray_steps += detail::castRay(*tree_, origin, key_origin, end, key_end, voxel_m, [&](int x, int y, int z) {
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                   static_cast<octomap::key_type>(z));
+        if (marks_->mark(k)) updates_.push_back(detail::mortonCode(k));
+      });
     }
   }
   stats.free_voxels = updates_.size() - stats.occupied_voxels;
