@@ -12,6 +12,7 @@
 
 #include "services/map/core/global_map.hpp"
 #include "services/map/core/octree_compare.hpp"
+#include "tests/unit/map/map_test_util.hpp"
 
 namespace farsight::map {
 namespace {
@@ -166,6 +167,11 @@ TEST(GlobalMapTest, BtRoundTripKeepsTheMaximumLikelihoodMap) {
   EXPECT_FALSE(GlobalMap::fromBtBytes(bt.substr(0, bt.size() / 2)).ok());
   EXPECT_FALSE(GlobalMap::fromBtBytes("not an octree").ok());
   EXPECT_FALSE(GlobalMap::readBt("/nonexistent/map.bt").ok());
+  const std::string path = (test::scratchDir() / "map.bt").string();
+  ASSERT_TRUE(map->writeBt(path).ok());
+  auto from_file = GlobalMap::readBt(path);
+  ASSERT_TRUE(from_file.ok()) << from_file.error().message;
+  EXPECT_EQ(from_file->leafCount(), back->leafCount());
   // The message payload is the .bt without its header.
   const auto data = map->binaryMessageData();
   ASSERT_FALSE(data.empty());

@@ -206,6 +206,11 @@ TEST(LayeredMapDecayTest, ExpiredAppearanceRevertsToUnknownAndStereoShowsThrough
   EXPECT_EQ(map->cell({0, 0}).cost, 100);  // stereo's, kept forever
   EXPECT_FALSE(map->cell({1, 0}).known);   // appearance only: forgotten
   EXPECT_EQ(map->appearance()->knownCellCount(), 0u);
+  // Clearing a layer takes its cells out of the merge at the next update.
+  map->stereo()->clear();
+  map->update(11.0);
+  EXPECT_FALSE(map->cell({0, 0}).known);
+  EXPECT_TRUE(map->knownBounds().empty());
 }
 
 TEST(LayeredMapOutputTest, WindowsFollowTheOccupancyGridAndNav2Conventions) {

@@ -64,7 +64,8 @@ struct Timings {
   double cpu() const { return median(cpu_ms); }
 };
 
-// H's stereo grid for the frame: the scene's points within range_m binned
+// The geometry service's cells for the frame (about 1400 at 12 m): the
+// scene's points within range_m binned
 // into cells, height variation = max - min z, cost by it, confidence by H
 // eq. 5-8 for the camera looking along +x.
 map::GeometryFrame geometryCells(const map::bench::Scene& scene, const map::bench::SceneConfig& sc, double range_m,
