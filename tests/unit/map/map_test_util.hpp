@@ -12,12 +12,24 @@
 
 namespace farsight::map::test {
 
+inline std::filesystem::path scratchRoot() {
+  return std::filesystem::temp_directory_path() / ("farsight-map-test-" + std::to_string(::getpid()));
+}
+
+// Removes this process's scratch directories after the last test.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(scratchRoot(), ec);
+  }
+};
+inline const bool kScratchCleanupRegistered = (::testing::AddGlobalTestEnvironment(new ScratchCleanup), true);
+
 // An empty directory unique to the running test (removed first if present).
 inline std::filesystem::path scratchDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("farsight-map-test-" + std::to_string(::getpid())) /
-                                    (std::string(info->test_suite_name()) + "." + info->name());
+  const std::filesystem::path dir = scratchRoot() / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
