@@ -4,12 +4,13 @@ farsight_add_executable(farsight
     cmd_demo.cpp
     cmd_eval_stereo.cpp
     cmd_geometry.cpp
+    cmd_map.cpp
     cmd_health.cpp
     cmd_sim_snapshot.cpp
     cmd_sim_test.cpp
     closed_loop.cpp
     local_system.cpp
-  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling opencv_imgcodecs opencv_imgproc)
+  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::map_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
-add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry)
+add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-map)

@@ -20,6 +20,7 @@ void addHealthCommand(CLI::App& app);  // farsight health
 void addDemoCommand(CLI::App& app);    // farsight demo
 void addSimSnapshotCommand(CLI::App& app);  // farsight sim-snapshot
 void addSimTestCommand(CLI::App& app);      // farsight sim-test
+void addMapCommands(CLI::App& app);         // farsight map export
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
 // farsight label, train geometry, cv geometry, saliency geometry
 void addGeometryCommands(CLI::App& app, const CommandGroups& groups);

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   farsight::cli::addHealthCommand(app);
   farsight::cli::addSimSnapshotCommand(app);
   farsight::cli::addSimTestCommand(app);
+  farsight::cli::addMapCommands(app);
   farsight::cli::addDemoCommand(app);
 
   try {

@@ -24,7 +24,7 @@ struct ClassifiedCell {
 
 // Storage the CellFeatures message borrows (keep it alive until written).
 struct CellFeaturesStorage {
-  std::string frame_id = "odom";
+  std::string frame_id = "map";
   std::string source;
   std::vector<msg::Cell> cells;
 };
@@ -40,7 +40,7 @@ std::vector<ClassifiedCell> fromMsg(const msg::CellFeatures& message);
 // The local cost grid of one frame: the bounding box of `cells`, unknown
 // where no cell was seen.
 struct CostGridStorage {
-  std::string frame_id = "odom", layer = "stereo", source;
+  std::string frame_id = "map", layer = "stereo", source;
   std::vector<std::uint8_t> cost, confidence, flags;
 };
 msg::CostGrid toCostGrid(const std::vector<ClassifiedCell>& cells, double resolution_m, msg::Time stamp,

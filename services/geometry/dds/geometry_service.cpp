@@ -105,14 +105,14 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
   auto lethal = LethalThreshold::create(config_.lethal, restored);
   if (!lethal) return lethal.error();
   lethal_.emplace(std::move(*lethal));
-  odom_ = spatial::PoseHistory(10.0, config_.max_pose_gap_s);
+  poses_ = spatial::PoseHistory(10.0, config_.max_pose_gap_s);
 
   auto& p = context.participant();
   const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor, 4}};
   const bus::QosOptions state{bus::QosProfile::kState};
   tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
                                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
-  odom_reader_ = std::make_unique<bus::Reader<msg::Odometry>>(p, topics::kOdom,
+  pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kPose,
                                                               bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
   bumper_reader_ = std::make_unique<bus::Reader<msg::BumperEvent>>(p, topics::kBumper,
                                                                    bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent}});
@@ -125,10 +125,10 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
   d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
     if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
   });
-  d.subscribe(*odom_reader_, [this](const msg::Odometry& m) {
-    auto T = convert::fromMsg(m.pose.pose);
-    if (!T) throw std::runtime_error("odom: " + T.error().message);
-    if (!odom_.add(runtime::toSeconds(m.header.stamp), *T)) throw std::runtime_error("odom: out of order or non-finite");
+  d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) {
+    auto T = convert::fromMsg(m.pose);
+    if (!T) throw std::runtime_error("pose: " + T.error().message);
+    if (!poses_.add(runtime::toSeconds(m.header.stamp), *T)) throw std::runtime_error("pose: out of order or non-finite");
   });
   for (const auto& name : config_.heads) {
     auto head = std::make_unique<Head>();
@@ -154,8 +154,8 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
   const double stamp_s = runtime::toSeconds(cloud.header.stamp);
   const std::string_view frame = bus::view(cloud.header.frame_id);
   if (frame != "base_link") throw std::runtime_error("points in '" + std::string(frame) + "', expected base_link");
-  const auto T_odom_base = odom_.at(stamp_s);
-  if (!T_odom_base) throw std::runtime_error("no odometry at the cloud's stamp " + std::to_string(stamp_s) + " s");
+  const auto T_odom_base = poses_.at(stamp_s);
+  if (!T_odom_base) throw std::runtime_error("no pose at the cloud's stamp " + std::to_string(stamp_s) + " s");
   const auto T_base_camera = tf_.lookup("base_link", head.optical_frame);
   if (!T_base_camera) throw std::runtime_error("no transform base_link -> " + head.optical_frame + " on tf_static yet");
 
@@ -230,7 +230,7 @@ void GeometryService::onBumper(const msg::BumperEvent& event) {
 void GeometryService::publishThreshold(double stamp_s) {
   msg::LethalThreshold m{};
   m.header.stamp = runtime::toTime(stamp_s);
-  static const std::string odom = "odom";
+  static const std::string odom = "map";
   m.header.frame_id = bus::borrow(odom);
   m.source = bus::borrow(instance_);
   m.threshold = static_cast<float>(lethal_->threshold());

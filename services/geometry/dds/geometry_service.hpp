@@ -9,7 +9,8 @@
 //   state_path: <file>            lethal threshold persisted here across restarts ("" = not persisted)
 //   core: {...}                   GeometryConfig (services/geometry/core/geometry_config.hpp)
 //   lethal: {initial_threshold, floor, margin, ...}   LethalThresholdConfig
-//   max_pose_gap_s: 0.25          odometry must cover a frame's stamp within this
+//   max_pose_gap_s: 0.25          the pose estimate (rt/pose, map) must cover a frame's stamp within this
+// Cells are indexed in `map` (the frame of the pose estimate; see farsight-map).
 #include <map>
 #include <memory>
 #include <optional>
@@ -66,10 +67,10 @@ class GeometryService final : public runtime::Service {
   std::vector<int> model_columns_;  // model input i = feature column model_columns_[i] of the 13
   std::optional<LethalThreshold> lethal_;
   convert::StaticTransforms tf_;
-  spatial::PoseHistory odom_;
+  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
   std::vector<std::unique_ptr<Head>> heads_;
   std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
-  std::unique_ptr<bus::Reader<msg::Odometry>> odom_reader_;
+  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
   std::unique_ptr<bus::Reader<msg::BumperEvent>> bumper_reader_;
   std::unique_ptr<bus::Writer<msg::CellFeatures>> cells_writer_;
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;

@@ -1,0 +1,92 @@
+#pragma once
+// farsight-map: the robot's world model, what planners subscribe to.
+// Inputs: geometry cells (stereo layer, H's confidence rule), appearance cost
+// grids, stereo clouds (into the OctoMap). Outputs: rt/map (OccupancyGrid),
+// rt/global_costmap/costmap (Nav2 Costmap), rt/octomap_binary, and CostGrid
+// tiles of what changed. Periodic snapshots; the newest valid one is
+// restored on start.
+//
+// Everything is in `map`, placed with the robot's pose estimate (rt/pose:
+// GPS/INS on a LAGR robot, the simulator's estimate here), not with wheel
+// odometry: odometry drifts without bound and carries no pitch or roll,
+// which would misplace every stereo point on a slope.
+//
+// Config (YAML, every key optional): the map core's sections (layers, octree,
+// snapshots, export; services/map/core/map_config.hpp) and
+//   heads: [left, right]         clouds inserted into the OctoMap
+//   layers_enabled: [stereo, appearance]   inputs used (the stereo-only baseline drops appearance)
+//   frame_sources: []            publish once every listed source ("geometry:left", ...)
+//                                delivered a frame's stamp (lock-step runs); empty: at publish_rate_hz
+//   publish_rate_hz: 2           costmap / map / tiles rate when frame_sources is empty
+//   octomap_rate_hz: 0.5         rt/octomap_binary rate
+//   window_m: 0                  publish a window this wide around the robot (0: all known cells)
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/bus/reader.hpp"
+#include "common/bus/writer.hpp"
+#include "common/convert/transforms.hpp"
+#include "common/runtime/service.hpp"
+#include "common/spatial/pose_history.hpp"
+#include "services/map/core/global_map.hpp"
+#include "services/map/core/layered_map.hpp"
+#include "services/map/core/map_config.hpp"
+#include "services/map/core/snapshot_store.hpp"
+
+namespace farsight::map {
+
+struct MapServiceConfig {
+  MapCoreConfig core;
+  std::vector<std::string> heads{"left", "right"};
+  std::vector<std::string> layers_enabled{"stereo", "appearance"};
+  std::vector<std::string> frame_sources;
+  double publish_rate_hz = 2.0;
+  double octomap_rate_hz = 0.5;
+  double window_m = 0.0;
+
+  void read(const runtime::ConfigReader& reader);
+  bool uses(const std::string& layer) const;
+};
+
+class MapService final : public runtime::Service {
+ public:
+  void configure(const runtime::ConfigReader& config) override;
+  Status activate(runtime::ServiceContext& context) override;
+  void shutdown() override;
+
+ private:
+  void onCells(const msg::CellFeatures& m);
+  void onAppearance(const msg::CostGrid& m);
+  void onPoints(const std::string& head, const msg::PointCloud2& m);
+  void frameInput(const std::string& source, double stamp_s);
+  void publish(double stamp_s);
+  void publishOctomap(double stamp_s);
+  void snapshotIfDue(double stamp_s);
+
+  MapServiceConfig config_;
+  std::optional<LayeredMap> layers_;
+  std::optional<GlobalMap> octree_;
+  std::optional<SnapshotStore> snapshots_;
+  convert::StaticTransforms tf_;
+  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
+  double latest_stamp_s_ = 0.0;
+  Eigen::Vector2d robot_xy_ = Eigen::Vector2d::Zero();
+  std::map<double, std::set<std::string>> pending_frames_;  // stamp -> sources delivered
+
+  std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
+  std::unique_ptr<bus::Reader<msg::CostGrid>> appearance_reader_;
+  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
+  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::vector<std::unique_ptr<bus::Reader<msg::PointCloud2>>> points_readers_;
+  std::unique_ptr<bus::Writer<msg::OccupancyGrid>> map_writer_;
+  std::unique_ptr<bus::Writer<msg::Costmap>> costmap_writer_;
+  std::unique_ptr<bus::Writer<msg::Octomap>> octomap_writer_;
+  std::unique_ptr<bus::Writer<msg::CostGrid>> tiles_writer_;
+  std::vector<Eigen::Vector3f> points_map_;
+};
+
+}  // namespace farsight::map
