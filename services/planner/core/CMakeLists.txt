@@ -1,0 +1,18 @@
+# farsight::planner_core: cost grid, A*, D* Lite, pure-pursuit path follower
+# and the navigator that joins them. Pure: Eigen only, no DDS header.
+farsight_add_library(planner_core
+  SOURCES
+    planning_grid.cpp
+    grid_graph.cpp
+    path_planner.cpp
+    astar_planner.cpp
+    dstar_lite_planner.cpp
+    path_follower.cpp
+    navigator.cpp
+  PUBLIC_DEPS
+    farsight::core farsight::grid Eigen3::Eigen)
+
+# A* and D* Lite replanning times on a large grid (key=value output).
+farsight_add_executable(farsight-bench-planner
+  SOURCES bench/bench_planner.cpp
+  DEPS farsight::planner_core)

@@ -1,0 +1,214 @@
+#include "services/planner/core/navigator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace farsight::planner {
+namespace {
+
+std::string formatPoint(const Eigen::Vector2d& p) {
+  char text[64];
+  std::snprintf(text, sizeof text, "(%.2f, %.2f)", p.x(), p.y());
+  return text;
+}
+
+std::string describeExtent(const PlanningGrid& grid) {
+  const Eigen::Vector2d lo = grid.origin();
+  const Eigen::Vector2d hi = lo + grid.resolution() * Eigen::Vector2d(grid.width(), grid.height());
+  char text[128];
+  std::snprintf(text, sizeof text, "[%.2f, %.2f] x [%.2f, %.2f] m", lo.x(), hi.x(), lo.y(), hi.y());
+  return text;
+}
+
+}  // namespace
+
+Status NavigatorConfig::validate() const {
+  if (Status s = planner.validate(); !s) return makeError("planner." + s.error().message);
+  if (Status s = inflation.validate(); !s) return s;
+  if (Status s = follower.validate(); !s) return makeError("follower." + s.error().message);
+  if (!(pose_timeout_s > 0.0) || !std::isfinite(pose_timeout_s)) return makeError("pose_timeout_s: must be > 0");
+  if (!(start_search_radius_m >= 0.0) || !std::isfinite(start_search_radius_m)) {
+    return makeError("start_search_radius_m: must be >= 0");
+  }
+  return okStatus();
+}
+
+const char* toString(NavStatus status) {
+  switch (status) {
+    case NavStatus::kDriving: return "driving";
+    case NavStatus::kNoMap: return "no map";
+    case NavStatus::kNoPose: return "no pose";
+    case NavStatus::kPoseStale: return "pose stale";
+    case NavStatus::kNoGoal: return "no goal";
+    case NavStatus::kNoPath: return "no path";
+    case NavStatus::kGoalReached: return "goal reached";
+  }
+  return "unknown";
+}
+
+Result<Navigator> Navigator::create(const NavigatorConfig& config) {
+  if (Status s = config.validate(); !s) return s.error();
+  auto planner = PathPlanner::create(config.planner);
+  if (!planner) return planner.error();
+  return Navigator(config, std::move(*planner));
+}
+
+void Navigator::setMap(const PlanningGrid& grid) {
+  PlanningGrid inflated = inflate(grid, config_.inflation);
+  if (has_map_ && planner_->grid().sameGeometry(inflated)) {
+    // Same cells as before: only what changed reaches the planner (for D*
+    // Lite, the part of the search to repair).
+    auto changes = changedCells(planner_->grid(), inflated);
+    pending_changes_ += changes->size();
+    (void)planner_->updateCells(*changes);  // cells come from the same geometry: always inside
+  } else {
+    planner_->setGrid(std::move(inflated));
+    goal_cell_.reset();  // cell indices changed meaning
+    pending_changes_ = planner_->grid().size();
+  }
+  has_map_ = true;
+}
+
+void Navigator::setPose(const Pose2D& pose, double now_s) {
+  pose_ = pose;
+  pose_time_s_ = now_s;
+}
+
+void Navigator::setGoal(const Eigen::Vector2d& goal_m) {
+  if (goal_ && (*goal_ - goal_m).norm() < 1e-9) return;  // the same goal again (state topics repeat)
+  goal_ = goal_m;
+  goal_cell_.reset();
+  reached_ = false;
+  dropPath("not planned to the new goal yet");
+}
+
+void Navigator::dropPath(std::string why) {
+  follower_.clear();
+  no_path_why_ = std::move(why);
+}
+
+Status Navigator::poseStatus(double now_s) const {
+  if (!pose_) return makeError("no pose received");
+  const double age = now_s - pose_time_s_;
+  if (age > config_.pose_timeout_s) {
+    char text[96];
+    std::snprintf(text, sizeof text, "no pose for %.2f s (timeout %.2f s)", age, config_.pose_timeout_s);
+    return makeError(text);
+  }
+  return okStatus();
+}
+
+std::optional<CellIndex> Navigator::passableStart(CellIndex robot) const {
+  const PlanningGrid& grid = planner_->grid();
+  const GridGraph graph(grid, config_.planner.cost);
+  if (!graph.blocked(robot)) return robot;
+  // The nearest passable cell by centre distance; ties to the first in scan order.
+  const int reach = static_cast<int>(std::floor(config_.start_search_radius_m / grid.resolution() + 1e-9));
+  std::optional<CellIndex> best;
+  int best_d2 = std::numeric_limits<int>::max();
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const int d2 = dx * dx + dy * dy;
+      if (d2 >= best_d2 || d2 > reach * reach) continue;
+      const CellIndex c{robot.ix + dx, robot.iy + dy};
+      if (!grid.contains(c) || graph.blocked(c)) continue;
+      best = c;
+      best_d2 = d2;
+    }
+  }
+  return best;
+}
+
+Result<ReplanSummary> Navigator::replan(double now_s) {
+  auto fail = [this](std::string why) -> Result<ReplanSummary> {
+    dropPath(why);
+    return makeError(std::move(why));
+  };
+  if (!has_map_) return fail("no map received");
+  if (Status s = poseStatus(now_s); !s) return fail(s.error().message);
+  if (!goal_) return fail("no goal");
+  if (reached_) return makeError("goal reached");
+
+  const PlanningGrid& grid = planner_->grid();
+  const Eigen::Vector2d robot_m(pose_->x_m, pose_->y_m);
+  const auto robot_cell = grid.cellOf(robot_m);
+  if (!robot_cell) return fail("robot at " + formatPoint(robot_m) + " is outside the costmap " + describeExtent(grid));
+  const auto goal_cell = grid.cellOf(*goal_);
+  if (!goal_cell) return fail("goal " + formatPoint(*goal_) + " is outside the costmap " + describeExtent(grid));
+  if (!goal_cell_ || !(*goal_cell_ == *goal_cell)) {
+    planner_->setGoal(*goal_cell);
+    goal_cell_ = goal_cell;
+  }
+  const auto start = passableStart(*robot_cell);
+  if (!start) {
+    return fail("robot at " + formatPoint(robot_m) + " is in a blocked cell with no passable cell within " +
+                std::to_string(config_.start_search_radius_m) + " m");
+  }
+
+  auto plan = planner_->plan(*start);
+  if (!plan) return fail(plan.error().message);
+
+  ReplanSummary summary;
+  summary.cells = plan->cells.size();
+  summary.cost = plan->cost;
+  summary.expansions = plan->expansions;
+  summary.changed_cells = pending_changes_;
+  summary.start_moved = !(*start == *robot_cell);
+  pending_changes_ = 0;
+
+  // Robot position, the cells after its own, and the exact goal in the goal cell.
+  std::vector<Eigen::Vector2d> path{robot_m};
+  for (std::size_t i = summary.start_moved ? 0 : 1; i < plan->cells.size(); ++i) {
+    path.push_back(grid.cellCenter(plan->cells[i]));
+  }
+  if (path.size() > 1) path.back() = *goal_;
+  else path.push_back(*goal_);
+  for (std::size_t i = 1; i < path.size(); ++i) summary.length_m += (path[i] - path[i - 1]).norm();
+  follower_.setPath(std::move(path));
+  return summary;
+}
+
+NavCommand Navigator::control(double now_s) {
+  NavCommand out;
+  if (!has_map_) {
+    out.status = NavStatus::kNoMap;
+    out.detail = "stopped: no costmap received";
+    return out;
+  }
+  if (Status s = poseStatus(now_s); !s) {
+    out.status = pose_ ? NavStatus::kPoseStale : NavStatus::kNoPose;
+    out.detail = "stopped: " + s.error().message;
+    return out;
+  }
+  if (!goal_) {
+    out.status = NavStatus::kNoGoal;
+    out.detail = "idle: no goal";
+    return out;
+  }
+  if (reached_) {
+    out.status = NavStatus::kGoalReached;
+    out.follow = FollowState::kReached;
+    out.detail = "goal " + formatPoint(*goal_) + " reached";
+    return out;
+  }
+  if (follower_.path().empty()) {
+    out.status = NavStatus::kNoPath;
+    out.detail = "stopped: no path (" + no_path_why_ + ")";
+    return out;
+  }
+  const FollowOutput follow = follower_.update(*pose_);
+  out.follow = follow.state;
+  if (follow.state == FollowState::kReached) {
+    reached_ = true;
+    out.status = NavStatus::kGoalReached;
+    out.detail = "goal " + formatPoint(*goal_) + " reached";
+    return out;
+  }
+  out.status = NavStatus::kDriving;
+  out.cmd = follow.cmd;
+  out.detail = "driving to " + formatPoint(*goal_);
+  return out;
+}
+
+}  // namespace farsight::planner

@@ -1,0 +1,113 @@
+#pragma once
+// Navigator: what farsight-planner does, without the bus. It keeps the
+// latest cost map (inflated for the robot), pose and goal; replan() plans
+// from the pose to the goal with the configured PathPlanner (D* Lite by
+// default: a map of the same geometry as the last one reaches it as changed
+// cells only), and control() turns the path into a velocity command with the
+// PathFollower. It stops — zero command and a reason — when there is no map,
+// no pose or only a stale one (older than pose_timeout_s), no goal, no path,
+// or the goal is reached.
+//
+// Times (now_s, pose receipt) are any monotonic clock in seconds, the same
+// for every call. Coordinates are in the map's frame [m]; the caller checks
+// that pose, goal and map share it. Not thread safe.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/core/result.hpp"
+#include "services/planner/core/path_follower.hpp"
+#include "services/planner/core/path_planner.hpp"
+#include "services/planner/core/planning_grid.hpp"
+
+namespace farsight::planner {
+
+struct NavigatorConfig {
+  PlannerConfig planner;
+  InflationConfig inflation{0.45, 0.6};  // the LAGR robot is 0.76 m wide
+  FollowerConfig follower;
+  double pose_timeout_s = 0.5;          // older poses stop the robot
+  // A robot whose cell is blocked (it drifted into the inflation) plans from
+  // the nearest passable cell within this distance [m].
+  double start_search_radius_m = 1.0;
+  Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
+};
+
+enum class NavStatus {
+  kDriving,
+  kNoMap,
+  kNoPose,
+  kPoseStale,
+  kNoGoal,
+  kNoPath,       // the last replan failed (detail says why) or none ran yet
+  kGoalReached,
+};
+const char* toString(NavStatus status);
+
+struct NavCommand {
+  VelocityCommand cmd;  // zero unless kDriving
+  NavStatus status = NavStatus::kNoMap;
+  FollowState follow = FollowState::kNoPath;
+  std::string detail;   // why it stopped, or what it does, in words
+};
+
+struct ReplanSummary {
+  std::size_t cells = 0;       // path length in cells
+  double cost = 0.0;           // [m of free travel]
+  double length_m = 0.0;
+  std::size_t expansions = 0;
+  std::size_t changed_cells = 0;  // cells handed to the planner since the last successful replan
+  bool start_moved = false;       // planned from a nearby passable cell instead of the robot's blocked one
+};
+
+class Navigator {
+ public:
+  static Result<Navigator> create(const NavigatorConfig& config);
+
+  // A new cost map (Nav2 semantics). Inflated here.
+  void setMap(const PlanningGrid& grid);
+  void setPose(const Pose2D& pose, double now_s);
+  void setGoal(const Eigen::Vector2d& goal_m);
+
+  // Plans from the latest pose to the goal. On error (no map, pose or goal,
+  // stale pose, robot or goal outside the map, goal blocked, no path) the
+  // path is dropped, so control() stops, and the error says why. Once the
+  // goal is reached it does not plan again until a new goal is set (error
+  // "goal reached").
+  Result<ReplanSummary> replan(double now_s);
+
+  NavCommand control(double now_s);
+
+  // The path being followed, robot position first, goal last [m]; empty when none.
+  const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
+  // The inflated grid the planner searches (empty before the first map).
+  const PlanningGrid& plannedGrid() const { return planner_->grid(); }
+  bool hasMap() const { return has_map_; }
+  bool goalReached() const { return reached_; }
+  const std::optional<Eigen::Vector2d>& goal() const { return goal_; }
+
+ private:
+  explicit Navigator(const NavigatorConfig& config, std::unique_ptr<PathPlanner> planner)
+      : config_(config), planner_(std::move(planner)), follower_(config.follower) {}
+  std::optional<CellIndex> passableStart(CellIndex robot) const;
+  Status poseStatus(double now_s) const;
+  void dropPath(std::string why);
+
+  NavigatorConfig config_;
+  std::unique_ptr<PathPlanner> planner_;
+  PathFollower follower_;
+  bool has_map_ = false;
+  std::size_t pending_changes_ = 0;
+  std::optional<Pose2D> pose_;
+  double pose_time_s_ = 0.0;
+  std::optional<Eigen::Vector2d> goal_;
+  std::optional<CellIndex> goal_cell_;  // set in the planner
+  bool reached_ = false;
+  std::string no_path_why_ = "not planned yet";
+};
+
+}  // namespace farsight::planner
