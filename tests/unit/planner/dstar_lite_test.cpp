@@ -95,6 +95,32 @@ TEST(DStarLite, ReplanAfterAWallAppearsMatchesAStarWithFewerExpansions) {
   EXPECT_LT(moved->expansions, 10u);
 }
 
+// Closing the only gap far ahead of the robot disconnects it from the goal:
+// the repair must raise every cost-to-goal between the gap and the robot,
+// whose keys tie with the start's in exact arithmetic (a floating-point key
+// broke this tie the wrong way and stopped the repair early).
+TEST(DStarLite, ClosingTheOnlyGapFarAheadLeavesNoPathThenReopeningFindsOne) {
+  PlanningGrid grid = freeGrid(200, 100);
+  fillRect(grid, 100, 0, 101, 69, grid::kNav2Lethal);
+  DStarLitePlanner planner{CostModel{}};
+  planner.setGrid(grid);
+  planner.setGoal({180, 50});
+  ASSERT_TRUE(planner.plan({20, 50}).ok());
+  std::vector<CellChange> changes;
+  for (int y = 70; y < 100; ++y)
+    for (int x = 100; x <= 101; ++x) changes.push_back({{x, y}, grid::kNav2Lethal});
+  ASSERT_TRUE(planner.updateCells(changes).ok());
+  auto none = planner.plan({21, 50});
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("no path from (21, 50) to (180, 50)"), std::string::npos)
+      << none.error().message;
+  for (CellChange& c : changes) c.cost = 0;
+  ASSERT_TRUE(planner.updateCells(changes).ok());
+  auto again = planner.plan({22, 50});
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->cost_units, aStar(grid, {22, 50}, {180, 50}).cost_units);
+}
+
 // Random moves and random cost changes (up and down, lethal and back):
 // after each, D* Lite's cost equals A*'s on the changed grid.
 class DStarLiteSweep : public ::testing::TestWithParam<std::uint32_t> {};
