@@ -26,3 +26,10 @@ farsight_add_test(replay_process_tests
   LABELS integration
   TIMEOUT 300)
 add_dependencies(replay_process_tests farsight-replay farsight-stereo)
+
+farsight_add_test(planner_process_tests
+  SOURCES planner_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::planner_dds farsight::test_support
+  LABELS integration
+  TIMEOUT 180)
+add_dependencies(planner_process_tests farsight-planner)

@@ -10,3 +10,10 @@ farsight_add_test(planner_core_test
   DEPS farsight::planner_core
   LABELS unit
   TIMEOUT 120)
+
+# The DDS adapter's conversions and config, without a participant.
+farsight_add_test(planner_dds_test
+  SOURCES planner_messages_test.cpp
+  DEPS farsight::planner_dds
+  LABELS unit
+  TIMEOUT 60)

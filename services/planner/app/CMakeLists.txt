@@ -1,0 +1,3 @@
+farsight_add_executable(farsight-planner
+  SOURCES main.cpp
+  DEPS farsight::planner_dds)

@@ -1,0 +1,198 @@
+#include "services/planner/dds/planner_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/bus/sequence.hpp"
+#include "common/bus/topics.hpp"
+#include "services/planner/dds/planner_topics.hpp"
+
+namespace farsight::planner {
+namespace {
+
+double monotonicSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::chrono::milliseconds periodOf(double rate_hz) {
+  return std::chrono::milliseconds(std::max<long>(1, std::lround(1000.0 / rate_hz)));
+}
+
+// A Nav2 cost key: an integer 0..255.
+void readCost(const runtime::ConfigReader& c, const std::string& key, std::uint8_t& value) {
+  int v = value;
+  c.readInRange(key, v, 0, 255);
+  value = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+}
+
+// Degraded while stopped for a reason that needs attention; idle without a
+// goal and at the goal are normal states.
+bool isFault(NavStatus status) {
+  return status != NavStatus::kDriving && status != NavStatus::kGoalReached && status != NavStatus::kNoGoal;
+}
+
+}  // namespace
+
+void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
+  NavigatorConfig& n = navigator;
+  std::string algorithm = toString(n.planner.algorithm);
+  c.read("algorithm", algorithm);
+  if (!parseAlgorithm(algorithm, n.planner.algorithm)) c.fail("algorithm", "must be astar or dstar_lite, got '" + algorithm + "'");
+  c.readInRange("replan_rate_hz", replan_rate_hz, 0.1, 100.0);
+  c.readInRange("control_rate_hz", control_rate_hz, 1.0, 200.0);
+  c.readInRange("pose_timeout_s", n.pose_timeout_s, 0.01, 60.0);
+  c.readInRange("start_search_radius_m", n.start_search_radius_m, 0.0, 10.0);
+  c.read("goal_x", goal_x);
+  c.read("goal_y", goal_y);
+  if (goal_x.has_value() != goal_y.has_value()) c.fail(goal_x ? "goal_y" : "goal_x", "goal_x and goal_y go together");
+  if ((goal_x && !std::isfinite(*goal_x)) || (goal_y && !std::isfinite(*goal_y))) c.fail("goal_x", "must be finite");
+
+  const runtime::ConfigReader cost = c.section("cost");
+  cost.readInRange("weight", n.planner.cost.cost_weight, 0.0, 1000.0);
+  readCost(cost, "unknown_cost", n.planner.cost.unknown_cost);
+  readCost(cost, "blocked_cost", n.planner.cost.blocked_cost);
+  if (n.planner.cost.blocked_cost == 0) cost.fail("blocked_cost", "must be > 0 (0 would block every cell)");
+
+  const runtime::ConfigReader inflation = c.section("inflation");
+  inflation.readInRange("radius_m", n.inflation.radius_m, 0.0, 10.0);
+  inflation.readInRange("falloff_m", n.inflation.falloff_m, 0.0, 10.0);
+
+  const runtime::ConfigReader f = c.section("follower");
+  FollowerConfig& fc = n.follower;
+  f.readInRange("lookahead_m", fc.lookahead_m, 0.05, 20.0);
+  f.readInRange("max_linear_mps", fc.max_linear_mps, 0.01, 10.0);
+  f.readInRange("min_linear_mps", fc.min_linear_mps, 0.0, 10.0);
+  f.readInRange("max_angular_rps", fc.max_angular_rps, 0.01, 10.0);
+  f.readInRange("turn_in_place_rad", fc.turn_in_place_rad, 0.01, 3.14159);
+  f.readInRange("turn_gain", fc.turn_gain, 0.01, 100.0);
+  f.readInRange("slow_down_m", fc.slow_down_m, 0.0, 100.0);
+  f.readInRange("goal_tolerance_m", fc.goal_tolerance_m, 0.01, 10.0);
+  if (fc.min_linear_mps > fc.max_linear_mps) f.fail("min_linear_mps", "must not exceed max_linear_mps");
+}
+
+void PlannerService::configure(const runtime::ConfigReader& config) { config_.read(config); }
+
+Status PlannerService::activate(runtime::ServiceContext& context) {
+  context_ = &context;
+  auto navigator = Navigator::create(config_.navigator);
+  if (!navigator) return navigator.error();
+  navigator_.emplace(std::move(*navigator));
+  if (config_.goal_x) navigator_->setGoal({*config_.goal_x, *config_.goal_y});
+
+  auto& p = context.participant();
+  const bus::QosOptions state{bus::QosProfile::kState};
+  costmap_reader_ = std::make_unique<bus::Reader<msg::Costmap>>(p, kGlobalCostmapTopic, bus::ReaderOptions{state});
+  pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(
+      p, topics::kPose, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor}});
+  goal_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, kGoalPoseTopic, bus::ReaderOptions{state});
+  cmd_writer_ = std::make_unique<bus::Writer<msg::Twist>>(p, topics::kCmdVel, bus::QosOptions{bus::QosProfile::kEvent});
+  plan_writer_ = std::make_unique<bus::Writer<msg::Path>>(p, kPlanTopic, state);
+
+  auto& d = context.dispatcher();
+  // The map first within a wake-up, so a pose or goal is checked against its frame.
+  d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
+  d.subscribe(*goal_reader_, [this](const msg::PoseStamped& m) { onGoal(m); });
+  d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) { onPose(m); });
+  d.every(periodOf(config_.replan_rate_hz), "replan", [this] { replan(); });
+  d.every(periodOf(config_.control_rate_hz), "control", [this] { control(); });
+  if (config_.goal_x) {
+    spdlog::info("planning with {} at {} Hz, control at {} Hz; goal ({:.2f}, {:.2f}) from the config until one "
+                 "arrives on {}", toString(config_.navigator.planner.algorithm), config_.replan_rate_hz,
+                 config_.control_rate_hz, *config_.goal_x, *config_.goal_y, kGoalPoseTopic);
+  } else {
+    spdlog::info("planning with {} at {} Hz, control at {} Hz; goal from {}",
+                 toString(config_.navigator.planner.algorithm), config_.replan_rate_hz, config_.control_rate_hz,
+                 kGoalPoseTopic);
+  }
+  return okStatus();
+}
+
+void PlannerService::shutdown() {
+  // Leave the robot standing.
+  if (cmd_writer_) (void)cmd_writer_->write(toTwistMsg({}));
+}
+
+void PlannerService::checkFrame(const char* frame_id, const char* what) const {
+  const std::string_view frame = bus::view(frame_id);
+  if (frame_.empty() || frame.empty() || frame == frame_) return;
+  throw std::runtime_error(std::string(what) + " is in frame '" + std::string(frame) + "' but the costmap in '" +
+                           frame_ + "'");
+}
+
+void PlannerService::onCostmap(const msg::Costmap& costmap) {
+  auto grid = fromMsg(costmap);
+  if (!grid) throw std::runtime_error(grid.error().message);
+  const std::string frame(bus::view(costmap.header.frame_id));
+  if (!frame_.empty() && frame != frame_) spdlog::warn("costmap frame changed from '{}' to '{}'", frame_, frame);
+  if (!navigator_->hasMap()) {
+    spdlog::info("first costmap: {} x {} cells of {} m in '{}'", grid->width(), grid->height(), grid->resolution(), frame);
+  }
+  frame_ = frame;
+  navigator_->setMap(*grid);
+}
+
+void PlannerService::onPose(const msg::PoseStamped& pose) {
+  checkFrame(pose.header.frame_id, "pose");
+  auto planar = planarPoseFromMsg(pose);
+  if (!planar) throw std::runtime_error(planar.error().message);
+  navigator_->setPose(*planar, monotonicSeconds());
+  pose_stamp_ = pose.header.stamp;
+}
+
+void PlannerService::onGoal(const msg::PoseStamped& goal) {
+  checkFrame(goal.header.frame_id, "goal");
+  auto planar = planarPoseFromMsg(goal);
+  if (!planar) throw std::runtime_error(planar.error().message);
+  const Eigen::Vector2d g(planar->x_m, planar->y_m);
+  if (!navigator_->goal() || (*navigator_->goal() - g).norm() > 1e-9) {
+    spdlog::info("goal ({:.2f}, {:.2f}) from {}", g.x(), g.y(), kGoalPoseTopic);
+  }
+  navigator_->setGoal(g);
+}
+
+void PlannerService::replan() {
+  if (navigator_->goalReached()) return;
+  const auto summary = navigator_->replan(monotonicSeconds());
+  if (!summary) {
+    // A missing map, pose or goal is what control() reports already.
+    const bool prerequisite = reported_status_ == NavStatus::kNoMap || reported_status_ == NavStatus::kNoPose ||
+                              reported_status_ == NavStatus::kPoseStale || reported_status_ == NavStatus::kNoGoal;
+    if (summary.error().message != last_replan_error_ && !prerequisite) {
+      spdlog::warn("cannot plan: {}", summary.error().message);
+    }
+    last_replan_error_ = summary.error().message;
+  } else {
+    if (!last_replan_error_.empty()) {
+      spdlog::info("planned: {} cells, {:.2f} m, cost {:.2f}, {} expansions{}", summary->cells, summary->length_m,
+                   summary->cost, summary->expansions, summary->start_moved ? " (from the nearest free cell)" : "");
+    }
+    last_replan_error_.clear();
+  }
+  publishPath();
+}
+
+void PlannerService::publishPath() {
+  const std::string frame = frame_.empty() ? "map" : frame_;
+  (void)plan_writer_->write(toPathMsg(navigator_->path(), frame, pose_stamp_, path_storage_));
+}
+
+void PlannerService::control() {
+  const NavCommand command = navigator_->control(monotonicSeconds());
+  (void)cmd_writer_->write(toTwistMsg(command.cmd));
+  report(command);
+}
+
+void PlannerService::report(const NavCommand& command) {
+  if (reported_status_ == command.status) return;
+  reported_status_ = command.status;
+  if (isFault(command.status)) spdlog::warn("{}", command.detail);
+  else spdlog::info("{}", command.detail);
+  context_->lifecycle().transition(isFault(command.status) ? runtime::LifecycleState::kDegraded
+                                                           : runtime::LifecycleState::kActive,
+                                   command.detail);
+}
+
+}  // namespace farsight::planner

@@ -1,0 +1,77 @@
+#pragma once
+// farsight-planner: the reference consumer of the map. Subscribes to
+//   global_costmap/costmap  nav2_msgs/Costmap (state QoS), Nav2 costs
+//   pose                    geometry_msgs/PoseStamped, the robot in the costmap's frame (sensor QoS)
+//   goal_pose               geometry_msgs/PoseStamped (state QoS: a planner started late still gets it);
+//                           until one arrives, the config's goal_x / goal_y, if set
+// and publishes
+//   plan                    nav_msgs/Path from the robot to the goal after every replan (empty when
+//                           there is none; state QoS)
+//   cmd_vel                 geometry_msgs/Twist at control_rate_hz (event QoS, as farsight-sim reads it)
+// It replans at replan_rate_hz with D* Lite (or A*, `algorithm`) on the
+// inflated costmap and follows the path with the pure-pursuit follower
+// (services/planner/core/navigator.hpp). It commands zero velocity when
+// there is no map, no pose for more than pose_timeout_s (wall clock, time of
+// receipt), no goal or no path, and says why: the lifecycle goes degraded
+// with the reason (shown in health) and the log says it once per change.
+// Samples it cannot use (a rotated or malformed costmap, a pose or goal in
+// another frame than the costmap) are rejected with the reason and counted.
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/bus/reader.hpp"
+#include "common/bus/writer.hpp"
+#include "common/runtime/service.hpp"
+#include "services/planner/core/navigator.hpp"
+#include "services/planner/dds/planner_messages.hpp"
+
+namespace farsight::planner {
+
+struct PlannerServiceConfig {
+  NavigatorConfig navigator;
+  double replan_rate_hz = 2.0;
+  double control_rate_hz = 10.0;
+  std::optional<double> goal_x, goal_y;  // [m] in the costmap's frame; both or neither
+
+  // Keys: algorithm (astar | dstar_lite), replan_rate_hz, control_rate_hz,
+  // pose_timeout_s, start_search_radius_m, goal_x, goal_y,
+  // cost.{weight, unknown_cost, blocked_cost}, inflation.{radius_m, falloff_m},
+  // follower.{lookahead_m, max_linear_mps, min_linear_mps, max_angular_rps,
+  // turn_in_place_rad, turn_gain, slow_down_m, goal_tolerance_m}.
+  void read(const runtime::ConfigReader& config);
+};
+
+class PlannerService : public runtime::Service {
+ public:
+  void configure(const runtime::ConfigReader& config) override;
+  Status activate(runtime::ServiceContext& context) override;
+  void shutdown() override;
+
+ private:
+  void onCostmap(const msg::Costmap& costmap);
+  void onPose(const msg::PoseStamped& pose);
+  void onGoal(const msg::PoseStamped& goal);
+  void replan();
+  void control();
+  void checkFrame(const char* frame_id, const char* what) const;
+  void report(const NavCommand& command);
+  void publishPath();
+
+  PlannerServiceConfig config_;
+  std::optional<Navigator> navigator_;
+  runtime::ServiceContext* context_ = nullptr;
+  std::string frame_;        // the costmap's frame; pose and goal must share it
+  msg::Time pose_stamp_{};   // stamp of the latest pose, for the plan's header
+  std::optional<NavStatus> reported_status_;
+  std::string last_replan_error_ = "not planned yet";  // the first success is logged
+  PathStorage path_storage_;
+
+  std::unique_ptr<bus::Reader<msg::Costmap>> costmap_reader_;
+  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_, goal_reader_;
+  std::unique_ptr<bus::Writer<msg::Twist>> cmd_writer_;
+  std::unique_ptr<bus::Writer<msg::Path>> plan_writer_;
+};
+
+}  // namespace farsight::planner
