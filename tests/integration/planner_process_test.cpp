@@ -180,8 +180,11 @@ TEST_F(PlannerProcessTest, PlansAroundTheWallHeadsAlongThePathAndStopsWithoutPos
   while (i + 1 < path.size() && s + (path[i] - path[i - 1]).norm() < 1.0) s += (path[i] - path[i - 1]).norm(), ++i;
   const double bearing = std::atan2(path[i].y() - 5.0, path[i].x() - 2.0);  // robot yaw is 0
   EXPECT_GT(moving->linear.x, 0.0);
-  if (std::abs(bearing) > 0.05) EXPECT_EQ(moving->angular.z > 0, bearing > 0) << "bearing " << bearing;
-  else EXPECT_LT(std::abs(moving->angular.z), 0.2);
+  if (std::abs(bearing) > 0.05) {
+    EXPECT_EQ(moving->angular.z > 0, bearing > 0) << "bearing " << bearing;
+  } else {
+    EXPECT_LT(std::abs(moving->angular.z), 0.2);
+  }
   EXPECT_GT(bearing, -0.1);  // the way round is to the left (up)
 
   // The pose stops: within the timeout and a control period, zero commands and the reason in health.

@@ -121,7 +121,9 @@ TEST(AStar, InflatedObstaclesKeepThePathARadiusAway) {
   for (const CellIndex& c : plan->cells) {
     for (int y = 0; y < grid.height(); ++y)
       for (int x = 0; x < grid.width(); ++x)
-        if (grid.cost({x, y}) == grid::kNav2Lethal) ASSERT_GT(std::hypot(x - c.ix, y - c.iy) * 0.1, 0.3 + 1e-6);
+        if (grid.cost({x, y}) == grid::kNav2Lethal) {
+          ASSERT_GT(std::hypot(x - c.ix, y - c.iy) * 0.1, 0.3 + 1e-6);
+        }
   }
 }
 
