@@ -17,6 +17,21 @@ inline constexpr const char* kSimGroundTruth = "farsight/sim/ground_truth";  // 
 inline constexpr const char* kSimTick = "farsight/sim/tick";      // SimStep, sim -> consumer (stepped mode)
 inline constexpr const char* kSimStep = "farsight/sim/step";      // SimStep, consumer -> sim (stepped mode)
 
+// Perception and mapping outputs.
+inline constexpr const char* kGeometryCells = "geometry/cells";                  // CellFeatures, per head frame
+inline constexpr const char* kGeometryLocalCostmap = "geometry/local_costmap";  // CostGrid, layer "stereo"
+inline constexpr const char* kLethalThreshold = "geometry/lethal_threshold";    // LethalThreshold, state QoS
+inline constexpr const char* kAppearanceGrid = "appearance/grid";               // CostGrid, layer "appearance"
+inline constexpr const char* kMap = "map";                                      // nav_msgs/OccupancyGrid, state QoS
+inline constexpr const char* kGlobalCostmap = "global_costmap/costmap";         // nav2_msgs/Costmap, state QoS
+inline constexpr const char* kOctomap = "octomap_binary";                       // octomap_msgs/Octomap
+inline constexpr const char* kMapTiles = "farsight/map/tiles";                  // CostGrid, changed tiles only
+inline constexpr const char* kPlan = "plan";                                    // nav_msgs/Path
+inline constexpr const char* kGoalPose = "goal_pose";                           // geometry_msgs/PoseStamped, state QoS
+
+// Per-pixel appearance cost of a head's left image (mono8, H scale, 0 = none).
+inline std::string appearanceCostImage(const std::string& head) { return "appearance/" + head + "/cost_image"; }
+
 // A stereo head's topics, as stereo_image_proc names them under its namespace.
 inline std::string stereoImage(const std::string& head, const std::string& side) {
   return "stereo/" + head + "/" + side + "/image_rect_color";

@@ -20,7 +20,6 @@
 #include "common/runtime/clock.hpp"
 #include "common/runtime/health.hpp"
 #include "services/planner/dds/planner_messages.hpp"
-#include "services/planner/dds/planner_topics.hpp"
 #include "tests/support/binary_path.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
@@ -81,8 +80,8 @@ class PlannerProcessTest : public ::testing::Test {
         test::binaryPath("farsight-planner"),
         std::vector<std::string>{"--domain", std::to_string(domain_.id()), "--config", path});
   }
-  void publishMap(const WallWorld& world) {
-    costmap_msg_ = planner::toMsg(world.grid(), "map", runtime::toTime(1.0), costmap_storage_);
+  void publishMap(const WallWorld& world, double stamp_s = 1.0) {
+    costmap_msg_ = planner::toMsg(world.grid(), "map", runtime::toTime(stamp_s), costmap_storage_);
     ASSERT_TRUE(costmap_.write(costmap_msg_).ok());
   }
   // The latest health detail of farsight-planner (empty if none arrived).
@@ -106,10 +105,10 @@ class PlannerProcessTest : public ::testing::Test {
   test::DomainLease domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "planner_process_test"}};
   const bus::QosOptions state_{bus::QosProfile::kState};
-  bus::Writer<msg::Costmap> costmap_{participant_, planner::kGlobalCostmapTopic, state_};
-  bus::Writer<msg::PoseStamped> goal_{participant_, planner::kGoalPoseTopic, state_};
+  bus::Writer<msg::Costmap> costmap_{participant_, topics::kGlobalCostmap, state_};
+  bus::Writer<msg::PoseStamped> goal_{participant_, topics::kGoalPose, state_};
   bus::Writer<msg::PoseStamped> pose_{participant_, topics::kPose, bus::QosOptions{bus::QosProfile::kSensor}};
-  bus::Reader<msg::Path> plan_{participant_, planner::kPlanTopic, bus::ReaderOptions{state_}};
+  bus::Reader<msg::Path> plan_{participant_, topics::kPlan, bus::ReaderOptions{state_}};
   bus::Reader<msg::Twist> cmd_{participant_, topics::kCmdVel,
                                bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent, 64}}};
   bus::Reader<msg::Health> health_{participant_, runtime::kHealthTopic,
@@ -205,7 +204,7 @@ TEST_F(PlannerProcessTest, PlansAroundTheWallHeadsAlongThePathAndStopsWithoutPos
 }
 
 TEST_F(PlannerProcessTest, DrivesASimulatedRobotRoundTheWallToTheGoal) {
-  start(std::string(kFastConfig) + "goal_x: 10.5\ngoal_y: 2.0\nfollower: {max_linear_mps: 2.0}\n");
+  start(std::string(kFastConfig) + "goal: [10.5, 2.0]\nfollower: {max_linear_mps: 2.0}\n");
   ASSERT_TRUE(pose_.waitForReaders(1, seconds(30)));
   ASSERT_TRUE(cmd_.waitForWriters(1, seconds(30)));
   const WallWorld world{12.0, 6.0, 6.0, 4.0};
@@ -234,6 +233,54 @@ TEST_F(PlannerProcessTest, DrivesASimulatedRobotRoundTheWallToTheGoal) {
   EXPECT_GT(min_clearance, 0.3);
   std::string detail;
   EXPECT_TRUE(waitForHealth("reached", seconds(5), detail)) << "last health detail: " << detail;
+  planner_->signal(SIGTERM);
+  EXPECT_EQ(planner_->wait(seconds(10)), 0);
+}
+
+// The lock-step mode `farsight sim-test` uses: each costmap is answered at
+// once with a plan stamped with the costmap's time and one cmd_vel; the pose
+// ages by its stamp (sim time), not by the wall clock.
+TEST_F(PlannerProcessTest, AnswersEveryCostmapWithAPlanStampedWithItsTime) {
+  start("plan_on: map_update\ngoal: [18, 5]\nruntime: {health_period_ms: 200}\n");
+  ASSERT_TRUE(costmap_.waitForReaders(1, seconds(30)));
+  ASSERT_TRUE(pose_.waitForReaders(1, seconds(30)));
+  ASSERT_TRUE(plan_.waitForWriters(1, seconds(30)));
+  ASSERT_TRUE(cmd_.waitForWriters(1, seconds(30)));
+  const WallWorld world{20.0, 10.0, 10.0, 7.0};
+  auto frame = [&](double t_s, double pose_t_s, std::size_t* plan_poses, msg::Twist* cmd_out) {
+    ASSERT_TRUE(pose_.write(poseMsg(2.0, 5.0, 0.0, pose_t_s)).ok());
+    ASSERT_TRUE(pose_.waitForAcks(seconds(5)).ok());
+    publishMap(world, t_s);
+    bool got_plan = false, got_cmd = false;
+    ASSERT_TRUE(test::waitUntil([&] {
+      plan_.take([&](const msg::Path& m) {
+        if (std::abs(runtime::toSeconds(m.header.stamp) - t_s) > 1e-6) return;
+        got_plan = true;
+        *plan_poses = m.poses._length;
+      });
+      cmd_.take([&](const msg::Twist& c) {
+        got_cmd = true;
+        *cmd_out = c;
+      });
+      return got_plan && got_cmd;
+    }, seconds(10))) << "no answer to the costmap at t = " << t_s;
+  };
+  // Long after any wall-clock timeout: the pose of the same sim time is fresh.
+  std::this_thread::sleep_for(milliseconds(700));
+  std::size_t plan_poses = 0;
+  msg::Twist cmd{};
+  frame(3.0, 3.0, &plan_poses, &cmd);
+  EXPECT_GT(plan_poses, 10u);
+  EXPECT_GT(cmd.linear.x, 0.0);
+  frame(3.2, 3.2, &plan_poses, &cmd);
+  EXPECT_GT(plan_poses, 10u);
+  // A pose 0.7 s of sim time older than the map: stop, with an empty plan.
+  frame(3.9, 3.2, &plan_poses, &cmd);
+  EXPECT_EQ(plan_poses, 0u);
+  EXPECT_EQ(cmd.linear.x, 0.0);
+  EXPECT_EQ(cmd.angular.z, 0.0);
+  std::string detail;
+  EXPECT_TRUE(waitForHealth("no pose for 0.70 s", seconds(5), detail)) << "last health detail: " << detail;
   planner_->signal(SIGTERM);
   EXPECT_EQ(planner_->wait(seconds(10)), 0);
 }

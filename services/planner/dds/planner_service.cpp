@@ -8,7 +8,7 @@
 
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
-#include "services/planner/dds/planner_topics.hpp"
+#include "common/runtime/clock.hpp"
 
 namespace farsight::planner {
 namespace {
@@ -41,14 +41,32 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   std::string algorithm = toString(n.planner.algorithm);
   c.read("algorithm", algorithm);
   if (!parseAlgorithm(algorithm, n.planner.algorithm)) c.fail("algorithm", "must be astar or dstar_lite, got '" + algorithm + "'");
+  std::string trigger = plan_on == PlanTrigger::kTimer ? "timer" : "map_update";
+  c.read("plan_on", trigger);
+  if (trigger == "timer") plan_on = PlanTrigger::kTimer;
+  else if (trigger == "map_update") plan_on = PlanTrigger::kMapUpdate;
+  else c.fail("plan_on", "must be timer or map_update, got '" + trigger + "'");
   c.readInRange("replan_rate_hz", replan_rate_hz, 0.1, 100.0);
   c.readInRange("control_rate_hz", control_rate_hz, 1.0, 200.0);
   c.readInRange("pose_timeout_s", n.pose_timeout_s, 0.01, 60.0);
   c.readInRange("start_search_radius_m", n.start_search_radius_m, 0.0, 10.0);
+  c.readInRange("goal_tolerance_m", n.follower.goal_tolerance_m, 0.01, 100.0);
+
+  std::vector<double> goal;
+  std::optional<double> goal_x, goal_y;
+  c.read("goal", goal);
   c.read("goal_x", goal_x);
   c.read("goal_y", goal_y);
-  if (goal_x.has_value() != goal_y.has_value()) c.fail(goal_x ? "goal_y" : "goal_x", "goal_x and goal_y go together");
-  if ((goal_x && !std::isfinite(*goal_x)) || (goal_y && !std::isfinite(*goal_y))) c.fail("goal_x", "must be finite");
+  if (!goal.empty()) {
+    if (goal.size() != 2 || !std::isfinite(goal[0]) || !std::isfinite(goal[1])) c.fail("goal", "must be [x, y] in metres");
+    else goal_m = Eigen::Vector2d(goal[0], goal[1]);
+    if (goal_x || goal_y) c.fail("goal", "give either goal or goal_x and goal_y");
+  } else if (goal_x.has_value() != goal_y.has_value()) {
+    c.fail(goal_x ? "goal_y" : "goal_x", "goal_x and goal_y go together");
+  } else if (goal_x) {
+    if (!std::isfinite(*goal_x) || !std::isfinite(*goal_y)) c.fail("goal_x", "goal_x and goal_y must be finite");
+    else goal_m = Eigen::Vector2d(*goal_x, *goal_y);
+  }
 
   const runtime::ConfigReader cost = c.section("cost");
   cost.readInRange("weight", n.planner.cost.cost_weight, 0.0, 1000.0);
@@ -69,7 +87,6 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   f.readInRange("turn_in_place_rad", fc.turn_in_place_rad, 0.01, 3.14159);
   f.readInRange("turn_gain", fc.turn_gain, 0.01, 100.0);
   f.readInRange("slow_down_m", fc.slow_down_m, 0.0, 100.0);
-  f.readInRange("goal_tolerance_m", fc.goal_tolerance_m, 0.01, 10.0);
   if (fc.min_linear_mps > fc.max_linear_mps) f.fail("min_linear_mps", "must not exceed max_linear_mps");
 }
 
@@ -80,32 +97,36 @@ Status PlannerService::activate(runtime::ServiceContext& context) {
   auto navigator = Navigator::create(config_.navigator);
   if (!navigator) return navigator.error();
   navigator_.emplace(std::move(*navigator));
-  if (config_.goal_x) navigator_->setGoal({*config_.goal_x, *config_.goal_y});
+  if (config_.goal_m) navigator_->setGoal(*config_.goal_m);
 
   auto& p = context.participant();
   const bus::QosOptions state{bus::QosProfile::kState};
-  costmap_reader_ = std::make_unique<bus::Reader<msg::Costmap>>(p, kGlobalCostmapTopic, bus::ReaderOptions{state});
+  costmap_reader_ = std::make_unique<bus::Reader<msg::Costmap>>(p, topics::kGlobalCostmap, bus::ReaderOptions{state});
   pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(
       p, topics::kPose, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor}});
-  goal_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, kGoalPoseTopic, bus::ReaderOptions{state});
+  goal_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kGoalPose, bus::ReaderOptions{state});
   cmd_writer_ = std::make_unique<bus::Writer<msg::Twist>>(p, topics::kCmdVel, bus::QosOptions{bus::QosProfile::kEvent});
-  plan_writer_ = std::make_unique<bus::Writer<msg::Path>>(p, kPlanTopic, state);
+  plan_writer_ = std::make_unique<bus::Writer<msg::Path>>(p, topics::kPlan, state);
 
   auto& d = context.dispatcher();
-  // The map first within a wake-up, so a pose or goal is checked against its frame.
-  d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
+  // Within one wake-up: goal and pose before the map, so a map update plans
+  // with the pose that came with it; the frame check of a pose that arrives
+  // before the very first map is skipped.
   d.subscribe(*goal_reader_, [this](const msg::PoseStamped& m) { onGoal(m); });
   d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) { onPose(m); });
-  d.every(periodOf(config_.replan_rate_hz), "replan", [this] { replan(); });
-  d.every(periodOf(config_.control_rate_hz), "control", [this] { control(); });
-  if (config_.goal_x) {
-    spdlog::info("planning with {} at {} Hz, control at {} Hz; goal ({:.2f}, {:.2f}) from the config until one "
-                 "arrives on {}", toString(config_.navigator.planner.algorithm), config_.replan_rate_hz,
-                 config_.control_rate_hz, *config_.goal_x, *config_.goal_y, kGoalPoseTopic);
+  d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
+  const char* algorithm = toString(config_.navigator.planner.algorithm);
+  if (config_.plan_on == PlanTrigger::kTimer) {
+    d.every(periodOf(config_.replan_rate_hz), "replan", [this] { replan(monotonicSeconds(), pose_stamp_); });
+    d.every(periodOf(config_.control_rate_hz), "control", [this] { control(monotonicSeconds()); });
+    spdlog::info("planning with {} at {} Hz, control at {} Hz", algorithm, config_.replan_rate_hz,
+                 config_.control_rate_hz);
   } else {
-    spdlog::info("planning with {} at {} Hz, control at {} Hz; goal from {}",
-                 toString(config_.navigator.planner.algorithm), config_.replan_rate_hz, config_.control_rate_hz,
-                 kGoalPoseTopic);
+    spdlog::info("planning with {} on every costmap update, one cmd_vel per plan", algorithm);
+  }
+  if (config_.goal_m) {
+    spdlog::info("goal ({:.2f}, {:.2f}) from the config until one arrives on {}", config_.goal_m->x(),
+                 config_.goal_m->y(), topics::kGoalPose);
   }
   return okStatus();
 }
@@ -132,13 +153,20 @@ void PlannerService::onCostmap(const msg::Costmap& costmap) {
   }
   frame_ = frame;
   navigator_->setMap(*grid);
+  if (config_.plan_on == PlanTrigger::kMapUpdate) {
+    const double now_s = runtime::toSeconds(costmap.header.stamp);
+    replan(now_s, costmap.header.stamp);
+    control(now_s);
+  }
 }
 
 void PlannerService::onPose(const msg::PoseStamped& pose) {
   checkFrame(pose.header.frame_id, "pose");
   auto planar = planarPoseFromMsg(pose);
   if (!planar) throw std::runtime_error(planar.error().message);
-  navigator_->setPose(*planar, monotonicSeconds());
+  // Timer mode ages the pose on the wall clock, map-update mode by its stamp.
+  navigator_->setPose(*planar, config_.plan_on == PlanTrigger::kTimer ? monotonicSeconds()
+                                                                       : runtime::toSeconds(pose.header.stamp));
   pose_stamp_ = pose.header.stamp;
 }
 
@@ -148,39 +176,36 @@ void PlannerService::onGoal(const msg::PoseStamped& goal) {
   if (!planar) throw std::runtime_error(planar.error().message);
   const Eigen::Vector2d g(planar->x_m, planar->y_m);
   if (!navigator_->goal() || (*navigator_->goal() - g).norm() > 1e-9) {
-    spdlog::info("goal ({:.2f}, {:.2f}) from {}", g.x(), g.y(), kGoalPoseTopic);
+    spdlog::info("goal ({:.2f}, {:.2f}) from {}", g.x(), g.y(), topics::kGoalPose);
   }
   navigator_->setGoal(g);
 }
 
-void PlannerService::replan() {
-  if (navigator_->goalReached()) return;
-  const auto summary = navigator_->replan(monotonicSeconds());
-  if (!summary) {
-    // A missing map, pose or goal is what control() reports already.
-    const bool prerequisite = reported_status_ == NavStatus::kNoMap || reported_status_ == NavStatus::kNoPose ||
-                              reported_status_ == NavStatus::kPoseStale || reported_status_ == NavStatus::kNoGoal;
-    if (summary.error().message != last_replan_error_ && !prerequisite) {
-      spdlog::warn("cannot plan: {}", summary.error().message);
+void PlannerService::replan(double now_s, msg::Time plan_stamp) {
+  if (!navigator_->goalReached()) {
+    const auto summary = navigator_->replan(now_s);
+    if (!summary) {
+      // A missing map, pose or goal is what control() reports already.
+      const bool prerequisite = reported_status_ == NavStatus::kNoMap || reported_status_ == NavStatus::kNoPose ||
+                                reported_status_ == NavStatus::kPoseStale || reported_status_ == NavStatus::kNoGoal;
+      if (summary.error().message != last_replan_error_ && !prerequisite) {
+        spdlog::warn("cannot plan: {}", summary.error().message);
+      }
+      last_replan_error_ = summary.error().message;
+    } else {
+      if (!last_replan_error_.empty()) {
+        spdlog::info("planned: {} cells, {:.2f} m, cost {:.2f}, {} expansions{}", summary->cells, summary->length_m,
+                     summary->cost, summary->expansions, summary->start_moved ? " (from the nearest free cell)" : "");
+      }
+      last_replan_error_.clear();
     }
-    last_replan_error_ = summary.error().message;
-  } else {
-    if (!last_replan_error_.empty()) {
-      spdlog::info("planned: {} cells, {:.2f} m, cost {:.2f}, {} expansions{}", summary->cells, summary->length_m,
-                   summary->cost, summary->expansions, summary->start_moved ? " (from the nearest free cell)" : "");
-    }
-    last_replan_error_.clear();
   }
-  publishPath();
-}
-
-void PlannerService::publishPath() {
   const std::string frame = frame_.empty() ? "map" : frame_;
-  (void)plan_writer_->write(toPathMsg(navigator_->path(), frame, pose_stamp_, path_storage_));
+  (void)plan_writer_->write(toPathMsg(navigator_->path(), frame, plan_stamp, path_storage_));
 }
 
-void PlannerService::control() {
-  const NavCommand command = navigator_->control(monotonicSeconds());
+void PlannerService::control(double now_s) {
+  const NavCommand command = navigator_->control(now_s);
   (void)cmd_writer_->write(toTwistMsg(command.cmd));
   report(command);
 }

@@ -3,19 +3,26 @@
 //   global_costmap/costmap  nav2_msgs/Costmap (state QoS), Nav2 costs
 //   pose                    geometry_msgs/PoseStamped, the robot in the costmap's frame (sensor QoS)
 //   goal_pose               geometry_msgs/PoseStamped (state QoS: a planner started late still gets it);
-//                           until one arrives, the config's goal_x / goal_y, if set
+//                           until one arrives, the config's goal, if set
 // and publishes
 //   plan                    nav_msgs/Path from the robot to the goal after every replan (empty when
 //                           there is none; state QoS)
-//   cmd_vel                 geometry_msgs/Twist at control_rate_hz (event QoS, as farsight-sim reads it)
-// It replans at replan_rate_hz with D* Lite (or A*, `algorithm`) on the
-// inflated costmap and follows the path with the pure-pursuit follower
-// (services/planner/core/navigator.hpp). It commands zero velocity when
-// there is no map, no pose for more than pose_timeout_s (wall clock, time of
-// receipt), no goal or no path, and says why: the lifecycle goes degraded
-// with the reason (shown in health) and the log says it once per change.
-// Samples it cannot use (a rotated or malformed costmap, a pose or goal in
-// another frame than the costmap) are rejected with the reason and counted.
+//   cmd_vel                 geometry_msgs/Twist (event QoS, as farsight-sim reads it)
+// It plans with D* Lite (or A*, `algorithm`) on the inflated costmap and
+// follows the path with the pure-pursuit follower (core/navigator.hpp).
+// When it plans (`plan_on`):
+//   timer       replan at replan_rate_hz and command at control_rate_hz;
+//               the pose times out after pose_timeout_s of wall clock
+//               (time of receipt).
+//   map_update  on every costmap: replan, publish the plan stamped with the
+//               costmap's stamp and one cmd_vel; the pose times out by its
+//               stamp against the costmap's (sim time). This is how `farsight
+//               sim-test` lock-steps the simulator to the planner's answers.
+// It commands zero velocity when there is no map, no (fresh) pose, no goal
+// or no path, and says why: the lifecycle goes degraded with the reason
+// (shown in health) and the log says it once per change. Samples it cannot
+// use (a rotated or malformed costmap, a pose or goal in another frame than
+// the costmap) are rejected with the reason and counted.
 
 #include <memory>
 #include <optional>
@@ -29,17 +36,21 @@
 
 namespace farsight::planner {
 
+enum class PlanTrigger { kTimer, kMapUpdate };
+
 struct PlannerServiceConfig {
   NavigatorConfig navigator;
-  double replan_rate_hz = 2.0;
-  double control_rate_hz = 10.0;
-  std::optional<double> goal_x, goal_y;  // [m] in the costmap's frame; both or neither
+  PlanTrigger plan_on = PlanTrigger::kTimer;
+  double replan_rate_hz = 2.0;   // timer mode
+  double control_rate_hz = 10.0; // timer mode
+  std::optional<Eigen::Vector2d> goal_m;  // in the costmap's frame
 
-  // Keys: algorithm (astar | dstar_lite), replan_rate_hz, control_rate_hz,
-  // pose_timeout_s, start_search_radius_m, goal_x, goal_y,
+  // Keys: algorithm (astar | dstar_lite), plan_on (timer | map_update),
+  // replan_rate_hz, control_rate_hz, pose_timeout_s, start_search_radius_m,
+  // goal ([x, y]; or goal_x and goal_y), goal_tolerance_m,
   // cost.{weight, unknown_cost, blocked_cost}, inflation.{radius_m, falloff_m},
   // follower.{lookahead_m, max_linear_mps, min_linear_mps, max_angular_rps,
-  // turn_in_place_rad, turn_gain, slow_down_m, goal_tolerance_m}.
+  // turn_in_place_rad, turn_gain, slow_down_m}.
   void read(const runtime::ConfigReader& config);
 };
 
@@ -53,17 +64,16 @@ class PlannerService : public runtime::Service {
   void onCostmap(const msg::Costmap& costmap);
   void onPose(const msg::PoseStamped& pose);
   void onGoal(const msg::PoseStamped& goal);
-  void replan();
-  void control();
+  void replan(double now_s, msg::Time plan_stamp);
+  void control(double now_s);
   void checkFrame(const char* frame_id, const char* what) const;
   void report(const NavCommand& command);
-  void publishPath();
 
   PlannerServiceConfig config_;
   std::optional<Navigator> navigator_;
   runtime::ServiceContext* context_ = nullptr;
   std::string frame_;        // the costmap's frame; pose and goal must share it
-  msg::Time pose_stamp_{};   // stamp of the latest pose, for the plan's header
+  msg::Time pose_stamp_{};   // stamp of the latest pose, for the plan's header in timer mode
   std::optional<NavStatus> reported_status_;
   std::string last_replan_error_ = "not planned yet";  // the first success is logged
   PathStorage path_storage_;
