@@ -54,9 +54,26 @@ Result<Navigator> Navigator::create(const NavigatorConfig& config) {
   return Navigator(config, std::move(*planner));
 }
 
-void Navigator::setMap(const PlanningGrid& grid) {
-  PlanningGrid inflated = inflate(grid, config_.inflation);
-  if (has_map_ && planner_->grid().sameGeometry(inflated)) {
+void Navigator::setMap(PlanningGrid grid) {
+  map_ = std::move(grid);
+  has_map_ = true;
+  grid_stale_ = true;
+}
+
+Status Navigator::refreshPlanningGrid() {
+  const PlanningGrid* base = &map_;
+  PlanningGrid grown;
+  if (config_.extend_to_goal && goal_ && !map_.cellOf(*goal_)) {
+    auto extended = extendToCover(map_, *goal_, config_.goal_margin_m, config_.max_grid_cells);
+    if (!extended) {
+      return makeError("goal " + formatPoint(*goal_) + " is too far beyond the costmap " + describeExtent(map_) + ": " +
+                       extended.error().message);
+    }
+    grown = std::move(*extended);
+    base = &grown;
+  }
+  PlanningGrid inflated = inflate(*base, config_.inflation);
+  if (planner_->grid().size() > 0 && planner_->grid().sameGeometry(inflated)) {
     // Same cells as before: only what changed reaches the planner (for D*
     // Lite, the part of the search to repair).
     auto changes = changedCells(planner_->grid(), inflated);
@@ -67,7 +84,8 @@ void Navigator::setMap(const PlanningGrid& grid) {
     goal_cell_.reset();  // cell indices changed meaning
     pending_changes_ = planner_->grid().size();
   }
-  has_map_ = true;
+  grid_stale_ = false;
+  return okStatus();
 }
 
 void Navigator::setPose(const Pose2D& pose, double now_s) {
@@ -80,6 +98,7 @@ void Navigator::setGoal(const Eigen::Vector2d& goal_m) {
   goal_ = goal_m;
   goal_cell_.reset();
   reached_ = false;
+  grid_stale_ = true;  // a goal beyond the map may grow the planning grid
   dropPath("not planned to the new goal yet");
 }
 
@@ -129,6 +148,9 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   if (Status s = poseStatus(now_s); !s) return fail(s.error().message);
   if (!goal_) return fail("no goal");
   if (reached_) return makeError("goal reached");
+  if (grid_stale_) {
+    if (Status s = refreshPlanningGrid(); !s) return fail(s.error().message);
+  }
 
   const PlanningGrid& grid = planner_->grid();
   const Eigen::Vector2d robot_m(pose_->x_m, pose_->y_m);

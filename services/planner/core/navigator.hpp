@@ -1,10 +1,10 @@
 #pragma once
 // Navigator: what farsight-planner does, without the bus. It keeps the
-// latest cost map (inflated for the robot), pose and goal; replan() plans
-// from the pose to the goal with the configured PathPlanner (D* Lite by
-// default: a map of the same geometry as the last one reaches it as changed
-// cells only), and control() turns the path into a velocity command with the
-// PathFollower. It stops — zero command and a reason — when there is no map,
+// latest cost map, pose and goal; replan() plans from the pose to the goal
+// with the configured PathPlanner on the map inflated for the robot (and
+// grown with unknown cells to a goal beyond it), where D* Lite gets a map of
+// the same geometry as the last one as changed cells only; control() turns
+// the path into a velocity command with the PathFollower. It stops — zero command and a reason — when there is no map,
 // no pose or only a stale one (older than pose_timeout_s), no goal, no path,
 // or the goal is reached.
 //
@@ -34,6 +34,12 @@ struct NavigatorConfig {
   // A robot whose cell is blocked (it drifted into the inflation) plans from
   // the nearest passable cell within this distance [m].
   double start_search_radius_m = 1.0;
+  // A goal beyond the costmap: plan through unknown cells (CostModel's
+  // unknown_cost) added around the map to reach it, goal_margin_m beyond
+  // it, up to max_grid_cells in all; off: the goal must lie on the map.
+  bool extend_to_goal = true;
+  double goal_margin_m = 2.0;
+  std::size_t max_grid_cells = 4'000'000;  // 200 m x 200 m at 0.1 m
   Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
 };
 
@@ -68,8 +74,8 @@ class Navigator {
  public:
   static Result<Navigator> create(const NavigatorConfig& config);
 
-  // A new cost map (Nav2 semantics). Inflated here.
-  void setMap(const PlanningGrid& grid);
+  // A new cost map (Nav2 semantics). Inflated (and grown) at the next replan().
+  void setMap(PlanningGrid grid);
   void setPose(const Pose2D& pose, double now_s);
   void setGoal(const Eigen::Vector2d& goal_m);
 
@@ -84,7 +90,7 @@ class Navigator {
 
   // The path being followed, robot position first, goal last [m]; empty when none.
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
-  // The inflated grid the planner searches (empty before the first map).
+  // The inflated grid the planner searched last (empty before the first replan with a map).
   const PlanningGrid& plannedGrid() const { return planner_->grid(); }
   bool hasMap() const { return has_map_; }
   bool goalReached() const { return reached_; }
@@ -94,6 +100,7 @@ class Navigator {
   explicit Navigator(const NavigatorConfig& config, std::unique_ptr<PathPlanner> planner)
       : config_(config), planner_(std::move(planner)), follower_(config.follower) {}
   std::optional<CellIndex> passableStart(CellIndex robot) const;
+  Status refreshPlanningGrid();
   Status poseStatus(double now_s) const;
   void dropPath(std::string why);
 
@@ -101,6 +108,8 @@ class Navigator {
   std::unique_ptr<PathPlanner> planner_;
   PathFollower follower_;
   bool has_map_ = false;
+  PlanningGrid map_;        // the latest map as received
+  bool grid_stale_ = false; // map or goal changed since the planner's grid was built
   std::size_t pending_changes_ = 0;
   std::optional<Pose2D> pose_;
   double pose_time_s_ = 0.0;

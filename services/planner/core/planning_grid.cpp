@@ -125,6 +125,35 @@ PlanningGrid inflate(const PlanningGrid& grid, const InflationConfig& config) {
   return PlanningGrid::create(w, h, r, grid.origin(), std::move(out)).value();
 }
 
+Result<PlanningGrid> extendToCover(const PlanningGrid& grid, const Eigen::Vector2d& p_m, double margin_m,
+                                   std::size_t max_cells) {
+  if (!p_m.allFinite() || !std::isfinite(margin_m)) return makeError("point to cover is not finite");
+  const double r = grid.resolution();
+  const Eigen::Vector2d local = (p_m - grid.origin()) / r;
+  const double m = std::max(0.0, margin_m) / r;
+  // Cell bounds in the grid's own indices, in doubles first: a far point must not overflow an int.
+  const double lo_x = std::min(0.0, std::floor(local.x() - m)), lo_y = std::min(0.0, std::floor(local.y() - m));
+  const double hi_x = std::max(grid.width() - 1.0, std::floor(local.x() + m));
+  const double hi_y = std::max(grid.height() - 1.0, std::floor(local.y() + m));
+  const double cells = (hi_x - lo_x + 1.0) * (hi_y - lo_y + 1.0);
+  if (cells > static_cast<double>(max_cells)) {
+    return makeError("covering it would take a grid of " + std::to_string(static_cast<long long>(cells)) +
+                     " cells, more than the limit of " + std::to_string(max_cells));
+  }
+  if (lo_x == 0.0 && lo_y == 0.0 && hi_x == grid.width() - 1.0 && hi_y == grid.height() - 1.0) return grid;
+  const int width = static_cast<int>(hi_x - lo_x) + 1, height = static_cast<int>(hi_y - lo_y) + 1;
+  const int dx = static_cast<int>(-lo_x), dy = static_cast<int>(-lo_y);
+  std::vector<std::uint8_t> cost(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), grid::kNav2Unknown);
+  const auto src = grid.costs();
+  for (int y = 0; y < grid.height(); ++y) {
+    std::copy_n(src.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width())),
+                grid.width(),
+                cost.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y + dy) * static_cast<std::size_t>(width) +
+                                                           static_cast<std::size_t>(dx)));
+  }
+  return PlanningGrid::create(width, height, r, grid.origin() + r * Eigen::Vector2d(lo_x, lo_y), std::move(cost));
+}
+
 Result<std::vector<CellChange>> changedCells(const PlanningGrid& before, const PlanningGrid& after) {
   if (!before.sameGeometry(after)) {
     return makeError("grids differ in size, resolution or origin: cell changes are undefined");

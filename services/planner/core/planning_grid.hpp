@@ -91,6 +91,13 @@ struct InflationConfig {
 
 PlanningGrid inflate(const PlanningGrid& grid, const InflationConfig& config);
 
+// `grid` grown on its own cell lattice until it holds point p with
+// `margin_m` around it; the added cells are unknown (255). A grid that
+// already holds p (with the margin) comes back unchanged. Errors: p not
+// finite, or the grown grid would exceed max_cells.
+Result<PlanningGrid> extendToCover(const PlanningGrid& grid, const Eigen::Vector2d& p_m, double margin_m,
+                                   std::size_t max_cells);
+
 // One cell's new cost.
 struct CellChange {
   CellIndex cell;

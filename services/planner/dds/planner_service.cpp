@@ -51,6 +51,8 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("pose_timeout_s", n.pose_timeout_s, 0.01, 60.0);
   c.readInRange("start_search_radius_m", n.start_search_radius_m, 0.0, 10.0);
   c.readInRange("goal_tolerance_m", n.follower.goal_tolerance_m, 0.01, 100.0);
+  c.read("extend_to_goal", n.extend_to_goal);
+  c.readInRange("goal_margin_m", n.goal_margin_m, 0.0, 100.0);
 
   std::vector<double> goal;
   std::optional<double> goal_x, goal_y;
@@ -152,7 +154,7 @@ void PlannerService::onCostmap(const msg::Costmap& costmap) {
     spdlog::info("first costmap: {} x {} cells of {} m in '{}'", grid->width(), grid->height(), grid->resolution(), frame);
   }
   frame_ = frame;
-  navigator_->setMap(*grid);
+  navigator_->setMap(std::move(*grid));
   if (config_.plan_on == PlanTrigger::kMapUpdate) {
     const double now_s = runtime::toSeconds(costmap.header.stamp);
     replan(now_s, costmap.header.stamp);

@@ -125,7 +125,7 @@ TEST(Navigator, MapUpdatesOfTheSameGeometryReachThePlannerAsChangedCells) {
   EXPECT_LT(min_y, 2.6);
 }
 
-TEST(Navigator, EscapesFromInsideTheInflationAndRejectsGoalsOffTheMap) {
+TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {
   Navigator nav = makeNavigator();
   nav.setMap(wallWorld());
   nav.setPose({9.8, 3.0, 0.0}, 0.0);  // 0.2 m from the wall: an inscribed cell
@@ -134,16 +134,70 @@ TEST(Navigator, EscapesFromInsideTheInflationAndRejectsGoalsOffTheMap) {
   ASSERT_TRUE(summary.ok()) << summary.error().message;
   EXPECT_TRUE(summary->start_moved);
   EXPECT_DOUBLE_EQ(nav.path().front().x(), 9.8);
-  nav.setGoal({25.0, 3.0});
-  auto off = nav.replan(0.1);
-  ASSERT_FALSE(off.ok());
-  EXPECT_NE(off.error().message.find("goal (25.00, 3.00) is outside the costmap [0.00, 20.00] x [0.00, 10.00] m"),
-            std::string::npos) << off.error().message;
   nav.setGoal({10.05, 3.0});  // inside the wall
   EXPECT_NE(nav.replan(0.2).error().message.find("is blocked"), std::string::npos);
   NavigatorConfig bad;
   bad.follower.max_angular_rps = 0;
   EXPECT_NE(Navigator::create(bad).error().message.find("follower.max_angular_rps"), std::string::npos);
+}
+
+// A goal beyond the map: the planning grid grows on the map's lattice with
+// unknown cells, and the path runs through them at the unknown cost.
+TEST(Navigator, ReachesAGoalBeyondTheMapThroughUnknownCells) {
+  NavigatorConfig config;
+  config.inflation = {};
+  config.planner.cost.unknown_cost = 84;  // m = 2 at w = 3
+  Navigator nav = std::move(Navigator::create(config).value());
+  nav.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));  // x in [-2, 8), y in [-1, 4)
+  nav.setPose({0.05, 1.05, 0.0}, 0.0);
+  nav.setGoal({12.05, 1.05});
+  auto summary = nav.replan(0.0);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  // Straight along y = 1.05: 79 free steps to x = 7.95, one half in the
+  // unknown and 40 in it: 0.1 (79 + 1.5 + 2 * 40).
+  EXPECT_NEAR(summary->cost, 0.1 * (79 + 1.5 + 80), 1e-5);
+  EXPECT_DOUBLE_EQ(nav.path().back().x(), 12.05);
+  // Grown on the map's lattice to the goal plus the 2 m margin.
+  const PlanningGrid& grid = nav.plannedGrid();
+  EXPECT_EQ(grid.origin(), Eigen::Vector2d(-2.0, -1.0));
+  EXPECT_EQ(grid.width(), 161);  // cells -20 .. 140 from x = -2
+  EXPECT_EQ(grid.height(), 50);
+  EXPECT_EQ(grid.cost(*grid.cellOf({9.0, 1.0})), grid::kNav2Unknown);
+  EXPECT_EQ(grid.cost(*grid.cellOf({7.0, 1.0})), 0);
+
+  // Too far, or not allowed: the robot stops and says why.
+  nav.setGoal({5000.0, 5000.0});
+  EXPECT_NE(nav.replan(0.1).error().message.find("too far beyond the costmap"), std::string::npos);
+  config.extend_to_goal = false;
+  Navigator strict = std::move(Navigator::create(config).value());
+  strict.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));
+  strict.setPose({0.05, 1.05, 0.0}, 0.0);
+  strict.setGoal({12.05, 1.05});
+  auto off = strict.replan(0.0);
+  ASSERT_FALSE(off.ok());
+  EXPECT_NE(off.error().message.find("goal (12.05, 1.05) is outside the costmap [-2.00, 8.00] x [-1.00, 4.00] m"),
+            std::string::npos) << off.error().message;
+}
+
+TEST(ExtendToCover, GrowsOnTheSameLatticeWithUnknownCells) {
+  PlanningGrid grid = freeGrid(4, 3, 0.5, Eigen::Vector2d(1.0, 1.0));
+  grid.setCost({3, 2}, 77);
+  auto same = extendToCover(grid, {2.0, 2.0}, 0.0, 1000);
+  ASSERT_TRUE(same.ok());
+  EXPECT_TRUE(same->sameGeometry(grid));
+  auto grown = extendToCover(grid, {-0.2, 3.9}, 0.5, 1000);  // left of and above the grid
+  ASSERT_TRUE(grown.ok());
+  // x: floor((-0.2 - 1) / 0.5 - 1) = -4 .. 3; y: 0 .. floor((3.9 - 1) / 0.5 + 1) = 6.
+  EXPECT_EQ(grown->width(), 8);
+  EXPECT_EQ(grown->height(), 7);
+  EXPECT_EQ(grown->origin(), Eigen::Vector2d(-1.0, 1.0));
+  EXPECT_EQ(grown->cost({7, 2}), 77);
+  EXPECT_EQ(grown->cost({4, 0}), 0);
+  EXPECT_EQ(grown->cost({0, 0}), grid::kNav2Unknown);
+  EXPECT_EQ(grown->cost({5, 6}), grid::kNav2Unknown);
+  EXPECT_TRUE(grown->cellOf({-0.2, 3.9}).has_value());
+  EXPECT_FALSE(extendToCover(grid, {1e9, 0.0}, 0.0, 1000).ok());
+  EXPECT_FALSE(extendToCover(grid, {std::nan(""), 0.0}, 0.0, 1000).ok());
 }
 
 }  // namespace
