@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
