@@ -1,0 +1,204 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "services/planner/core/navigator.hpp"
+#include "tests/unit/planner/planner_test_util.hpp"
+
+namespace farsight::planner {
+namespace {
+
+using test::fillRect;
+using test::freeGrid;
+
+// 20 x 10 m at 0.1 m with a wall at x = 10 m from y = 0 to 7 m.
+PlanningGrid wallWorld() {
+  PlanningGrid grid = freeGrid(200, 100);
+  fillRect(grid, 100, 0, 101, 69, grid::kNav2Lethal);
+  return grid;
+}
+
+Navigator makeNavigator(PlannerAlgorithm algorithm = PlannerAlgorithm::kDStarLite) {
+  NavigatorConfig config;
+  config.planner.algorithm = algorithm;
+  return std::move(Navigator::create(config).value());
+}
+
+TEST(Navigator, SaysWhyItStopsUntilItHasMapPoseAndGoal) {
+  Navigator nav = makeNavigator();
+  NavCommand c = nav.control(0.0);
+  EXPECT_EQ(c.status, NavStatus::kNoMap);
+  EXPECT_FALSE(nav.replan(0.0).ok());
+  nav.setMap(wallWorld());
+  c = nav.control(0.0);
+  EXPECT_EQ(c.status, NavStatus::kNoPose);
+  EXPECT_NE(c.detail.find("no pose"), std::string::npos);
+  nav.setPose({2.0, 5.0, 0.0}, 1.0);
+  EXPECT_EQ(nav.control(1.1).status, NavStatus::kNoGoal);
+  nav.setGoal({18.0, 5.0});
+  c = nav.control(1.2);
+  EXPECT_EQ(c.status, NavStatus::kNoPath);
+  EXPECT_NE(c.detail.find("not planned"), std::string::npos) << c.detail;
+  EXPECT_EQ(c.cmd.linear_mps, 0.0);
+  // A pose older than 0.5 s stops it, with the age.
+  auto stale = nav.replan(1.7);
+  ASSERT_FALSE(stale.ok());
+  EXPECT_NE(stale.error().message.find("no pose for 0.70 s"), std::string::npos) << stale.error().message;
+  c = nav.control(1.7);
+  EXPECT_EQ(c.status, NavStatus::kPoseStale);
+  EXPECT_EQ(c.cmd.linear_mps, 0.0);
+  EXPECT_EQ(c.cmd.angular_rps, 0.0);
+}
+
+TEST(Navigator, PlansAroundTheWallAndDrivesAUnicycleToTheGoal) {
+  for (const PlannerAlgorithm algorithm : {PlannerAlgorithm::kDStarLite, PlannerAlgorithm::kAStar}) {
+    Navigator nav = makeNavigator(algorithm);
+    nav.setMap(wallWorld());
+    Pose2D pose{2.0, 5.0, 0.0};
+    nav.setGoal({18.0, 5.0});
+    double t = 0.0;
+    bool reached = false;
+    double min_wall_clearance = 1e9;
+    for (int step = 0; step < 2000 && !reached; ++step, t += 0.05) {
+      nav.setPose(pose, t);
+      if (step % 10 == 0) {
+        auto summary = nav.replan(t);
+        ASSERT_TRUE(summary.ok()) << toString(algorithm) << ": " << summary.error().message;
+        if (step == 0) {
+          // Around the top of the wall (y >= 7 m + inflation) and back down.
+          double max_y = 0;
+          for (const auto& p : nav.path()) max_y = std::max(max_y, p.y());
+          EXPECT_GT(max_y, 7.45);
+          EXPECT_DOUBLE_EQ(nav.path().front().x(), 2.0);
+          EXPECT_DOUBLE_EQ(nav.path().back().x(), 18.0);
+        }
+      }
+      const NavCommand c = nav.control(t);
+      if (c.status == NavStatus::kGoalReached) {
+        reached = true;
+        break;
+      }
+      ASSERT_EQ(c.status, NavStatus::kDriving) << c.detail;
+      pose = test::integrate(pose, c.cmd, 0.05);
+      // Clearance from the wall's box [10, 10.2] x [0, 7].
+      const double dx = std::max({10.0 - pose.x_m, 0.0, pose.x_m - 10.2});
+      const double dy = std::max(0.0, pose.y_m - 7.0);
+      min_wall_clearance = std::min(min_wall_clearance, std::hypot(dx, dy));
+    }
+    EXPECT_TRUE(reached) << toString(algorithm);
+    EXPECT_LT(std::hypot(pose.x_m - 18.0, pose.y_m - 5.0), 0.3);
+    EXPECT_GT(min_wall_clearance, 0.3) << toString(algorithm);
+    EXPECT_EQ(nav.control(t + 0.05).status, NavStatus::kGoalReached);
+    EXPECT_FALSE(nav.replan(t + 0.05).ok());  // nothing more to plan
+  }
+}
+
+TEST(Navigator, MapUpdatesOfTheSameGeometryReachThePlannerAsChangedCells) {
+  Navigator nav = makeNavigator();
+  const InflationConfig inflation = NavigatorConfig{}.inflation;
+  PlanningGrid grid = wallWorld();
+  nav.setMap(grid);
+  nav.setPose({2.0, 5.0, 0.0}, 0.0);
+  nav.setGoal({18.0, 5.0});
+  auto first = nav.replan(0.0);
+  ASSERT_TRUE(first.ok());
+  EXPECT_EQ(first->changed_cells, grid.size());
+  // Extend the wall to the top: no way through any more.
+  const PlanningGrid before = inflate(grid, inflation);
+  fillRect(grid, 100, 70, 101, 99, grid::kNav2Lethal);
+  const PlanningGrid closed = inflate(grid, inflation);
+  nav.setMap(grid);
+  auto blocked = nav.replan(0.1);
+  ASSERT_FALSE(blocked.ok());
+  EXPECT_NE(blocked.error().message.find("no path"), std::string::npos) << blocked.error().message;
+  EXPECT_EQ(nav.control(0.1).status, NavStatus::kNoPath);
+  // Open a gap at y = 1.5..2.5 m: the planner gets the inflated cells that
+  // changed, counted since the last successful replan.
+  fillRect(grid, 100, 15, 101, 25, 0);
+  nav.setMap(grid);
+  auto reopened = nav.replan(0.2);
+  ASSERT_TRUE(reopened.ok()) << reopened.error().message;
+  EXPECT_EQ(reopened->changed_cells,
+            changedCells(before, closed)->size() + changedCells(closed, inflate(grid, inflation))->size());
+  double min_y = 1e9;
+  for (const auto& p : nav.path()) min_y = std::min(min_y, p.y());
+  EXPECT_LT(min_y, 2.6);
+}
+
+TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {
+  Navigator nav = makeNavigator();
+  nav.setMap(wallWorld());
+  nav.setPose({9.8, 3.0, 0.0}, 0.0);  // 0.2 m from the wall: an inscribed cell
+  nav.setGoal({5.0, 3.0});
+  auto summary = nav.replan(0.0);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_TRUE(summary->start_moved);
+  EXPECT_DOUBLE_EQ(nav.path().front().x(), 9.8);
+  nav.setGoal({10.05, 3.0});  // inside the wall
+  EXPECT_NE(nav.replan(0.2).error().message.find("is blocked"), std::string::npos);
+  NavigatorConfig bad;
+  bad.follower.max_angular_rps = 0;
+  EXPECT_NE(Navigator::create(bad).error().message.find("follower.max_angular_rps"), std::string::npos);
+}
+
+// A goal beyond the map: the planning grid grows on the map's lattice with
+// unknown cells, and the path runs through them at the unknown cost.
+TEST(Navigator, ReachesAGoalBeyondTheMapThroughUnknownCells) {
+  NavigatorConfig config;
+  config.inflation = {};
+  config.planner.cost.unknown_cost = 84;  // m = 2 at w = 3
+  Navigator nav = std::move(Navigator::create(config).value());
+  nav.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));  // x in [-2, 8), y in [-1, 4)
+  nav.setPose({0.05, 1.05, 0.0}, 0.0);
+  nav.setGoal({12.05, 1.05});
+  auto summary = nav.replan(0.0);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  // Straight along y = 1.05: 79 free steps to x = 7.95, one half in the
+  // unknown and 40 in it: 0.1 (79 + 1.5 + 2 * 40).
+  EXPECT_NEAR(summary->cost, 0.1 * (79 + 1.5 + 80), 1e-5);
+  EXPECT_DOUBLE_EQ(nav.path().back().x(), 12.05);
+  // Grown on the map's lattice to the goal plus the 2 m margin.
+  const PlanningGrid& grid = nav.plannedGrid();
+  EXPECT_EQ(grid.origin(), Eigen::Vector2d(-2.0, -1.0));
+  EXPECT_EQ(grid.width(), 161);  // cells -20 .. 140 from x = -2
+  EXPECT_EQ(grid.height(), 50);
+  EXPECT_EQ(grid.cost(*grid.cellOf({9.0, 1.0})), grid::kNav2Unknown);
+  EXPECT_EQ(grid.cost(*grid.cellOf({7.0, 1.0})), 0);
+
+  // Too far, or not allowed: the robot stops and says why.
+  nav.setGoal({5000.0, 5000.0});
+  EXPECT_NE(nav.replan(0.1).error().message.find("too far beyond the costmap"), std::string::npos);
+  config.extend_to_goal = false;
+  Navigator strict = std::move(Navigator::create(config).value());
+  strict.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));
+  strict.setPose({0.05, 1.05, 0.0}, 0.0);
+  strict.setGoal({12.05, 1.05});
+  auto off = strict.replan(0.0);
+  ASSERT_FALSE(off.ok());
+  EXPECT_NE(off.error().message.find("goal (12.05, 1.05) is outside the costmap [-2.00, 8.00] x [-1.00, 4.00] m"),
+            std::string::npos) << off.error().message;
+}
+
+TEST(ExtendToCover, GrowsOnTheSameLatticeWithUnknownCells) {
+  PlanningGrid grid = freeGrid(4, 3, 0.5, Eigen::Vector2d(1.0, 1.0));
+  grid.setCost({3, 2}, 77);
+  auto same = extendToCover(grid, {2.0, 2.0}, 0.0, 1000);
+  ASSERT_TRUE(same.ok());
+  EXPECT_TRUE(same->sameGeometry(grid));
+  auto grown = extendToCover(grid, {-0.2, 3.9}, 0.5, 1000);  // left of and above the grid
+  ASSERT_TRUE(grown.ok());
+  // x: floor((-0.2 - 1) / 0.5 - 1) = -4 .. 3; y: 0 .. floor((3.9 - 1) / 0.5 + 1) = 6.
+  EXPECT_EQ(grown->width(), 8);
+  EXPECT_EQ(grown->height(), 7);
+  EXPECT_EQ(grown->origin(), Eigen::Vector2d(-1.0, 1.0));
+  EXPECT_EQ(grown->cost({7, 2}), 77);
+  EXPECT_EQ(grown->cost({4, 0}), 0);
+  EXPECT_EQ(grown->cost({0, 0}), grid::kNav2Unknown);
+  EXPECT_EQ(grown->cost({5, 6}), grid::kNav2Unknown);
+  EXPECT_TRUE(grown->cellOf({-0.2, 3.9}).has_value());
+  EXPECT_FALSE(extendToCover(grid, {1e9, 0.0}, 0.0, 1000).ok());
+  EXPECT_FALSE(extendToCover(grid, {std::nan(""), 0.0}, 0.0, 1000).ok());
+}
+
+}  // namespace
+}  // namespace farsight::planner
