@@ -1,0 +1,34 @@
+# farsight::appearance_core: near-to-far appearance learning (issue #7) -
+# frames from files, near-range labels, ground fit, evaluation, placement
+# into the cost grid, the J learners and the learner factory. Pure
+# algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# The N learner (distance-normalised pyramid) lives in its own library; the
+# factory offers it when it is there.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pyramid/CMakeLists.txt)
+  add_subdirectory(pyramid)
+endif()
+
+farsight_add_library(appearance_core
+  SOURCES
+    frame_io.cpp
+    ground_fit.cpp
+    near_range_labeler.cpp
+    evaluation.cpp
+    placement.cpp
+    chromaticity.cpp
+    colour_models.cpp
+    kmeans_learner.cpp
+    mog_learner.cpp
+    learner_factory.cpp
+  PUBLIC_DEPS
+    farsight::core farsight::config farsight::grid Eigen3::Eigen opencv_core
+  PRIVATE_DEPS
+    opencv_imgproc opencv_imgcodecs yaml-cpp)
+target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+if(TARGET farsight_appearance_pyramid)
+  target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)
+  target_compile_definitions(farsight_appearance_core PRIVATE FARSIGHT_HAVE_APPEARANCE_PYRAMID=1)
+endif()

@@ -1,0 +1,74 @@
+#pragma once
+// Scoring per-pixel appearance predictions against per-pixel truth, per range
+// band (issue #7 "Done when"):
+//   - truth labels (HeightClass per pixel): from depth by the height rule
+//     (obstacle = point > 0.3 m above the fitted ground, traversable = within
+//     0.1 m, others ignored; classifyHeights) or from simulator ground truth;
+//   - a prediction is "not traversable" when its cost >= kTraversableBelow;
+//     kNoPrediction counts against coverage only, never as an error;
+//   - balanced error = mean of the two classes' error rates over predicted
+//     pixels (predicting one class everywhere scores 50 %);
+//   - coverage = predicted labelled pixels / labelled pixels.
+// Bands are half-open [min_m, max_m) of depth along the optical axis.
+// Not thread safe (accumulates).
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "common/core/result.hpp"
+
+namespace farsight::appearance {
+
+struct RangeBand {
+  double min_m = 0.0;
+  double max_m = 0.0;
+  std::string name() const;  // "20-30"
+};
+
+// "20-30,30-45" -> bands; errors name the bad item.
+Result<std::vector<RangeBand>> parseBands(const std::string& text);
+
+struct BandStats {
+  RangeBand band;
+  std::int64_t traversable = 0;        // labelled traversable pixels
+  std::int64_t obstacle = 0;           // labelled obstacle pixels
+  std::int64_t traversable_predicted = 0;
+  std::int64_t obstacle_predicted = 0;
+  std::int64_t traversable_wrong = 0;  // predicted not traversable
+  std::int64_t obstacle_wrong = 0;     // predicted traversable
+
+  // NaN when the class has no predicted pixels.
+  double traversableError() const;
+  double obstacleError() const;
+  // Mean of the two error rates; NaN unless both classes have predictions.
+  double balancedError() const;
+  double coverage() const;  // NaN without labelled pixels
+  void add(const BandStats& other);
+};
+
+class BandedScore {
+ public:
+  explicit BandedScore(std::vector<RangeBand> bands);
+
+  // truth: CV_8U HeightClass; depth_m: CV_32F depth of the truth [m];
+  // predicted: CV_8U cost (0 = none). All the same size; errors say which differs.
+  Status add(const cv::Mat& truth, const cv::Mat& depth_m, const cv::Mat& predicted);
+
+  const std::vector<BandStats>& bands() const { return stats_; }
+  // The union of the bands within [min_m, max_m] (e.g. 20-45 from 20-30 and 30-45).
+  BandStats combined(double min_m, double max_m) const;
+
+ private:
+  std::vector<BandStats> stats_;
+};
+
+// One key=value line per band:
+// "<prefix> band=20-30 balanced_error=0.1234 coverage=0.9876 traversable_error=..
+//  obstacle_error=.. labelled=.. obstacle_share=.."
+void printBandStats(std::ostream& out, const std::string& prefix, const BandStats& stats);
+
+}  // namespace farsight::appearance

@@ -1,0 +1,96 @@
+#include "services/appearance/core/learner_factory.hpp"
+
+#include <cstdint>
+
+namespace farsight::appearance {
+
+namespace {
+
+void readChroma(const config::ConfigReader& section, ChromaOptions& c) {
+  const config::ConfigReader s = section.section("chroma");
+  s.read("blur_radius_px", c.blur_radius_px);
+  s.read("min_intensity_sum", c.min_intensity_sum);
+}
+
+using Maker = Result<std::unique_ptr<AppearanceLearner>> (*)(const config::ConfigReader&);
+
+template <typename Learner>
+Result<std::unique_ptr<AppearanceLearner>> upcast(Result<std::unique_ptr<Learner>> made) {
+  if (!made) return made.error();
+  return std::unique_ptr<AppearanceLearner>(std::move(*made));
+}
+
+Result<std::unique_ptr<AppearanceLearner>> makeKMeans(const config::ConfigReader& section) {
+  return upcast(KMeansLearner::create(readKMeansLearnerConfig(section)));
+}
+
+Result<std::unique_ptr<AppearanceLearner>> makeMog(const config::ConfigReader& section) {
+  return upcast(MogLearner::create(readMogLearnerConfig(section)));
+}
+
+struct Entry {
+  std::string_view name;
+  Maker make;
+};
+
+// One line per learner; the pyramid learners join when the build has them.
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries{
+      {"j-kmeans", &makeKMeans},
+      {"j-mog", &makeMog},
+  };
+  return entries;
+}
+
+}  // namespace
+
+KMeansLearnerConfig readKMeansLearnerConfig(const config::ConfigReader& s) {
+  KMeansLearnerConfig c;
+  s.read("clusters", c.clusters);
+  s.read("sigma_candidates", c.sigma_candidates);
+  s.read("traversable_share", c.traversable_share);
+  s.read("share_from_labels", c.share_from_labels);
+  s.read("max_samples_per_frame", c.max_samples_per_frame);
+  s.read("buffer_samples", c.buffer_samples);
+  s.read("min_samples", c.min_samples);
+  s.read("min_spread", c.min_spread);
+  s.read("iterations", c.iterations);
+  readChroma(s, c.chroma);
+  s.read("seed", c.seed);
+  return c;
+}
+
+MogLearnerConfig readMogLearnerConfig(const config::ConfigReader& s) {
+  MogLearnerConfig c;
+  s.read("components", c.components);
+  s.read("em_iterations", c.em_iterations);
+  s.read("regularisation", c.regularisation);
+  s.read("traversable_prior", c.traversable_prior);
+  s.read("log_ratio_offset", c.log_ratio_offset);
+  s.read("llr_scale", c.llr_scale);
+  s.read("max_samples_per_frame", c.max_samples_per_frame);
+  s.read("buffer_samples_per_class", c.buffer_samples_per_class);
+  s.read("min_samples_per_class", c.min_samples_per_class);
+  s.read("min_spread", c.min_spread);
+  readChroma(s, c.chroma);
+  s.read("seed", c.seed);
+  return c;
+}
+
+std::vector<std::string> appearanceLearnerNames() {
+  std::vector<std::string> names;
+  for (const Entry& e : registry()) names.emplace_back(e.name);
+  return names;
+}
+
+Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,
+                                                                 const config::ConfigReader& section) {
+  for (const Entry& e : registry()) {
+    if (e.name == name) return e.make(section);
+  }
+  std::string known;
+  for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
+  return makeError("appearance learner '" + std::string(name) + "': unknown (known: " + known + ")");
+}
+
+}  // namespace farsight::appearance

@@ -1,0 +1,35 @@
+#pragma once
+// Building an AppearanceLearner by its stable name from its YAML section
+// (STYLE.md §2): "j-kmeans", "j-mog", and "n-rbf"/"n-cnn" when this build
+// links the pyramid learner (farsight::appearance_pyramid). Not thread safe
+// (reads the ConfigReader).
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/config/config_reader.hpp"
+#include "common/core/result.hpp"
+#include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/kmeans_learner.hpp"
+#include "services/appearance/core/mog_learner.hpp"
+
+namespace farsight::appearance {
+
+// The names makeAppearanceLearner accepts, in report order.
+std::vector<std::string> appearanceLearnerNames();
+
+// `section` holds the learner's own keys (those of its Config; absent keys
+// keep their defaults), e.g. the `j-kmeans:` mapping of a service file.
+// Errors: an unknown name (the message lists the known ones) or a value that
+// fails validation (named by its key). Type errors and unknown keys are
+// recorded in the reader: call ConfigReader::finish() after building.
+Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,
+                                                                 const config::ConfigReader& section = {});
+
+// The config readers behind the factory (defaults overwritten by the keys present).
+KMeansLearnerConfig readKMeansLearnerConfig(const config::ConfigReader& section);
+MogLearnerConfig readMogLearnerConfig(const config::ConfigReader& section);
+
+}  // namespace farsight::appearance

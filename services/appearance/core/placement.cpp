@@ -1,0 +1,150 @@
+#include "services/appearance/core/placement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+namespace farsight::appearance {
+
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+bool finite(const cv::Vec3f& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+}  // namespace
+
+Status PlacementConfig::validate() const {
+  if (!(max_range_m > 0.0 && max_range_m <= 100.0)) return makeError("placement.max_range_m: must be within (0, 100]");
+  if (!(cell_size_m > 0.0 && cell_size_m <= 10.0)) return makeError("placement.cell_size_m: must be within (0, 10]");
+  if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
+    return makeError("placement.min_depression_deg: must be within [0, 90)");
+  }
+  if (high_cost == 0) return makeError("placement.high_cost: must be within 1..255");
+  if (max_gap_px < 0) return makeError("placement.max_gap_px: must be >= 0");
+  return okStatus();
+}
+
+std::optional<Eigen::Vector3d> intersectGround(const PinholeCamera& camera, const CameraGroundPlane& ground, double u,
+                                               double v, double min_depression_deg) {
+  if (!ground.valid || !(ground.offset_m > 0.0) || !(camera.fx > 0.0) || !(camera.fy > 0.0)) return std::nullopt;
+  const Eigen::Vector3d ray((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
+  const double down = ground.normal.dot(ray);  // < 0: the ray descends towards the ground
+  // sin(depression) = -n . ray / |ray|; at or above the horizon there is no intersection.
+  if (!(-down > std::sin(min_depression_deg * kDegToRad) * ray.norm()) || !(down < 0.0)) return std::nullopt;
+  const double t = -ground.offset_m / down;  // n . (t ray) + d = 0
+  return Eigen::Vector3d(t * ray);
+}
+
+cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint8_t high_cost, int max_gap_px) {
+  cv::Mat out = cost.clone();
+  if (cost.type() != CV_8UC1) return out;
+  const bool ranged = !has_range.empty() && has_range.type() == CV_8UC1 && has_range.size() == cost.size();
+  enum class State { kBefore, kInGroup, kAfter };
+  for (int c = 0; c < cost.cols; ++c) {
+    State state = State::kBefore;
+    int gap = 0;
+    for (int r = cost.rows - 1; r >= 0; --r) {
+      const std::uint8_t value = cost.at<std::uint8_t>(r, c);
+      const bool high = value != kNoPrediction && value >= high_cost;
+      switch (state) {
+        case State::kBefore:
+          if (high) state = State::kInGroup;
+          break;
+        case State::kInGroup:
+          if (high) {
+            gap = 0;
+          } else if (++gap > max_gap_px) {
+            state = State::kAfter;
+          }
+          break;
+        case State::kAfter:
+          // A pixel with its own point is placed where it is, so it casts no shadow.
+          if (high && !(ranged && has_range.at<std::uint8_t>(r, c) != 0)) out.at<std::uint8_t>(r, c) = kNoPrediction;
+          break;
+      }
+    }
+  }
+  return out;
+}
+
+cv::Mat rangeMask(const AppearanceFrame& frame) {
+  cv::Mat mask(frame.image_bgr.size(), CV_8UC1, cv::Scalar(0));
+  const cv::Mat& pts = frame.points_camera;
+  if (pts.empty() || pts.type() != CV_32FC3 || pts.size() != mask.size()) return mask;
+  for (int r = 0; r < pts.rows; ++r) {
+    const auto* p = pts.ptr<cv::Vec3f>(r);
+    auto* m = mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < pts.cols; ++c) m[c] = finite(p[c]) ? 255 : 0;
+  }
+  return mask;
+}
+
+cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config) {
+  cv::Mat placed(cost.size(), CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
+  if (cost.type() != CV_8UC1) return placed;
+  const cv::Mat& pts = frame.points_camera;
+  const bool has_points = !pts.empty() && pts.type() == CV_32FC3 && pts.size() == cost.size();
+  for (int r = 0; r < cost.rows; ++r) {
+    const auto* k = cost.ptr<std::uint8_t>(r);
+    auto* out = placed.ptr<cv::Vec3f>(r);
+    for (int c = 0; c < cost.cols; ++c) {
+      if (k[c] == kNoPrediction) continue;
+      if (has_points && finite(pts.at<cv::Vec3f>(r, c))) {
+        out[c] = pts.at<cv::Vec3f>(r, c);
+        continue;
+      }
+      if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) {
+        out[c] = cv::Vec3f(static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()));
+      }
+    }
+  }
+  return placed;
+}
+
+Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
+                                             const PlacementConfig& config) {
+  if (Status s = config.validate(); !s) return s.error();
+  if (cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) {
+    return makeError("rasteriseCosts: cost must be CV_8U of the frame's image size");
+  }
+  const cv::Mat trimmed =
+      config.trim_shadows ? trimCostShadows(cost, rangeMask(frame), config.high_cost, config.max_gap_px) : cost;
+  const cv::Mat placed = placePixels(frame, trimmed, config);
+
+  struct Acc {
+    double sum = 0.0;
+    int max = 0;
+    int count = 0;
+  };
+  std::unordered_map<grid::CellIndex, Acc, grid::CellIndexHash> cells;
+  const Eigen::Vector3d camera_odom = frame.T_odom_camera.translation();
+  const double max_range_sq = config.max_range_m * config.max_range_m;
+  for (int r = 0; r < placed.rows; ++r) {
+    const auto* p = placed.ptr<cv::Vec3f>(r);
+    const auto* k = trimmed.ptr<std::uint8_t>(r);
+    for (int c = 0; c < placed.cols; ++c) {
+      if (!finite(p[c])) continue;
+      const Eigen::Vector3d q = frame.T_odom_camera * Eigen::Vector3d(p[c][0], p[c][1], p[c][2]);
+      const Eigen::Vector2d d = q.head<2>() - camera_odom.head<2>();
+      if (!q.allFinite() || d.squaredNorm() > max_range_sq) continue;
+      Acc& a = cells[grid::cellOf(q.x(), q.y(), config.cell_size_m)];
+      a.sum += k[c];
+      a.max = std::max<int>(a.max, k[c]);
+      ++a.count;
+    }
+  }
+  std::vector<CostCell> out;
+  out.reserve(cells.size());
+  for (const auto& [index, a] : cells) {
+    const double value = config.aggregate == PlacementConfig::Aggregate::kMax ? a.max : std::round(a.sum / a.count);
+    out.push_back({index, static_cast<std::uint8_t>(std::clamp(value, 1.0, 255.0)), a.count});
+  }
+  std::sort(out.begin(), out.end(), [](const CostCell& a, const CostCell& b) {
+    return a.index.iy != b.index.iy ? a.index.iy < b.index.iy : a.index.ix < b.index.ix;
+  });
+  return out;
+}
+
+}  // namespace farsight::appearance

@@ -1,0 +1,75 @@
+#pragma once
+// Placing per-pixel appearance costs into the odom-aligned cost grid
+// (issue #7 "Into the map"; H §II.B, J §4):
+//   1. pixels with range keep their 3-D position (frame.points_camera);
+//   2. the others are placed where the pixel's ray meets the ground plane,
+//      only for rays pointing below the horizon;
+//   3. cost shadows are trimmed (H §II.B): each image column is scanned
+//      bottom-up, and only the first group of high costs is kept; later high
+//      costs of ground-projected pixels are the tops of vertical objects
+//      projected far behind them, so they are dropped;
+//   4. the placed costs are rasterised into cells (common/grid) within
+//      max_range_m (horizontal distance from the camera, in odom).
+// Stateless; thread safe.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "common/core/result.hpp"
+#include "common/grid/cell_index.hpp"
+#include "services/appearance/core/appearance_learner.hpp"
+
+namespace farsight::appearance {
+
+struct PlacementConfig {
+  double max_range_m = 40.0;   // cells beyond this horizontal distance are not produced (<= 100 m)
+  double cell_size_m = 0.2;    // grid resolution [m] (H, J: 0.2 m cells)
+  // A ray counts as below the horizon when its angle below the ground plane's
+  // horizon is at least this [deg]: grazing rays would land arbitrarily far.
+  double min_depression_deg = 0.05;
+  // Shadow trimming: costs >= high_cost are "high"; a group of high costs in
+  // a column tolerates runs of at most max_gap_px other pixels.
+  std::uint8_t high_cost = kTraversableBelow;
+  int max_gap_px = 1;
+  bool trim_shadows = true;
+  enum class Aggregate { kMean, kMax };
+  Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
+
+  Status validate() const;  // names the bad field
+};
+
+// Where the ray through pixel (u, v) meets the ground plane, in the camera
+// frame; nullopt for an invalid plane or a ray not at least
+// min_depression_deg below the horizon. Closed form: t = -d / (n . r).
+std::optional<Eigen::Vector3d> intersectGround(const PinholeCamera& camera, const CameraGroundPlane& ground, double u,
+                                               double v, double min_depression_deg = 0.0);
+
+// H §II.B shadow trimming. cost: CV_8U (0 = no prediction); has_range:
+// CV_8U mask (non-zero = the pixel has its own 3-D point; never dropped) or
+// empty (no pixel has range). Returns the trimmed copy.
+cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint8_t high_cost, int max_gap_px);
+
+// Non-zero where frame.points_camera is finite (CV_8U); zeros if there are no points.
+cv::Mat rangeMask(const AppearanceFrame& frame);
+
+// Camera-frame position of every predicted pixel (CV_32FC3, NaN where none):
+// its point when it has range, else the ground intersection.
+cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config);
+
+struct CostCell {
+  grid::CellIndex index;  // odom-aligned, resolution config.cell_size_m
+  std::uint8_t cost = 0;  // H scale, 1-255
+  int count = 0;          // pixels that fell into the cell
+};
+
+// Steps 1-4 for one frame. Cells are sorted by (iy, ix). Errors: a cost image
+// that is not CV_8U of the frame's size, or an invalid config; a frame
+// without a ground plane places only its ranged pixels.
+Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
+                                             const PlacementConfig& config);
+
+}  // namespace farsight::appearance
