@@ -5,8 +5,10 @@ farsight_add_executable(farsight
     cmd_eval_stereo.cpp
     cmd_health.cpp
     cmd_sim_snapshot.cpp
+    cmd_appearance.cpp
+    appearance_sim_frames.cpp
     local_system.cpp
-  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core opencv_imgcodecs opencv_imgproc)
+  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
 add_dependencies(farsight farsight-sim farsight-stereo)

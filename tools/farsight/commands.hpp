@@ -10,12 +10,14 @@ namespace farsight::cli {
 // Parent subcommands ("eval", "train", ...) are created once in main.cpp and
 // passed to the functions that add children to them.
 struct CommandGroups {
-  CLI::App* eval = nullptr;  // farsight eval <what>
+  CLI::App* eval = nullptr;     // farsight eval <what>
+  CLI::App* predict = nullptr;  // farsight predict <what>
 };
 
 void addHealthCommand(CLI::App& app);  // farsight health
 void addDemoCommand(CLI::App& app);    // farsight demo
 void addSimSnapshotCommand(CLI::App& app);  // farsight sim-snapshot
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
+void addAppearanceCommands(CLI::App& predict, CLI::App& eval);  // farsight predict/eval appearance
 
 }  // namespace farsight::cli

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   groups.eval = app.add_subcommand("eval", "Evaluate a component against ground truth");
   groups.eval->require_subcommand(1);
   farsight::cli::addEvalStereoCommands(*groups.eval);
+  groups.predict = app.add_subcommand("predict", "Run a component offline on recorded frames");
+  groups.predict->require_subcommand(1);
+  farsight::cli::addAppearanceCommands(*groups.predict, *groups.eval);
   farsight::cli::addHealthCommand(app);
   farsight::cli::addSimSnapshotCommand(app);
   farsight::cli::addDemoCommand(app);

@@ -108,26 +108,30 @@ void KMeansLearner::retrain() {
   }
   // For each sigma: the share quantile of Z over the buffer is the threshold;
   // keep the sigma whose rule has the lowest balanced error on the buffer.
+  // The threshold sits halfway between the q-th and (q+1)-th smallest Z, so
+  // that exactly the share q / n of the buffer is traversable even when
+  // whole clusters share one Z.
   double best_error = std::numeric_limits<double>::infinity();
   std::vector<double> z(buffer_.size()), sorted;
+  const std::size_t n = buffer_.size();
+  const auto q = static_cast<std::size_t>(
+      std::clamp(std::lround(share * static_cast<double>(n)), 1L, static_cast<long>(std::max<std::size_t>(n, 2) - 1)));
   for (double sigma : config_.sigma_candidates) {
-    for (std::size_t i = 0; i < buffer_.size(); ++i) z[i] = interpolate(buffer_[i].chroma, sigma);
+    for (std::size_t i = 0; i < n; ++i) z[i] = interpolate(buffer_[i].chroma, sigma);
     sorted = z;
-    const auto q = static_cast<std::size_t>(std::clamp(share * static_cast<double>(sorted.size()), 0.0,
-                                                       static_cast<double>(sorted.size() - 1)));
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(q), sorted.end());
-    const double thr = sorted[q];
-    std::int64_t n[2] = {0, 0}, wrong[2] = {0, 0};
-    for (std::size_t i = 0; i < buffer_.size(); ++i) {
+    std::sort(sorted.begin(), sorted.end());
+    const double thr = n < 2 ? sorted[0] : 0.5 * (sorted[q - 1] + sorted[std::min(q, n - 1)]);
+    std::int64_t per_class[2] = {0, 0}, wrong[2] = {0, 0};
+    for (std::size_t i = 0; i < n; ++i) {
       const int cls = buffer_[i].obstacle ? 1 : 0;
-      ++n[cls];
+      ++per_class[cls];
       if ((z[i] > thr) != buffer_[i].obstacle) ++wrong[cls];
     }
     double error = 0.0;
     int classes = 0;
     for (int c = 0; c < 2; ++c) {
-      if (n[c] > 0) {
-        error += static_cast<double>(wrong[c]) / static_cast<double>(n[c]);
+      if (per_class[c] > 0) {
+        error += static_cast<double>(wrong[c]) / static_cast<double>(per_class[c]);
         ++classes;
       }
     }

@@ -1,0 +1,12 @@
+# Unit tests of farsight::appearance_core: closed-form geometry, counting,
+# synthetic two-colour scenes.
+farsight_add_test(appearance_core_test
+  SOURCES
+    frame_io_test.cpp
+    ground_and_labels_test.cpp
+    placement_test.cpp
+    evaluation_test.cpp
+    j_learners_test.cpp
+  DEPS farsight::appearance_core
+  LABELS unit
+  TIMEOUT 120)

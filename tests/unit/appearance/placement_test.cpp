@@ -1,0 +1,149 @@
+// Ray / ground intersection in closed form, H §II.B shadow trimming, and
+// rasterisation into odom cells.
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "services/appearance/core/placement.hpp"
+#include "tests/unit/appearance/synthetic_scene.hpp"
+
+namespace farsight::appearance {
+namespace {
+
+TEST(IntersectGround, LevelCameraClosedForm) {
+  const PinholeCamera cam = test::smallCamera();
+  const CameraGroundPlane g = test::levelGround(1.5);
+  // Row v below the centre: z = h * fy / (v - cy), x = (u - cx) / fx * z, y = h.
+  for (double v : {70.0, 90.0, 119.0}) {
+    const auto p = intersectGround(cam, g, 20.0, v);
+    ASSERT_TRUE(p.has_value()) << v;
+    const double z = 1.5 * cam.fy / (v - cam.cy);
+    EXPECT_NEAR(p->z(), z, 1e-9);
+    EXPECT_NEAR(p->x(), (20.0 - cam.cx) / cam.fx * z, 1e-9);
+    EXPECT_NEAR(p->y(), 1.5, 1e-9);
+    EXPECT_NEAR(g.heightOf(*p), 0.0, 1e-9);
+  }
+  EXPECT_FALSE(intersectGround(cam, g, 20.0, cam.cy).has_value());  // on the horizon
+  EXPECT_FALSE(intersectGround(cam, g, 20.0, 10.0).has_value());   // above it
+  // Just below the horizon but less than the minimum depression angle.
+  EXPECT_FALSE(intersectGround(cam, g, cam.cx, cam.cy + 0.1, 1.0).has_value());
+  CameraGroundPlane none;
+  EXPECT_FALSE(intersectGround(cam, none, 20.0, 100.0).has_value());
+}
+
+TEST(IntersectGround, PitchedCameraSeesTheHorizonHigher) {
+  const PinholeCamera cam = test::smallCamera();
+  const double pitch = 10.0 * std::numbers::pi / 180.0;
+  CameraGroundPlane g = test::levelGround(1.0);
+  g.normal = Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitY();
+  // The horizon is fy * tan(pitch) rows above the centre; the centre ray meets the ground at h / sin(pitch).
+  const double horizon_v = cam.cy - cam.fy * std::tan(pitch);
+  EXPECT_FALSE(intersectGround(cam, g, cam.cx, horizon_v - 0.5).has_value());
+  const auto p = intersectGround(cam, g, cam.cx, cam.cy);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->norm(), 1.0 / std::sin(pitch), 1e-9);
+}
+
+cv::Mat column(std::initializer_list<int> bottom_up) {
+  cv::Mat c(static_cast<int>(bottom_up.size()), 1, CV_8UC1);
+  int r = c.rows - 1;
+  for (int v : bottom_up) c.at<std::uint8_t>(r--, 0) = static_cast<std::uint8_t>(v);
+  return c;
+}
+
+std::vector<int> bottomUp(const cv::Mat& c) {
+  std::vector<int> out;
+  for (int r = c.rows - 1; r >= 0; --r) out.push_back(c.at<std::uint8_t>(r, 0));
+  return out;
+}
+
+TEST(ShadowTrimming, KeepsOnlyTheFirstGroupOfHighCosts) {
+  const cv::Mat cost = column({25, 30, 200, 255, 25, 200, 40, 255, 0});
+  const cv::Mat trimmed = trimCostShadows(cost, cv::Mat(), 128, 0);
+  EXPECT_EQ(bottomUp(trimmed), (std::vector<int>{25, 30, 200, 255, 25, 0, 40, 0, 0}));
+}
+
+TEST(ShadowTrimming, GapsUpToTheLimitStayInTheGroupAndRangedPixelsStay) {
+  const cv::Mat cost = column({200, 25, 200, 25, 25, 200, 255});
+  EXPECT_EQ(bottomUp(trimCostShadows(cost, cv::Mat(), 128, 1)), (std::vector<int>{200, 25, 200, 25, 25, 0, 0}));
+  cv::Mat ranged = cv::Mat::zeros(cost.size(), CV_8UC1);
+  ranged.at<std::uint8_t>(0, 0) = 255;  // the top pixel has its own 3-D point
+  EXPECT_EQ(bottomUp(trimCostShadows(cost, ranged, 128, 1)), (std::vector<int>{200, 25, 200, 25, 25, 0, 255}));
+  // No high cost at all: nothing changes.
+  const cv::Mat low = column({25, 25, 100});
+  EXPECT_EQ(bottomUp(trimCostShadows(low, cv::Mat(), 128, 1)), (std::vector<int>{25, 25, 100}));
+}
+
+TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.ground = test::levelGround(1.0);
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  // Camera optical frame -> odom (x forward, y left, z up), camera at (10, 5, 1).
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  f.T_odom_camera.linear() = R;
+  f.T_odom_camera.translation() = Eigen::Vector3d(10, 5, 1);
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  // Rows 98, 99 are 38.5, 39.5 rows below the centre: z = 1 * 200 / 38.5 = 5.19 m and
+  // 5.06 m ahead of x = 10; column 79 is 0.5 px left of cx: y = 5 + 0.0025 z.
+  cost.at<std::uint8_t>(98, 79) = 60;
+  cost.at<std::uint8_t>(99, 79) = 90;
+  PlacementConfig config;
+  config.cell_size_m = 1.0;
+  auto cells = rasteriseCosts(f, cost, config);
+  ASSERT_TRUE(cells.ok()) << cells.error().message;
+  ASSERT_EQ(cells->size(), 1u);
+  EXPECT_EQ(cells->front().index, (grid::CellIndex{15, 5}));
+  EXPECT_EQ(cells->front().count, 2);
+  EXPECT_EQ(cells->front().cost, 90);  // max by default
+  // The pixel just left of it lands 0.026 m further left, same cell; one row down is 4.94 m ahead: x cell 14.
+  cost.at<std::uint8_t>(100, 79) = 30;
+  cells = rasteriseCosts(f, cost, config);
+  ASSERT_EQ(cells->size(), 2u);
+  EXPECT_EQ(cells->front().index, (grid::CellIndex{14, 5}));
+  cost.at<std::uint8_t>(100, 79) = 0;
+  // Range limit: 3 m keeps nothing.
+  config.max_range_m = 3.0;
+  auto none = rasteriseCosts(f, cost, config);
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
+  // Mean vs max in one cell.
+  cost = cv::Scalar(0);
+  cost.at<std::uint8_t>(99, 79) = 60;
+  cost.at<std::uint8_t>(99, 78) = 90;
+  config.max_range_m = 40.0;
+  config.aggregate = PlacementConfig::Aggregate::kMean;
+  auto mean = rasteriseCosts(f, cost, config);
+  ASSERT_TRUE(mean.ok());
+  ASSERT_EQ(mean->size(), 1u);
+  EXPECT_EQ(mean->front().cost, 75);
+  EXPECT_EQ(mean->front().count, 2);
+  config.aggregate = PlacementConfig::Aggregate::kMax;
+  EXPECT_EQ(rasteriseCosts(f, cost, config)->front().cost, 90);
+}
+
+TEST(Rasterise, RangedPixelsKeepTheirPointAndBadInputIsAnError) {
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nanf("")));
+  f.points_camera.at<cv::Vec3f>(10, 10) = cv::Vec3f(2.0f, 0.0f, 7.0f);  // above the horizon, but ranged
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  cost.at<std::uint8_t>(10, 10) = 255;
+  cost.at<std::uint8_t>(100, 10) = 255;  // no range, no plane: not placed
+  PlacementConfig config;
+  config.cell_size_m = 0.5;
+  auto cells = rasteriseCosts(f, cost, config);  // identity pose: odom = optical frame
+  ASSERT_TRUE(cells.ok());
+  ASSERT_EQ(cells->size(), 1u);
+  EXPECT_EQ(cells->front().index, (grid::CellIndex{4, 0}));
+  EXPECT_FALSE(rasteriseCosts(f, cv::Mat(3, 3, CV_8UC1), config).ok());
+  config.max_range_m = 150.0;
+  EXPECT_FALSE(rasteriseCosts(f, cost, config).ok());
+}
+
+}  // namespace
+}  // namespace farsight::appearance

@@ -1,0 +1,136 @@
+#include "tools/farsight/appearance_sim_frames.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <opencv2/imgproc.hpp>
+
+namespace farsight::cli {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+appearance::NearRangeLabelerConfig labelerConfig(double near_range_m) {
+  appearance::NearRangeLabelerConfig c;
+  c.near_range_m = near_range_m;
+  return c;
+}
+
+appearance::GroundFitConfig fitConfig(double near_range_m) {
+  appearance::GroundFitConfig c;
+  c.max_depth_m = near_range_m;
+  return c;
+}
+
+// n_b . x_b + d_b = 0 with x_b = R x_c + t  ->  (R^T n_b) . x_c + (n_b . t + d_b) = 0.
+appearance::CameraGroundPlane planeInCamera(const stereo::Plane& plane_base, const Eigen::Isometry3d& T_base_camera) {
+  const Eigen::Vector3d n_base = plane_base.normal_base.cast<double>();
+  appearance::CameraGroundPlane g;
+  g.normal = T_base_camera.linear().transpose() * n_base;
+  g.offset_m = n_base.dot(T_base_camera.translation()) + plane_base.offset_m;
+  g.valid = g.offset_m > 0.0 && g.normal.y() < 0.0;
+  return g;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<SimFrameSource>> SimFrameSource::create(const sim::Scenario& scenario, const Options& options) {
+  if (!(options.rate_hz > 0.0)) return makeError("--rate: must be > 0");
+  sim::SimConfig config;
+  config.cameras.width = options.width;
+  config.cameras.height = options.height;
+  auto simulator = sim::Simulator::create(scenario, config);
+  if (!simulator) return simulator.error();
+  stereo::StereoCoreConfig stereo_config;
+  stereo_config.point_cloud_measured_only = true;  // as farsight-stereo
+  auto head = stereo::StereoHead::create(stereo_config);
+  if (!head) return head.error();
+  return std::unique_ptr<SimFrameSource>(new SimFrameSource(std::move(*simulator), std::move(*head), options));
+}
+
+SimFrameSource::SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, const Options& options)
+    : simulator_(std::move(simulator)),
+      head_(std::move(head)),
+      options_(options),
+      fitter_(fitConfig(options.near_range_m)),
+      labeler_(labelerConfig(options.near_range_m)) {}
+
+void SimFrameSource::drive() {
+  // Proportional heading control towards the goal at constant speed.
+  constexpr double kDt = 0.02;
+  const int steps = std::max(1, static_cast<int>(std::lround(1.0 / (options_.rate_hz * kDt))));
+  for (int i = 0; i < steps; ++i) {
+    const Eigen::Isometry3d& T = simulator_.truePose().T_map_base;
+    const Eigen::Vector2d to_goal = simulator_.scenario().goal_map - T.translation().head<2>();
+    const Eigen::Vector3d heading = T.linear().col(0);
+    double err = std::atan2(to_goal.y(), to_goal.x()) - std::atan2(heading.y(), heading.x());
+    err = std::remainder(err, 2.0 * std::numbers::pi);
+    const double speed = to_goal.norm() > 2.0 ? options_.speed_mps : 0.0;
+    simulator_.step(kDt, sim::VelocityCommand{speed, std::clamp(1.5 * err, -0.8, 0.8)});
+  }
+}
+
+Result<SimFrame> SimFrameSource::next() {
+  sim::StereoFrame stereo_frame = simulator_.renderHead(0);
+  const sim::CameraModel& cam = stereo_frame.camera;
+  SimFrame out;
+  appearance::AppearanceFrame& f = out.frame;
+  f.stamp_s = stereo_frame.stamp_s;
+  cv::cvtColor(stereo_frame.left, f.image_bgr, cv::COLOR_RGB2BGR);
+  cv::Mat right_bgr;
+  cv::cvtColor(stereo_frame.right, right_bgr, cv::COLOR_RGB2BGR);
+  f.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height};
+  f.T_odom_camera = simulator_.odometry().T_odom_base * cam.T_base_camera;
+
+  stereo::StereoCalibration calib;
+  calib.fx_px = cam.fx;
+  calib.fy_px = cam.fy;
+  calib.cx_px = cam.cx;
+  calib.cy_px = cam.cy;
+  calib.baseline_m = cam.baseline_m;
+  calib.max_disparity_px = static_cast<int>(std::ceil(cam.fx * cam.baseline_m / 0.8));  // nearest depth 0.8 m
+  auto result = head_.process(f.image_bgr, right_bgr, calib, cam.T_base_camera.cast<float>(), f.stamp_s);
+  if (!result) return makeError("stereo: " + result.error().message);
+
+  // Stereo points back into the optical frame, one per matched pixel.
+  f.points_camera = cv::Mat(cam.height, cam.width, CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
+  const Eigen::Isometry3f T_camera_base = cam.T_base_camera.inverse().cast<float>();
+  const stereo::ColoredPointCloud& cloud = result->clouds->full_base;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f p = T_camera_base * cloud.points_base[i];
+    const auto idx = static_cast<int>(cloud.pixel_index[i]);
+    f.points_camera.at<cv::Vec3f>(idx / cam.width, idx % cam.width) = cv::Vec3f(p.x(), p.y(), p.z());
+  }
+  if (result->ground_plane.valid) f.ground = planeInCamera(result->ground_plane.plane, cam.T_base_camera);
+  fitter_.fitIfMissing(f);
+  labeler_.apply(f);
+
+  // Ground truth: the first surface along each pixel's ray.
+  out.truth = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
+  out.truth_depth_m = cv::Mat(cam.height, cam.width, CV_32FC1, cv::Scalar(kNaN));
+  const sim::World& world = simulator_.world();
+  const Eigen::Isometry3d T_map_camera = simulator_.truePose().T_map_base * cam.T_base_camera;
+  for (int v = 0; v < cam.height; ++v) {
+    for (int u = 0; u < cam.width; ++u) {
+      const Eigen::Vector3d ray = cam.pixelRay(u, v);
+      const sim::RayHit hit = world.castRay(T_map_camera.translation(), T_map_camera.linear() * ray, 400.0);
+      if (hit.kind == sim::RayHit::Kind::Sky) continue;
+      appearance::HeightClass cls = appearance::HeightClass::kTraversable;
+      if (hit.kind == sim::RayHit::Kind::Object) {
+        // Solid objects block the robot; a canopy overhead is neither ground nor obstacle at its pixel.
+        if (!world.primitives()[static_cast<std::size_t>(hit.primitive)].solid) continue;
+        cls = appearance::HeightClass::kObstacle;
+      } else if (world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost >= appearance::kTraversableBelow) {
+        cls = appearance::HeightClass::kObstacle;
+      }
+      out.truth.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(cls);
+      out.truth_depth_m.at<float>(v, u) = static_cast<float>(hit.t * ray.z());
+    }
+  }
+  drive();
+  return out;
+}
+
+}  // namespace farsight::cli

@@ -1,0 +1,53 @@
+#pragma once
+// Simulator frames for `farsight eval appearance --sim`: the simulator core
+// driven offline in-process towards the scenario's goal, the left camera of
+// head 0 through the stereo core (disparity -> points, ground plane), and
+// per-pixel ground truth by ray casting into the world.
+
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "common/core/result.hpp"
+#include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/ground_fit.hpp"
+#include "services/appearance/core/near_range_labeler.hpp"
+#include "services/sim/core/simulator.hpp"
+#include "services/stereo/core/stereo_head.hpp"
+
+namespace farsight::cli {
+
+struct SimFrame {
+  appearance::AppearanceFrame frame;  // points from stereo, label_cost from the near-range labeler
+  cv::Mat truth;                      // CV_8U HeightClass from the world's ground truth
+  cv::Mat truth_depth_m;              // CV_32F depth of the true surface hit by each pixel's ray
+};
+
+class SimFrameSource {
+ public:
+  struct Options {
+    int width = 640;
+    int height = 480;
+    double rate_hz = 2.0;   // frames per simulated second
+    double speed_mps = 1.0;
+    double near_range_m = 12.0;
+  };
+  static Result<std::unique_ptr<SimFrameSource>> create(const sim::Scenario& scenario, const Options& options);
+
+  // Renders, labels and scores the current instant, then drives 1 / rate_hz
+  // seconds towards the goal.
+  Result<SimFrame> next();
+  double simTime() const { return simulator_.simTime(); }
+
+ private:
+  SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, const Options& options);
+  void drive();
+
+  sim::Simulator simulator_;
+  stereo::StereoHead head_;
+  Options options_;
+  appearance::GroundPlaneFitter fitter_;
+  appearance::NearRangeLabeler labeler_;
+};
+
+}  // namespace farsight::cli
