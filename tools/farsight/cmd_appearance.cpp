@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,7 @@ struct ConfigOptions {
 void addConfigOptions(CLI::App& cmd, ConfigOptions& options) {
   cmd.add_option("--config", options.path, "YAML with a section per learner (j-kmeans: {...}, j-mog: {...})")
       ->check(CLI::ExistingFile);
-  cmd.add_option("--set", options.overrides, "override one learner key, e.g. --set j-mog.components=3")->expected(1, -1);
+  cmd.add_option("--set", options.overrides, "override one learner key, e.g. --set j-mog.components=3 --set j-kmeans.chroma.blur_radius_px=2")->expected(1, -1);
 }
 
 config::ConfigReader loadConfig(const ConfigOptions& options) {
@@ -71,20 +72,38 @@ config::ConfigReader loadConfig(const ConfigOptions& options) {
     const auto eq = item.find('=');
     const auto dot = item.find('.');
     if (eq == std::string::npos || dot == std::string::npos || dot > eq) fail("--set " + item + ": expected learner.key=value");
-    root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = YAML::Load(item.substr(eq + 1));
+    // learner.section.key=value: walk (and create) the mappings along the dotted path.
+    std::vector<std::string> path;
+    std::stringstream keys(item.substr(0, eq));
+    for (std::string key; std::getline(keys, key, '.');) path.push_back(key);
+    std::vector<YAML::Node> nodes{root};
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      YAML::Node child = nodes.back()[path[i]];
+      if (!child.IsMap()) child = YAML::Node(YAML::NodeType::Map);
+      nodes.back()[path[i]] = child;
+      nodes.push_back(child);
+    }
+    nodes.back()[path.back()] = YAML::Load(item.substr(eq + 1));
   }
   auto reader = config::ConfigReader::fromString(YAML::Dump(root), options.path.empty() ? "--set" : options.path);
   if (!reader) fail(reader.error().message);
   return std::move(*reader);
 }
 
-std::vector<std::unique_ptr<AppearanceLearner>> makeLearners(const std::vector<std::string>& names,
-                                                             const config::ConfigReader& config) {
-  std::vector<std::unique_ptr<AppearanceLearner>> learners;
-  for (const std::string& name : names) {
-    auto learner = appearance::makeAppearanceLearner(name, config.section(name));
-    if (!learner) fail(learner.error().message);
-    learners.push_back(std::move(*learner));
+// A learner label is NAME or NAME@VARIANT: the learner NAME configured from
+// the section named by the whole label, so one run can compare settings
+// (--learner j-mog j-mog@wide --set j-mog@wide.regularisation=1e-4).
+struct NamedLearner {
+  std::string label;
+  std::unique_ptr<AppearanceLearner> learner;
+};
+
+std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, const config::ConfigReader& config) {
+  std::vector<NamedLearner> learners;
+  for (const std::string& label : labels) {
+    auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label));
+    if (!learner) fail(label + ": " + learner.error().message);
+    learners.push_back({label, std::move(*learner)});
   }
   if (Status s = config.finish(); !s) fail(s.error().message);
   return learners;
@@ -135,13 +154,25 @@ std::vector<std::string> sequenceDirs(const std::string& dataset) {
 }
 
 struct LearnerScore {
+  std::string label;
   std::unique_ptr<AppearanceLearner> learner;
   appearance::BandedScore score;
   double learn_ms = 0.0, predict_ms = 0.0;
   int frames = 0;
 };
 
-void learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth) {
+// Frame images for inspection: <dir>/<index>_{image,labels,truth}.png and
+// <index>_<learner>.png (labels and costs on H's scale, truth 1 = traversable, 2 = obstacle, scaled x100).
+void dumpFrame(const std::string& dir, int index, const AppearanceFrame& frame, const cv::Mat& truth) {
+  if (dir.empty()) return;
+  const std::string base = (fs::path(dir) / std::to_string(index)).string();
+  cv::imwrite(base + "_image.png", frame.image_bgr);
+  cv::imwrite(base + "_labels.png", frame.label_cost);
+  cv::imwrite(base + "_truth.png", truth * 100);
+}
+
+void learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth,
+                   const std::string& dump_dir, int index) {
   const auto t0 = Clock::now();
   s.learner->learn(frame);
   const auto t1 = Clock::now();
@@ -149,14 +180,18 @@ void learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat&
   s.predict_ms += msSince(t1);
   s.learn_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++s.frames;
-  if (Status st = s.score.add(truth, truth_depth, predicted); !st) fail(std::string(s.learner->name()) + ": " + st.error().message);
+  if (Status st = s.score.add(truth, truth_depth, predicted); !st) fail(s.label + ": " + st.error().message);
+  if (!dump_dir.empty()) {
+    cv::imwrite((fs::path(dump_dir) / (std::to_string(index) + "_" + s.label + ".png")).string(),
+                predicted);
+  }
 }
 
 void printScores(std::vector<LearnerScore>& scores, const std::string& source, double target_min_m, double target_max_m) {
   const LearnerScore* best = nullptr;
   double best_error = 2.0;
   for (LearnerScore& s : scores) {
-    const std::string prefix = "source=" + source + " learner=" + std::string(s.learner->name());
+    const std::string prefix = "source=" + source + " learner=" + s.label;
     for (const appearance::BandStats& b : s.score.bands()) appearance::printBandStats(std::cout, prefix, b);
     const appearance::BandStats target = s.score.combined(target_min_m, target_max_m);
     appearance::printBandStats(std::cout, prefix, target);
@@ -170,7 +205,7 @@ void printScores(std::vector<LearnerScore>& scores, const std::string& source, d
   }
   const std::string band = appearance::RangeBand{target_min_m, target_max_m}.name();
   if (best) {
-    std::cout << "source=" << source << " best=" << best->learner->name() << " band=" << band
+    std::cout << "source=" << source << " best=" << best->label << " band=" << band
               << " balanced_error=" << best_error << " target_met=" << (best_error <= 0.15 ? "true" : "false") << "\n";
   } else {
     std::cout << "source=" << source << " best=none band=" << band << " target_met=false (no learner with coverage >= 0.8)\n";
@@ -182,7 +217,7 @@ void printScores(std::vector<LearnerScore>& scores, const std::string& source, d
 void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   // ---- farsight predict appearance -------------------------------------------------
   struct PredictArgs {
-    std::string image, depth, calib, out, sequence;
+    std::string image, depth, calib, out, sequence, labels_out;
     std::string learner = "j-mog";
     double near_range_m = 12.0;
     ConfigOptions config;
@@ -203,11 +238,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   }() + ")")->capture_default_str();
   pc->add_option("--sequence", p->sequence, "learn over this folder's frames in order first (ORFD layout or <t>.png + <t>_depth.png)")
       ->check(CLI::ExistingDirectory);
+  pc->add_option("--labels-out", p->labels_out, "also write the last frame's near-range labels (label_cost) as PNG");
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
     auto learners = makeLearners({p->learner}, loadConfig(p->config));
-    AppearanceLearner& learner = *learners.front();
+    AppearanceLearner& learner = *learners.front().learner;
     int frames = 0;
     if (!p->sequence.empty()) {
       auto entries = appearance::listSequence(p->sequence);
@@ -225,15 +261,18 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const cv::Mat cost = learner.predict(frame);
     ++frames;
     if (!cv::imwrite(p->out, cost)) fail(p->out + ": cannot write");
+    if (!p->labels_out.empty() && !cv::imwrite(p->labels_out, frame.label_cost)) fail(p->labels_out + ": cannot write");
     std::cout << "out=" << p->out << " learner=" << learner.name() << " frames=" << frames
-              << " ground_plane=" << (frame.ground.valid ? "valid" : "none")
+              << " ground_plane=" << (frame.ground.valid ? "valid" : "none") << " ground_normal="
+              << frame.ground.normal.x() << "," << frame.ground.normal.y() << "," << frame.ground.normal.z()
+              << " camera_height_m=" << frame.ground.offset_m
               << " labelled_px=" << cv::countNonZero(frame.label_cost) << " predicted_px=" << cv::countNonZero(cost)
               << " not_traversable_px=" << cv::countNonZero(cost >= appearance::kTraversableBelow) << "\n";
   });
 
   // ---- farsight eval appearance ----------------------------------------------------
   struct EvalArgs {
-    std::string dataset, sim;
+    std::string dataset, sim, dump_dir;
     std::vector<std::string> learners = appearance::appearanceLearnerNames();
     double near_range_m = 0.0;  // 0: the source's default (ORFD 20 m, simulator 12 m)
     std::string bands;
@@ -246,7 +285,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   auto* dataset_opt = ec->add_option("--dataset", a->dataset, "ORFD-style folder (e.g. ../shared/data/orfd)")
                           ->check(CLI::ExistingDirectory);
   ec->add_option("--sim", a->sim, "simulator scenario name or YAML, scored against ground truth")->excludes(dataset_opt);
-  ec->add_option("--learner", a->learners, "learners to score (default: all)")->expected(1, -1);
+  ec->add_option("--learner", a->learners, "learners to score, NAME or NAME@VARIANT (default: all)")->expected(1, -1);
   ec->add_option("--near-range", a->near_range_m, "near range [m] (default ORFD 20, simulator 12)");
   ec->add_option("--bands", a->bands, "range bands MIN-MAX,... [m] (default ORFD 20-30,30-45,45-70; sim 12-25,25-40,40-70)");
   ec->add_option("--seconds", a->seconds, "simulated run length [s]")->capture_default_str();
@@ -254,8 +293,14 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--speed", a->speed_mps, "simulated driving speed [m/s]")->capture_default_str();
   ec->add_option("--width", a->width, "simulator image width")->capture_default_str();
   ec->add_option("--height", a->height, "simulator image height")->capture_default_str();
+  ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
   addConfigOptions(*ec, a->config);
   ec->callback([a] {
+    if (!a->dump_dir.empty()) {
+      std::error_code mk;
+      fs::create_directories(a->dump_dir, mk);
+      if (mk) fail("--dump " + a->dump_dir + ": " + mk.message());
+    }
     if (a->dataset.empty() == a->sim.empty()) fail("give one of --dataset or --sim");
     const bool sim = !a->sim.empty();
     const double near = a->near_range_m > 0.0 ? a->near_range_m : (sim ? 12.0 : 20.0);
@@ -266,7 +311,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
 
     const config::ConfigReader config = loadConfig(a->config);
     std::vector<LearnerScore> scores;
-    for (auto& learner : makeLearners(a->learners, config)) scores.push_back({std::move(learner), appearance::BandedScore(*bands)});
+    for (auto& [label, learner] : makeLearners(a->learners, config)) {
+      scores.push_back({label, std::move(learner), appearance::BandedScore(*bands)});
+    }
 
     std::string source;
     if (sim) {
@@ -285,11 +332,13 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       for (int i = 0; i < count; ++i) {
         auto f = (*frames)->next();
         if (!f) fail(f.error().message);
-        for (LearnerScore& s : scores) learnAndScore(s, f->frame, f->truth, f->truth_depth_m);
+        dumpFrame(a->dump_dir, i, f->frame, f->truth);
+        for (LearnerScore& s : scores) learnAndScore(s, f->frame, f->truth, f->truth_depth_m, a->dump_dir, i);
       }
     } else {
       source = "dataset:" + fs::path(a->dataset).lexically_normal().filename().string();
       if (source == "dataset:") source = "dataset:" + fs::path(a->dataset).lexically_normal().parent_path().filename().string();
+      int index = 0;
       for (const std::string& dir : sequenceDirs(a->dataset)) {
         auto entries = appearance::listSequence(dir);
         if (!entries) fail(entries.error().message);
@@ -301,7 +350,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
                                                             0.0, std::numeric_limits<double>::infinity());
           cv::Mat depth;
           cv::extractChannel(frame.points_camera, depth, 2);
-          for (LearnerScore& s : scores) learnAndScore(s, frame, truth, depth);
+          dumpFrame(a->dump_dir, index, frame, truth);
+          for (LearnerScore& s : scores) learnAndScore(s, frame, truth, depth, a->dump_dir, index);
+          ++index;
         }
       }
     }
