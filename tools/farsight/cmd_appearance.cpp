@@ -98,10 +98,17 @@ struct NamedLearner {
   std::unique_ptr<AppearanceLearner> learner;
 };
 
-std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, const config::ConfigReader& config) {
+// skip_unavailable: a learner that cannot be built (e.g. n-cnn without its
+// model file) is reported and left out instead of stopping the run.
+std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, const config::ConfigReader& config,
+                                       bool skip_unavailable = false) {
   std::vector<NamedLearner> learners;
   for (const std::string& label : labels) {
     auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label));
+    if (!learner && skip_unavailable) {
+      std::cout << "learner=" << label << " skipped=\"" << learner.error().message << "\"\n";
+      continue;
+    }
     if (!learner) fail(label + ": " + learner.error().message);
     learners.push_back({label, std::move(*learner)});
   }
@@ -123,12 +130,14 @@ double stampOf(const std::string& stem) {
 // the near depth when the calibration has none.
 AppearanceFrame loadLabelledFrame(const std::string& image, const std::string& depth, const std::string& calib_path,
                                   double stamp_s, double near_range_m) {
-  const cv::Mat probe = cv::imread(image, cv::IMREAD_COLOR);
-  if (probe.empty()) fail(image + ": cannot read image");
-  auto calib = appearance::loadCalibration(calib_path, probe.cols, probe.rows);
+  const cv::Mat bgr = cv::imread(image, cv::IMREAD_COLOR);
+  if (bgr.empty()) fail(image + ": cannot read image");
+  auto calib = appearance::loadCalibration(calib_path, bgr.cols, bgr.rows);  // ORFD's txt has no image size
   if (!calib) fail(calib.error().message);
-  auto frame = appearance::loadAppearanceFrame(image, depth, *calib, stamp_s);
-  if (!frame) fail(frame.error().message);
+  auto depth_m = appearance::readDepthPng(depth);
+  if (!depth_m) fail(depth_m.error().message);
+  auto frame = appearance::makeAppearanceFrame(bgr, *depth_m, *calib, stamp_s);
+  if (!frame) fail(image + ": " + frame.error().message);
   appearance::GroundFitConfig fit;
   fit.max_depth_m = near_range_m;
   appearance::GroundPlaneFitter(fit).fitIfMissing(*frame);
@@ -273,7 +282,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   // ---- farsight eval appearance ----------------------------------------------------
   struct EvalArgs {
     std::string dataset, sim, dump_dir;
-    std::vector<std::string> learners = appearance::appearanceLearnerNames();
+    std::vector<std::string> learners;  // empty: every learner the build has
     double near_range_m = 0.0;  // 0: the source's default (ORFD 20 m, simulator 12 m)
     std::string bands;
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
@@ -311,7 +320,10 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
 
     const config::ConfigReader config = loadConfig(a->config);
     std::vector<LearnerScore> scores;
-    for (auto& [label, learner] : makeLearners(a->learners, config)) {
+    // The near-range supervision itself against the truth (inside the near range only).
+    appearance::BandedScore supervision({appearance::RangeBand{0.0, near}});
+    const bool all = a->learners.empty();
+    for (auto& [label, learner] : makeLearners(all ? appearance::appearanceLearnerNames() : a->learners, config, all)) {
       scores.push_back({label, std::move(learner), appearance::BandedScore(*bands)});
     }
 
@@ -333,6 +345,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
         auto f = (*frames)->next();
         if (!f) fail(f.error().message);
         dumpFrame(a->dump_dir, i, f->frame, f->truth);
+        if (Status st = supervision.add(f->truth, f->truth_depth_m, f->frame.label_cost); !st) fail(st.error().message);
         for (LearnerScore& s : scores) learnAndScore(s, f->frame, f->truth, f->truth_depth_m, a->dump_dir, i);
       }
     } else {
@@ -351,12 +364,14 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
           cv::Mat depth;
           cv::extractChannel(frame.points_camera, depth, 2);
           dumpFrame(a->dump_dir, index, frame, truth);
+          if (Status st = supervision.add(truth, depth, frame.label_cost); !st) fail(st.error().message);
           for (LearnerScore& s : scores) learnAndScore(s, frame, truth, depth, a->dump_dir, index);
           ++index;
         }
       }
     }
     std::cout << "source=" << source << " near_range_m=" << near << " learners=" << scores.size() << "\n";
+    appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-labels", supervision.bands().front());
     printScores(scores, source, target_min, target_max);
   });
 }

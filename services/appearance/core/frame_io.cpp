@@ -178,25 +178,33 @@ Result<cv::Mat> pointsFromDepth(const cv::Mat& depth_m, const PinholeCamera& cam
   return points;
 }
 
+Result<AppearanceFrame> makeAppearanceFrame(const cv::Mat& image_bgr, const cv::Mat& depth_m,
+                                            const CameraCalibration& calibration, double stamp_s) {
+  if (image_bgr.empty() || image_bgr.type() != CV_8UC3) return makeError("image: expected 8-bit BGR");
+  if (image_bgr.cols != calibration.camera.width || image_bgr.rows != calibration.camera.height) {
+    return makeError("image: size " + std::to_string(image_bgr.cols) + "x" + std::to_string(image_bgr.rows) +
+                     " differs from the calibration's " + std::to_string(calibration.camera.width) + "x" +
+                     std::to_string(calibration.camera.height));
+  }
+  auto points = pointsFromDepth(depth_m, calibration.camera);
+  if (!points) return points.error();
+  AppearanceFrame frame;
+  frame.stamp_s = stamp_s;
+  frame.image_bgr = image_bgr;
+  frame.camera = calibration.camera;
+  frame.ground = calibration.ground;
+  frame.points_camera = std::move(*points);
+  return frame;
+}
+
 Result<AppearanceFrame> loadAppearanceFrame(const std::string& image_path, const std::string& depth_path,
                                             const CameraCalibration& calibration, double stamp_s) {
   const cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
   if (image.empty()) return makeError(image_path + ": cannot read image");
-  if (image.cols != calibration.camera.width || image.rows != calibration.camera.height) {
-    return makeError(image_path + ": size " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                     " differs from the calibration's " + std::to_string(calibration.camera.width) + "x" +
-                     std::to_string(calibration.camera.height));
-  }
   auto depth = readDepthPng(depth_path);
   if (!depth) return depth.error();
-  auto points = pointsFromDepth(*depth, calibration.camera);
-  if (!points) return makeError(depth_path + ": " + points.error().message);
-  AppearanceFrame frame;
-  frame.stamp_s = stamp_s;
-  frame.image_bgr = image;
-  frame.camera = calibration.camera;
-  frame.ground = calibration.ground;
-  frame.points_camera = std::move(*points);
+  auto frame = makeAppearanceFrame(image, *depth, calibration, stamp_s);
+  if (!frame) return makeError(image_path + " + " + depth_path + ": " + frame.error().message);
   return frame;
 }
 

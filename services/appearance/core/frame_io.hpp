@@ -50,6 +50,12 @@ Result<cv::Mat> depthFromUint16(const cv::Mat& depth_u16);
 // optical frame, NaN where there is no depth. The depth must be camera-sized.
 Result<cv::Mat> pointsFromDepth(const cv::Mat& depth_m, const PinholeCamera& camera);
 
+// Decoded image (CV_8UC3 BGR) + depth (CV_32F metres, NaN = none) +
+// calibration -> frame (image shared, not copied). Errors: wrong types,
+// sizes that disagree with each other or the calibration.
+Result<AppearanceFrame> makeAppearanceFrame(const cv::Mat& image_bgr, const cv::Mat& depth_m,
+                                            const CameraCalibration& calibration, double stamp_s = 0.0);
+
 // Image (any 8-bit colour PNG/JPEG, converted to BGR), depth PNG and
 // calibration -> frame with image_bgr, camera, points_camera, the
 // calibration's ground plane (possibly invalid) and stamp_s. Errors: missing

@@ -2,6 +2,10 @@
 
 #include <cstdint>
 
+#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
+#include "services/appearance/core/pyramid/pyramid_learner.hpp"
+#endif
+
 namespace farsight::appearance {
 
 namespace {
@@ -28,6 +32,17 @@ Result<std::unique_ptr<AppearanceLearner>> makeMog(const config::ConfigReader& s
   return upcast(MogLearner::create(readMogLearnerConfig(section)));
 }
 
+#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
+// The name decides the window features, whatever the section's `features` says.
+template <pyramid::PyramidFeatureKind kKind>
+Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section) {
+  pyramid::PyramidLearnerConfig c;
+  pyramid::readPyramidLearnerConfig(section, c);
+  c.features = kKind;
+  return upcast(pyramid::PyramidLearner::create(c));
+}
+#endif
+
 struct Entry {
   std::string_view name;
   Maker make;
@@ -38,6 +53,10 @@ const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries{
       {"j-kmeans", &makeKMeans},
       {"j-mog", &makeMog},
+#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
+      {"n-rbf", &makePyramid<pyramid::PyramidFeatureKind::kRbf>},
+      {"n-cnn", &makePyramid<pyramid::PyramidFeatureKind::kCnn>},
+#endif
   };
   return entries;
 }

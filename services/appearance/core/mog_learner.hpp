@@ -32,7 +32,11 @@ namespace farsight::appearance {
 struct MogLearnerConfig {
   int components = 5;                // per class, J §4.2
   int em_iterations = 20;            // per learn() (warm-started)
-  double regularisation = 1e-5;      // added to each covariance's diagonal [chromaticity^2]
+  // Added to each covariance's diagonal [chromaticity^2]: a floor of 0.02 on
+  // each component's spread, so a class seen only near by keeps some tail
+  // far away (haze, lighting). J gives none; 4e-4 measured best of 1e-5..4e-3
+  // on the simulator scenarios (`farsight eval appearance --sim`).
+  double regularisation = 4e-4;
   double traversable_prior = 0.65;   // Pr(T = 0), J §4.2
   double log_ratio_offset = 0.0;     // added to L
   double llr_scale = 2.0;            // log-ratio units over which the cost saturates
