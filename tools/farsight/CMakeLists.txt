@@ -9,8 +9,11 @@ farsight_add_executable(farsight
     cmd_sim_snapshot.cpp
     cmd_sim_test.cpp
     closed_loop.cpp
+    cmd_appearance.cpp
+    appearance_sim_frames.cpp
     local_system.cpp
-  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::map_core opencv_imgcodecs opencv_imgproc)
+  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling
+    farsight::map_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
 add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-map)

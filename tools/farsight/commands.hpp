@@ -14,6 +14,7 @@ struct CommandGroups {
   CLI::App* train = nullptr;     // farsight train <what>
   CLI::App* cv = nullptr;        // farsight cv <what>
   CLI::App* saliency = nullptr;  // farsight saliency <what>
+  CLI::App* predict = nullptr;   // farsight predict <what>
 };
 
 void addHealthCommand(CLI::App& app);  // farsight health
@@ -24,5 +25,6 @@ void addMapCommands(CLI::App& app);         // farsight map export
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
 // farsight label, train geometry, cv geometry, saliency geometry
 void addGeometryCommands(CLI::App& app, const CommandGroups& groups);
+void addAppearanceCommands(CLI::App& predict, CLI::App& eval);  // farsight predict/eval appearance
 
 }  // namespace farsight::cli
