@@ -21,12 +21,16 @@ farsight_add_library(appearance_core
     colour_models.cpp
     kmeans_learner.cpp
     mog_learner.cpp
+    histogram_learner.cpp
     learner_factory.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid Eigen3::Eigen opencv_core
+    farsight::core farsight::config farsight::grid farsight::learn Eigen3::Eigen opencv_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+# The H learner feeds colour-predicted features through the shipped geometry model by default.
+target_compile_definitions(farsight_appearance_core PRIVATE
+  FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
 
 if(TARGET farsight_appearance_pyramid)
   target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)

@@ -1,6 +1,10 @@
 #include "services/appearance/core/learner_factory.hpp"
 
 #include <cstdint>
+#include <memory>
+
+#include "common/learn/model_io.hpp"
+#include "services/appearance/core/histogram_learner.hpp"
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 #include "services/appearance/core/pyramid/pyramid_learner.hpp"
@@ -32,6 +36,29 @@ Result<std::unique_ptr<AppearanceLearner>> makeMog(const config::ConfigReader& s
   return upcast(MogLearner::create(readMogLearnerConfig(section)));
 }
 
+HistogramLearnerConfig readHistogramConfig(const config::ConfigReader& s) {
+  HistogramLearnerConfig c;
+  s.read("chroma_bins", c.chroma_bins);
+  s.read("intensity_bins", c.intensity_bins);
+  s.read("min_samples", c.min_samples);
+  s.read("min_rate", c.min_rate);
+  s.read("max_updates_per_frame", c.max_updates_per_frame);
+  s.read("model_path", c.model_path);
+  return c;
+}
+
+template <HistogramLearner::Mode kMode>
+Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigReader& section) {
+  const HistogramLearnerConfig c = readHistogramConfig(section);
+  std::shared_ptr<const learn::MlpModel> model;
+  if (kMode == HistogramLearner::Mode::kPredictedGeometry) {
+    auto loaded = learn::loadMlpModel(c.model_path.empty() ? FARSIGHT_DEFAULT_GEOMETRY_MODEL : c.model_path);
+    if (!loaded) return makeError("h.model_path: " + loaded.error().message);
+    model = std::make_shared<const learn::MlpModel>(std::move(*loaded));
+  }
+  return upcast(HistogramLearner::create(c, kMode, std::move(model)));
+}
+
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
 template <pyramid::PyramidFeatureKind kKind>
@@ -51,6 +78,8 @@ struct Entry {
 // One line per learner; the pyramid learners join when the build has them.
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries{
+      {"h", &makeHistogram<HistogramLearner::Mode::kPredictedGeometry>},
+      {"h-direct", &makeHistogram<HistogramLearner::Mode::kDirectCost>},
       {"j-kmeans", &makeKMeans},
       {"j-mog", &makeMog},
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID

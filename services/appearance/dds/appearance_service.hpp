@@ -1,0 +1,83 @@
+#pragma once
+// farsight-appearance: near-to-far learning. For every frame (both heads of
+// one stamp, in head order, so runs repeat exactly) it builds the learner's
+// supervision from the geometry classifier's cells under the stereo points
+// within near_range_m, lets the learner learn, predicts a cost for every
+// pixel, and publishes the cost image and an appearance CostGrid in odom out
+// to placement.max_range_m (H §II.B placement with shadow trimming).
+//
+// Config (YAML, every key optional):
+//   heads: [left, right]
+//   learner: h                    h | j-kmeans | j-mog | n-rbf | n-cnn
+//   <learner name>: {...}         that learner's own keys
+//   near_range_m: 12              stereo labels only this close
+//   placement: {max_range_m: 40, ...}
+//   max_pending_frames: 8
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/bus/reader.hpp"
+#include "common/bus/writer.hpp"
+#include "common/convert/transforms.hpp"
+#include "common/runtime/service.hpp"
+#include "common/spatial/pose_history.hpp"
+#include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/placement.hpp"
+
+namespace farsight::appearance {
+
+struct AppearanceServiceConfig {
+  std::vector<std::string> heads{"left", "right"};
+  std::string learner = "h";
+  double near_range_m = 12.0;
+  PlacementConfig placement;
+  int max_pending_frames = 8;
+
+  void read(const runtime::ConfigReader& reader);
+};
+
+class AppearanceService final : public runtime::Service {
+ public:
+  void configure(const runtime::ConfigReader& config) override;
+  Status activate(runtime::ServiceContext& context) override;
+
+ private:
+  struct HeadInput {
+    std::optional<cv::Mat> bgr;
+    std::optional<cv::Mat> disparity;  // CV_32F
+    double focal_px = 0.0, baseline_m = 0.0;
+    std::optional<std::vector<msg::Cell>> cells;
+    float cell_resolution_m = 0.2f;
+    bool complete() const { return bgr && disparity && cells; }
+  };
+  struct Head {
+    std::string name;
+    std::unique_ptr<bus::Reader<msg::Image>> image;
+    std::unique_ptr<bus::Reader<msg::CameraInfo>> info;
+    std::unique_ptr<bus::Reader<msg::DisparityImage>> disparity;
+    std::unique_ptr<bus::Reader<msg::GroundPlane>> plane;
+    std::unique_ptr<bus::Writer<msg::Image>> cost_image;
+    std::optional<PinholeCamera> camera;
+    std::optional<msg::GroundPlane> ground_base;
+  };
+  HeadInput& input(double stamp_s, const std::string& head);
+  void tryProcess();
+  void processHead(Head& head, HeadInput& in, double stamp_s);
+
+  AppearanceServiceConfig config_;
+  std::unique_ptr<AppearanceLearner> learner_;
+  convert::StaticTransforms tf_;
+  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
+  std::vector<std::unique_ptr<Head>> heads_;
+  std::map<double, std::map<std::string, HeadInput>> pending_;  // stamp -> head -> input
+  std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
+  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
+  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
+  std::string instance_;
+};
+
+}  // namespace farsight::appearance
