@@ -55,6 +55,55 @@ ConfigReader ConfigReader::section(const std::string& key) const {
   return ConfigReader(state_, child, full);
 }
 
+std::vector<ConfigReader> ConfigReader::items(const std::string& key) const {
+  std::vector<ConfigReader> out;
+  const YAML::Node list = node_.IsMap() ? node_[key] : YAML::Node();
+  if (!list.IsDefined()) return out;
+  const std::string full = path(key);
+  state_->visited.insert(full);
+  if (list.IsNull()) return out;
+  if (!list.IsSequence()) {
+    state_->errors.push_back(full + ": expected a list, got " + describeValue(list));
+    return out;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string item = full + "[" + std::to_string(i) + "]";
+    if (!list[i].IsMap()) {
+      state_->errors.push_back(item + ": expected a mapping of keys to values, got " + describeValue(list[i]));
+      continue;
+    }
+    state_->visited.insert(item);
+    out.push_back(ConfigReader(state_, list[i], item));
+  }
+  return out;
+}
+
+std::optional<std::size_t> ConfigReader::choiceIndex(const std::string& key,
+                                                     const std::vector<std::string>& names) const {
+  const YAML::Node child = node_.IsMap() ? node_[key] : YAML::Node();
+  if (!child.IsDefined()) return std::nullopt;
+  const std::string full = path(key);
+  state_->visited.insert(full);
+  std::string listed;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (child.IsScalar() && child.Scalar() == names[i]) return i;
+    listed += (i == 0 ? "" : ", ") + names[i];
+  }
+  if (child.IsScalar()) {
+    state_->errors.push_back(full + ": unknown value '" + child.Scalar() + "' (one of " + listed + ")");
+  } else {
+    state_->errors.push_back(full + ": expected one of " + listed + ", got " + describeValue(child));
+  }
+  return std::nullopt;
+}
+
+std::string ConfigReader::describeValue(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
 YAML::Node ConfigReader::subtree(const std::string& key) const {
   if (!node_.IsMap() || !node_[key].IsDefined()) return YAML::Node();
   const std::string full = path(key);
@@ -69,6 +118,14 @@ void ConfigReader::fail(const std::string& key, const std::string& message) cons
 
 void ConfigReader::collectUnknown(const YAML::Node& node, const std::string& prefix,
                                   std::vector<std::string>& out) const {
+  if (node.IsSequence()) {
+    // Only the items handed out by items() are records whose keys are checked.
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item = prefix + "[" + std::to_string(i) + "]";
+      if (state_->visited.count(item)) collectUnknown(node[i], item, out);
+    }
+    return;
+  }
   if (!node.IsMap()) return;
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();

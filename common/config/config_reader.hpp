@@ -5,6 +5,7 @@
 // that nothing read (a typo), is an error that names the key's full path:
 //   "stereo.sgbm.block_size: expected an integer, got 'five'"
 //   "stereo.sgbm.blok_size: unknown key"
+//   "stereo.ground_plane.method: unknown value 'lsq' (one of ransac_wedge, hough)"
 //
 // Usage:
 //   auto config = ConfigReader::fromFile(path);          // Result<ConfigReader>
@@ -24,6 +25,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "common/core/result.hpp"
@@ -48,6 +50,21 @@ class ConfigReader {
   // integers, floating point, std::string, std::vector of those, std::optional.
   template <typename T>
   void read(const std::string& key, T& value) const;
+
+  // Reads a string `key` that must name one of `choices` and stores the
+  // matching value; anything else is an error listing the choices in the
+  // order given: "ground_plane.method: unknown value 'lsq' (one of
+  // ransac_wedge, hough)". Returns true if the key is present and valid (an
+  // absent key keeps the default and returns false).
+  template <typename T>
+  bool readChoice(const std::string& key, T& value,
+                  const std::vector<std::pair<std::string, std::type_identity_t<T>>>& choices) const;
+
+  // The mappings listed under `key`, each a section whose path is "key[i]"
+  // ("objects[2].radius_m"), so lists of records get the same checks as
+  // sections. None if absent or null; "key: expected a list" if not a list,
+  // and an item that is not a mapping is reported and left out.
+  std::vector<ConfigReader> items(const std::string& key) const;
 
   // The raw YAML under `key` (a null node if absent) for a component that
   // parses and validates its own section; the whole subtree counts as read.
@@ -90,6 +107,11 @@ class ConfigReader {
   }
   template <typename T>
   static bool convert(const YAML::Node& node, T& out, std::string& expected);
+  // "'five'", "a list", "a mapping" or "nothing", for "..., got <this>".
+  static std::string describeValue(const YAML::Node& node);
+  // Index of the choice `key` names; nullopt (with the error recorded) if it
+  // names none, nullopt without error if the key is absent.
+  std::optional<std::size_t> choiceIndex(const std::string& key, const std::vector<std::string>& names) const;
   void collectUnknown(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) const;
 
   std::shared_ptr<State> state_;
@@ -176,13 +198,20 @@ void ConfigReader::read(const std::string& key, T& value) const {
   state_->visited.insert(full);
   std::string expected;
   if (!convert(child, value, expected)) {
-    std::string got;
-    if (child.IsScalar()) got = "'" + child.Scalar() + "'";
-    else if (child.IsSequence()) got = "a list";
-    else if (child.IsMap()) got = "a mapping";
-    else got = "nothing";
-    state_->errors.push_back(full + ": expected " + expected + ", got " + got);
+    state_->errors.push_back(full + ": expected " + expected + ", got " + describeValue(child));
   }
+}
+
+template <typename T>
+bool ConfigReader::readChoice(const std::string& key, T& value,
+                              const std::vector<std::pair<std::string, std::type_identity_t<T>>>& choices) const {
+  std::vector<std::string> names;
+  names.reserve(choices.size());
+  for (const auto& choice : choices) names.push_back(choice.first);
+  const std::optional<std::size_t> index = choiceIndex(key, names);
+  if (!index) return false;
+  value = choices[*index].second;
+  return true;
 }
 
 }  // namespace farsight::config

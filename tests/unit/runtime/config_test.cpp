@@ -127,5 +127,87 @@ TEST(ConfigReader, SectionThatIsNotAMappingIsAnError) {
   EXPECT_NE(s.error().message.find("sgbm: expected a mapping"), std::string::npos);
 }
 
+enum class Mode { kSgbm, kHh, kThreeWay };
+
+TEST(ConfigReader, ChoicesMapNamesToValues) {
+  auto config = ConfigReader::fromString("a: hh\nb: 3way\n");
+  ASSERT_TRUE(config.ok());
+  const std::vector<std::pair<std::string, Mode>> modes{{"sgbm", Mode::kSgbm}, {"hh", Mode::kHh}, {"3way", Mode::kThreeWay}};
+  Mode a = Mode::kSgbm;
+  Mode b = Mode::kSgbm;
+  Mode absent = Mode::kThreeWay;
+  EXPECT_TRUE(config->readChoice("a", a, modes));
+  EXPECT_TRUE(config->readChoice("b", b, {{"3way", Mode::kThreeWay}}));  // an inline list works too
+  EXPECT_FALSE(config->readChoice("c", absent, modes));
+  EXPECT_EQ(a, Mode::kHh);
+  EXPECT_EQ(b, Mode::kThreeWay);
+  EXPECT_EQ(absent, Mode::kThreeWay);  // absent keeps the default
+  EXPECT_TRUE(config->finish().ok()) << config->finish().error().message;  // both keys count as read
+}
+
+TEST(ConfigReader, UnknownChoiceListsTheChoicesInOrder) {
+  auto config = ConfigReader::fromString("sgbm:\n  mode: fast\n  other: [hh]\n  none:\n");
+  ASSERT_TRUE(config.ok());
+  const ConfigReader sgbm = config->section("sgbm");
+  Mode mode = Mode::kHh;
+  Mode other = Mode::kHh;
+  Mode none = Mode::kHh;
+  const std::vector<std::pair<std::string, Mode>> modes{{"sgbm", Mode::kSgbm}, {"hh", Mode::kHh}};
+  EXPECT_FALSE(sgbm.readChoice("mode", mode, modes));
+  EXPECT_FALSE(sgbm.readChoice("other", other, modes));
+  EXPECT_FALSE(sgbm.readChoice("none", none, modes));
+  EXPECT_EQ(mode, Mode::kHh);  // a bad value keeps the default
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  const std::string& m = s.error().message;
+  EXPECT_NE(m.find("\n  sgbm.mode: unknown value 'fast' (one of sgbm, hh)\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("\n  sgbm.other: expected one of sgbm, hh, got a list\n"), std::string::npos) << m;
+  EXPECT_NE(m.find("\n  sgbm.none: expected one of sgbm, hh, got nothing"), std::string::npos) << m;
+  EXPECT_EQ(m.find("unknown key"), std::string::npos) << m;
+}
+
+TEST(ConfigReader, ListItemsAreSectionsNamedByIndex) {
+  auto config = ConfigReader::fromString(
+      "objects:\n"
+      "  - {radius_m: 1.5}\n"
+      "  - {radius_m: wide, colour: red}\n"
+      "  - 7\n"
+      "  - {radius_m: 2, extra: {deep: 1}}\n"
+      "sizes: [1, 2]\n"
+      "scalar: 3\n");
+  ASSERT_TRUE(config.ok());
+  std::vector<double> radii;
+  for (const ConfigReader& item : config->items("objects")) {
+    double r = 0.0;
+    item.read("radius_m", r);
+    radii.push_back(r);
+  }
+  std::vector<int> sizes;
+  config->read("sizes", sizes);
+  EXPECT_TRUE(config->items("absent").empty());
+  EXPECT_TRUE(config->items("scalar").empty());
+  EXPECT_EQ(radii, (std::vector<double>{1.5, 0.0, 2.0}));  // the non-mapping item is left out
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  const std::string& m = s.error().message;
+  EXPECT_NE(m.find("objects[1].radius_m: expected a number, got 'wide'"), std::string::npos) << m;
+  EXPECT_NE(m.find("objects[2]: expected a mapping of keys to values, got '7'"), std::string::npos) << m;
+  EXPECT_NE(m.find("scalar: expected a list, got '3'"), std::string::npos) << m;
+  EXPECT_NE(m.find("objects[1].colour: unknown key"), std::string::npos) << m;
+  EXPECT_NE(m.find("objects[3].extra: unknown key"), std::string::npos) << m;
+  EXPECT_EQ(m.find("objects[0]"), std::string::npos) << m;
+  EXPECT_EQ(m.find("sizes"), std::string::npos) << m;
+}
+
+TEST(ConfigReader, ItemsOfAListNobodyReadAreNotChecked) {
+  // The whole list is one unknown key; its items are not reported one by one.
+  auto config = ConfigReader::fromString("objects:\n  - {a: 1}\n");
+  ASSERT_TRUE(config.ok());
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("objects: unknown key"), std::string::npos);
+  EXPECT_EQ(s.error().message.find("objects[0]"), std::string::npos) << s.error().message;
+}
+
 }  // namespace
 }  // namespace farsight::runtime
