@@ -48,8 +48,10 @@ class ConfigReader {
 
   // Overwrites `value` with the key's value if present. Supported: bool,
   // integers, floating point, std::string, std::vector of those, std::optional.
+  // Returns true if the key is present and of the right type (value set), so
+  // a caller can check what was read further ("must be [x, y, z]").
   template <typename T>
-  void read(const std::string& key, T& value) const;
+  bool read(const std::string& key, T& value) const;
 
   // Reads a string `key` that must name one of `choices` and stores the
   // matching value; anything else is an error listing the choices in the
@@ -190,16 +192,18 @@ bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& expected
 }
 
 template <typename T>
-void ConfigReader::read(const std::string& key, T& value) const {
+bool ConfigReader::read(const std::string& key, T& value) const {
   const std::string full = path(key);
-  if (!node_.IsMap()) return;
+  if (!node_.IsMap()) return false;
   const YAML::Node child = node_[key];
-  if (!child.IsDefined()) return;
+  if (!child.IsDefined()) return false;
   state_->visited.insert(full);
   std::string expected;
   if (!convert(child, value, expected)) {
     state_->errors.push_back(full + ": expected " + expected + ", got " + describeValue(child));
+    return false;
   }
+  return true;
 }
 
 template <typename T>

@@ -1,7 +1,7 @@
 // `farsight eval stereo` (one pair -> PFM disparity) and
 // `farsight eval stereo-middlebury` (accuracy of the stereo pipeline against
 // plain SGBM on the Middlebury scenes in shared/data).
-// Link: farsight::stereo_core, CLI11::CLI11, yaml-cpp.
+// Link: farsight::stereo_core (with farsight::config), CLI11::CLI11.
 
 #include <iostream>
 #include <memory>
@@ -16,7 +16,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "services/stereo/core/middlebury_eval.hpp"
+#include "common/config/config_reader.hpp"
 #include "services/stereo/core/pfm_io.hpp"
+#include "services/stereo/core/stereo_config.hpp"
 #include "services/stereo/core/stereo_pipeline.hpp"
 
 namespace farsight::cli {
@@ -37,26 +39,42 @@ void addPipelineOptions(CLI::App& cmd, PipelineOptions& options) {
       ->expected(1, -1);
 }
 
-// Builds the pipeline config: defaults, then the file, then each --set.
+// Builds the pipeline config: defaults, then the file, then each --set, read
+// as one document so that a preset (from either) applies before the other keys.
 Result<stereo::StereoPipelineConfig> buildConfig(const PipelineOptions& options) {
-  YAML::Node root;
-  try {
-    root = options.config_path.empty() ? YAML::Node(YAML::NodeType::Map) : YAML::LoadFile(options.config_path);
-  } catch (const YAML::Exception& e) {
-    return makeError("--config " + options.config_path + ": " + e.what());
+  YAML::Node root(YAML::NodeType::Map);
+  if (!options.config_path.empty()) {
+    try {
+      root = YAML::LoadFile(options.config_path);
+    } catch (const YAML::Exception& e) {
+      return makeError("--config " + options.config_path + ": " + e.what());
+    }
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
+    if (!root.IsMap()) return makeError("--config " + options.config_path + ": the top level must be a mapping");
   }
   for (const std::string& item : options.overrides) {
     const auto eq = item.find('=');
     if (eq == std::string::npos || eq == 0) return makeError("--set " + item + ": expected [section.]key=value");
     const auto dot = item.find('.');
-    const YAML::Node value = YAML::Load(item.substr(eq + 1));
-    if (dot == std::string::npos || dot > eq) {
-      root[item.substr(0, eq)] = value;
-    } else {
-      root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = value;
+    try {
+      const YAML::Node value = YAML::Load(item.substr(eq + 1));
+      if (dot == std::string::npos || dot > eq) {
+        root[item.substr(0, eq)] = value;
+      } else {
+        root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = value;  // throws if not a section
+      }
+    } catch (const YAML::Exception& e) {
+      return makeError("--set " + item + ": " + e.what());
     }
   }
-  return stereo::pipelineConfigFromYaml(root);
+  std::string origin = options.config_path.empty() ? std::string("--set") : options.config_path;
+  if (!options.config_path.empty() && !options.overrides.empty()) origin += " with --set";
+  auto reader = config::ConfigReader::fromString(YAML::Dump(root), origin);
+  if (!reader) return reader.error();
+  stereo::StereoPipelineConfig config;
+  stereo::readPipelineConfig(*reader, config);
+  if (Status s = reader->finish(); !s) return s.error();
+  return config;
 }
 
 [[noreturn]] void fail(const std::string& message) {

@@ -18,7 +18,7 @@ farsight_add_library(sim_core
   PRIVATE_DEPS
     opencv_imgproc
     opencv_imgcodecs
-    yaml-cpp)
+    farsight::config)
 target_include_directories(farsight_sim_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The renderer is the hot path (>= 15 Hz per head on one core): let sqrt and
 # friends inline (no errno) and optimise fully even in RelWithDebInfo.

@@ -1,12 +1,14 @@
 #include "services/sim/core/scenario.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <optional>
+#include <functional>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+
+#include "common/config/config_reader.hpp"
 
 namespace farsight::sim {
 
@@ -21,336 +23,321 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   return (p - (a + t * ab)).norm();
 }
 
-// Reads YAML with the key path kept for error messages. The first error wins;
-// later reads become no-ops so parse code stays linear.
-class Reader {
- public:
-  std::optional<std::string> error;
+// ---------------------------------------------------------------- reading
+// Every record of the schema (scenarios/open_field.yaml) is read with
+// config::ConfigReader, so each problem names its full key
+// ("objects[2].radius_m: must be > 0") and all of them are reported at once.
 
-  void fail(const std::string& key, const std::string& what) {
-    if (!error) error = key + ": " + what;
+using config::ConfigReader;
+
+// Scenario values: numbers must be finite, points are [x, y] or [x, y, z].
+template <typename V>
+bool readValue(const ConfigReader& c, const char* key, V& value) {
+  return c.read(key, value);
+}
+
+bool readValue(const ConfigReader& c, const char* key, double& value) {
+  if (!c.read(key, value)) return false;
+  if (std::isfinite(value)) return true;
+  c.fail(key, "must be finite");
+  return false;
+}
+
+template <int N>
+bool readPoint(const ConfigReader& c, const std::string& key, const std::vector<double>& xs,
+               Eigen::Matrix<double, N, 1>& value) {
+  if (xs.size() != static_cast<std::size_t>(N)) {
+    c.fail(key, N == 2 ? "expected [x, y]" : "expected [x, y, z]");
+    return false;
   }
-
-  static std::string join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
+  if (!std::all_of(xs.begin(), xs.end(), [](double x) { return std::isfinite(x); })) {
+    c.fail(key, "must be finite");
+    return false;
   }
+  value = Eigen::Map<const Eigen::Matrix<double, N, 1>>(xs.data());
+  return true;
+}
 
-  bool has(const YAML::Node& node, const char* key) const { return node.IsMap() && node[key].IsDefined(); }
+template <int N>
+bool readValue(const ConfigReader& c, const char* key, Eigen::Matrix<double, N, 1>& value) {
+  std::vector<double> xs;
+  return c.read(key, xs) && readPoint<N>(c, key, xs, value);
+}
 
-  double number(const YAML::Node& node, const std::string& parent, const char* key, std::optional<double> fallback) {
-    const std::string path = join(parent, key);
-    if (error) return 0.0;
-    if (!has(node, key)) {
-      if (fallback) return *fallback;
-      fail(path, "missing");
-      return 0.0;
-    }
-    try {
-      const double v = node[key].as<double>();
-      if (!std::isfinite(v)) fail(path, "must be finite");
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(path, "expected a number, got '" + scalarText(node[key]) + "'");
-      return 0.0;
-    }
+bool readValue(const ConfigReader& c, const char* key, std::vector<Eigen::Vector2d>& value) {
+  std::vector<std::vector<double>> items;
+  if (!c.read(key, items)) return false;
+  if (items.size() < 2) {
+    c.fail(key, "expected at least two [x, y] points");
+    return false;
   }
-
-  double positive(const YAML::Node& node, const std::string& parent, const char* key, std::optional<double> fallback) {
-    const double v = number(node, parent, key, fallback);
-    if (!error && !(v > 0.0)) fail(join(parent, key), "must be > 0");
-    return v;
+  std::vector<Eigen::Vector2d> points(items.size());
+  bool ok = true;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    ok = readPoint<2>(c, std::string(key) + "[" + std::to_string(i) + "]", items[i], points[i]) && ok;
   }
+  if (ok) value = std::move(points);
+  return ok;
+}
 
-  int integer(const YAML::Node& node, const std::string& parent, const char* key, std::optional<int> fallback) {
-    const std::string path = join(parent, key);
-    if (error) return 0;
-    if (!has(node, key)) {
-      if (fallback) return *fallback;
-      fail(path, "missing");
-      return 0;
-    }
-    try {
-      return node[key].as<int>();
-    } catch (const YAML::Exception&) {
-      fail(path, "expected an integer, got '" + scalarText(node[key]) + "'");
-      return 0;
-    }
-  }
+enum class Check { kAny, kPositive };
+constexpr Check kPositive = Check::kPositive;
 
-  bool boolean(const YAML::Node& node, const std::string& parent, const char* key, bool fallback) {
-    if (error || !has(node, key)) return fallback;
-    try {
-      return node[key].as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(join(parent, key), "expected true or false");
-      return fallback;
-    }
-  }
-
-  std::string text(const YAML::Node& node, const std::string& parent, const char* key, std::optional<std::string> fallback) {
-    const std::string path = join(parent, key);
-    if (error) return {};
-    if (!has(node, key)) {
-      if (fallback) return *fallback;
-      fail(path, "missing");
-      return {};
-    }
-    if (!node[key].IsScalar()) {
-      fail(path, "expected a string");
-      return {};
-    }
-    return node[key].as<std::string>();
-  }
-
-  Eigen::Vector2d vec2(const YAML::Node& node, const std::string& parent, const char* key,
-                       std::optional<Eigen::Vector2d> fallback) {
-    const std::string path = join(parent, key);
-    if (error) return Eigen::Vector2d::Zero();
-    if (!has(node, key)) {
-      if (fallback) return *fallback;
-      fail(path, "missing");
-      return Eigen::Vector2d::Zero();
-    }
-    return vec2Node(node[key], path);
-  }
-
-  Eigen::Vector2d vec2Node(const YAML::Node& n, const std::string& path) {
-    if (!n.IsSequence() || n.size() != 2) {
-      fail(path, "expected [x, y]");
-      return Eigen::Vector2d::Zero();
-    }
-    try {
-      return {n[0].as<double>(), n[1].as<double>()};
-    } catch (const YAML::Exception&) {
-      fail(path, "expected two numbers");
-      return Eigen::Vector2d::Zero();
+template <Check kCheck, typename V>
+bool checked(const ConfigReader& c, const char* key, const V& value) {
+  if constexpr (kCheck == Check::kPositive) {
+    bool positive = false;
+    if constexpr (std::is_floating_point_v<V>) positive = value > 0.0;
+    else positive = (value.array() > 0.0).all();
+    if (!positive) {
+      c.fail(key, "must be > 0");
+      return false;
     }
   }
+  return true;
+}
 
-  Eigen::Vector3d vec3(const YAML::Node& node, const std::string& parent, const char* key, Eigen::Vector3d fallback) {
-    const std::string path = join(parent, key);
-    if (error || !has(node, key)) return fallback;
-    const YAML::Node n = node[key];
-    if (!n.IsSequence() || n.size() != 3) {
-      fail(path, "expected [x, y, z]");
-      return fallback;
-    }
-    try {
-      return {n[0].as<double>(), n[1].as<double>(), n[2].as<double>()};
-    } catch (const YAML::Exception&) {
-      fail(path, "expected three numbers");
-      return fallback;
-    }
+// Both return true if the key is present and its value passed the checks.
+template <Check kCheck = Check::kAny, typename V>
+bool readRequired(const ConfigReader& c, const char* key, V& value) {
+  if (!c.has(key)) {
+    c.fail(key, "missing");
+    return false;
   }
+  return readValue(c, key, value) && checked<kCheck>(c, key, value);
+}
 
-  // Rejects keys the schema does not know, so typos do not pass silently.
-  void onlyKeys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) {
-    if (error) return;
-    if (!node.IsMap()) {
-      fail(path.empty() ? std::string("<root>") : path, "expected a mapping");
-      return;
-    }
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
-        fail(join(path, key), "unknown key");
-        return;
-      }
-    }
+template <Check kCheck = Check::kAny, typename V>
+bool readOptional(const ConfigReader& c, const char* key, V& value) {
+  return readValue(c, key, value) && checked<kCheck>(c, key, value);
+}
+
+// Calls read(section) for a required section; only "missing" if it is absent.
+template <typename Fn>
+void readRequiredSection(const ConfigReader& c, const char* key, Fn&& read) {
+  if (!c.has(key)) {
+    c.fail(key, "missing");
+    return;
   }
+  read(c.section(key));
+}
 
-  static std::string scalarText(const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : std::string("<non-scalar>"); }
+// One key of a record of type S, as a table entry: required, or set to a
+// default first (the defaults differ by kind: a tree is 7 m high, a bush 1 m).
+template <typename S>
+using Field = std::function<void(const ConfigReader&, S&)>;
+
+template <Check kCheck = Check::kAny, typename S, typename V>
+Field<S> required(const char* key, V S::*member) {
+  return [key, member](const ConfigReader& c, S& s) { readRequired<kCheck>(c, key, s.*member); };
+}
+
+template <Check kCheck = Check::kAny, typename S, typename V>
+Field<S> defaulted(const char* key, V S::*member, std::type_identity_t<V> fallback) {
+  return [key, member, fallback](const ConfigReader& c, S& s) {
+    s.*member = fallback;
+    readOptional<kCheck>(c, key, s.*member);
+  };
+}
+
+// One value of a record's tag key ("type: hill") and the keys that kind has.
+template <typename S, typename E>
+struct KindSpec {
+  std::string name;
+  E value;
+  std::vector<Field<S>> fields;
 };
 
-std::optional<TerrainType> terrainFromString(const std::string& s) {
-  if (s == "gravel") return TerrainType::Gravel;
-  if (s == "soil") return TerrainType::Soil;
-  if (s == "grass") return TerrainType::Grass;
-  if (s == "sand") return TerrainType::Sand;
-  if (s == "mud") return TerrainType::Mud;
-  if (s == "tall_grass") return TerrainType::TallGrass;
-  return std::nullopt;
-}
-
-TerrainType readTerrain(Reader& r, const YAML::Node& node, const std::string& parent, const char* key,
-                        std::optional<std::string> fallback) {
-  const std::string s = r.text(node, parent, key, std::move(fallback));
-  if (r.error) return TerrainType::Grass;
-  const auto t = terrainFromString(s);
-  if (!t) r.fail(Reader::join(parent, key), "unknown terrain '" + s + "' (gravel, soil, grass, sand, mud, tall_grass)");
-  return t.value_or(TerrainType::Grass);
-}
-
-Shape readShape(Reader& r, const YAML::Node& node, const std::string& path) {
-  Shape s;
-  if (!node.IsMap()) {
-    r.fail(path, "expected a mapping");
-    return s;
+// The one reader of tagged records (features, shapes, objects): `tag` names
+// the kind (required; "unknown value 'x' (one of ...)" otherwise), then that
+// kind's fields are read. False if the tag is missing or unknown.
+template <typename S, typename E>
+bool readKind(const ConfigReader& c, const char* tag, E S::*kind, const std::vector<KindSpec<S, E>>& kinds, S& s) {
+  if (!c.has(tag)) {
+    c.fail(tag, "missing");
+    return false;
   }
-  const std::string kind = r.text(node, path, "shape", std::nullopt);
-  if (r.error) return s;
-  if (kind == "circle") {
-    s.kind = Shape::Kind::Circle;
-    s.center_map = r.vec2(node, path, "center", std::nullopt);
-    s.radius_m = r.positive(node, path, "radius_m", std::nullopt);
-  } else if (kind == "rect") {
-    s.kind = Shape::Kind::Rect;
-    s.center_map = r.vec2(node, path, "center", std::nullopt);
-    s.size_m = r.vec2(node, path, "size_m", std::nullopt);
-    s.yaw_deg = r.number(node, path, "yaw_deg", 0.0);
-    if (!r.error && (s.size_m.x() <= 0.0 || s.size_m.y() <= 0.0)) r.fail(Reader::join(path, "size_m"), "must be > 0");
-  } else if (kind == "path") {
-    s.kind = Shape::Kind::Path;
-    s.width_m = r.positive(node, path, "width_m", std::nullopt);
-    const std::string pp = Reader::join(path, "points");
-    if (!r.has(node, "points")) {
-      r.fail(pp, "missing");
-      return s;
-    }
-    const YAML::Node pts = node["points"];
-    if (!pts.IsSequence() || pts.size() < 2) {
-      r.fail(pp, "expected at least two [x, y] points");
-      return s;
-    }
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      s.points_map.push_back(r.vec2Node(pts[i], pp + "[" + std::to_string(i) + "]"));
-    }
-  } else {
-    r.fail(Reader::join(path, "shape"), "unknown shape '" + kind + "' (circle, rect, path)");
+  std::vector<std::pair<std::string, std::size_t>> names;
+  for (std::size_t i = 0; i < kinds.size(); ++i) names.emplace_back(kinds[i].name, i);
+  std::size_t index = 0;
+  if (!c.readChoice(tag, index, names)) return false;
+  s.*kind = kinds[index].value;
+  for (const Field<S>& field : kinds[index].fields) field(c, s);
+  return true;
+}
+
+const std::vector<std::pair<std::string, TerrainType>>& terrainNames() {
+  static const std::vector<std::pair<std::string, TerrainType>> names{
+      {"gravel", TerrainType::Gravel}, {"soil", TerrainType::Soil}, {"grass", TerrainType::Grass},
+      {"sand", TerrainType::Sand},     {"mud", TerrainType::Mud},   {"tall_grass", TerrainType::TallGrass}};
+  return names;
+}
+
+const std::vector<KindSpec<TerrainFeature, TerrainFeature::Kind>>& featureKinds() {
+  using F = TerrainFeature;
+  static const std::vector<KindSpec<F, F::Kind>> kinds{
+      {"plane",
+       F::Kind::Plane,
+       {required("slope_deg", &F::slope_deg), defaulted("direction_deg", &F::direction_deg, 0.0),
+        defaulted("origin", &F::center_map, Eigen::Vector2d::Zero())}},
+      {"hill",
+       F::Kind::Hill,
+       {required("center", &F::center_map), required<kPositive>("radius_m", &F::radius_m),
+        required("height_m", &F::height_m)}},
+      {"ditch",
+       F::Kind::Ditch,
+       {required("from", &F::center_map), required("to", &F::end_map), required<kPositive>("width_m", &F::width_m),
+        required<kPositive>("depth_m", &F::depth_m)}},
+      {"rough",
+       F::Kind::Rough,
+       {required("center", &F::center_map), required<kPositive>("radius_m", &F::radius_m),
+        required<kPositive>("amplitude_m", &F::amplitude_m)}},
+      {"ramp",
+       F::Kind::Ramp,
+       {required("start", &F::center_map), required("slope_deg", &F::slope_deg),
+        defaulted("direction_deg", &F::direction_deg, 0.0), required<kPositive>("length_m", &F::length_m)}},
+  };
+  return kinds;
+}
+
+const std::vector<KindSpec<Shape, Shape::Kind>>& shapeKinds() {
+  static const std::vector<KindSpec<Shape, Shape::Kind>> kinds{
+      {"circle",
+       Shape::Kind::Circle,
+       {required("center", &Shape::center_map), required<kPositive>("radius_m", &Shape::radius_m)}},
+      {"rect",
+       Shape::Kind::Rect,
+       {required("center", &Shape::center_map), required<kPositive>("size_m", &Shape::size_m),
+        defaulted("yaw_deg", &Shape::yaw_deg, 0.0)}},
+      {"path",
+       Shape::Kind::Path,
+       {required<kPositive>("width_m", &Shape::width_m), required("points", &Shape::points_map)}},
+  };
+  return kinds;
+}
+
+// Common to every object: position (placed objects only) and yaw_deg; a
+// placed fence also has `end` (a scattered one runs along its yaw).
+const std::vector<KindSpec<ObjectSpec, ObjectType>>& objectKinds() {
+  using O = ObjectSpec;
+  static const std::vector<KindSpec<O, ObjectType>> kinds{
+      {"rock", ObjectType::Rock, {defaulted<kPositive>("size_m", &O::size_m, Eigen::Vector3d(0.6, 0.5, 0.4))}},
+      {"hay_bale",
+       ObjectType::HayBale,
+       {defaulted<kPositive>("radius_m", &O::radius_m, 0.6), defaulted<kPositive>("length_m", &O::length_m, 1.2),
+        defaulted("standing", &O::standing, false)}},
+      {"tree",
+       ObjectType::Tree,
+       {defaulted<kPositive>("height_m", &O::height_m, 7.0),
+        defaulted<kPositive>("trunk_radius_m", &O::trunk_radius_m, 0.18),
+        defaulted<kPositive>("canopy_radius_m", &O::canopy_radius_m, 2.2)}},
+      {"bush",
+       ObjectType::Bush,
+       {defaulted<kPositive>("radius_m", &O::radius_m, 0.7), defaulted<kPositive>("height_m", &O::height_m, 1.0),
+        defaulted("variant", &O::variant, 0)}},
+      {"fence", ObjectType::Fence, {defaulted<kPositive>("height_m", &O::height_m, 1.2)}},
+  };
+  return kinds;
+}
+
+TerrainFeature readFeature(const ConfigReader& c) {
+  TerrainFeature f;
+  if (readKind(c, "type", &TerrainFeature::kind, featureKinds(), f) && std::abs(f.slope_deg) >= 60.0) {
+    c.fail("slope_deg", "must be within (-60, 60)");
   }
-  return s;
+  return f;
 }
 
-std::optional<ObjectType> objectFromString(const std::string& s) {
-  if (s == "rock") return ObjectType::Rock;
-  if (s == "hay_bale") return ObjectType::HayBale;
-  if (s == "tree") return ObjectType::Tree;
-  if (s == "bush") return ObjectType::Bush;
-  if (s == "fence") return ObjectType::Fence;
-  return std::nullopt;
-}
-
-// Objects: `position` is required unless `needs_position` is false (scatter templates).
-ObjectSpec readObject(Reader& r, const YAML::Node& node, const std::string& path, bool needs_position) {
+ObjectSpec readObject(const ConfigReader& c, bool placed) {
   ObjectSpec o;
-  r.onlyKeys(node, path,
-             {"type", "position", "yaw_deg", "size_m", "radius_m", "length_m", "height_m", "trunk_radius_m",
-              "canopy_radius_m", "standing", "variant", "end"});
-  const std::string type = r.text(node, path, "type", std::nullopt);
-  if (r.error) return o;
-  const auto t = objectFromString(type);
-  if (!t) {
-    r.fail(Reader::join(path, "type"), "unknown object type '" + type + "' (rock, hay_bale, tree, bush, fence)");
-    return o;
-  }
-  o.type = *t;
-  if (needs_position) {
-    o.position_map = r.vec2(node, path, "position", std::nullopt);
-  }
-  o.yaw_deg = r.number(node, path, "yaw_deg", 0.0);
-  switch (o.type) {
-    case ObjectType::Rock:
-      o.size_m = r.vec3(node, path, "size_m", o.size_m);
-      if (!r.error && (o.size_m.array() <= 0.0).any()) r.fail(Reader::join(path, "size_m"), "must be > 0");
-      break;
-    case ObjectType::HayBale:
-      o.radius_m = r.positive(node, path, "radius_m", 0.6);
-      o.length_m = r.positive(node, path, "length_m", 1.2);
-      o.standing = r.boolean(node, path, "standing", false);
-      break;
-    case ObjectType::Tree:
-      o.height_m = r.positive(node, path, "height_m", 7.0);
-      o.trunk_radius_m = r.positive(node, path, "trunk_radius_m", 0.18);
-      o.canopy_radius_m = r.positive(node, path, "canopy_radius_m", 2.2);
-      break;
-    case ObjectType::Bush:
-      o.radius_m = r.positive(node, path, "radius_m", 0.7);
-      o.height_m = r.positive(node, path, "height_m", 1.0);
-      o.variant = r.integer(node, path, "variant", 0);
-      break;
-    case ObjectType::Fence:
-      if (needs_position) o.end_map = r.vec2(node, path, "end", std::nullopt);
-      o.height_m = r.positive(node, path, "height_m", 1.2);
-      if (!r.error && needs_position && (o.end_map - o.position_map).norm() < 0.1) {
-        r.fail(Reader::join(path, "end"), "must be at least 0.1 m from position");
-      }
-      break;
+  if (placed) readRequired(c, "position", o.position_map);
+  readOptional(c, "yaw_deg", o.yaw_deg);
+  if (readKind(c, "type", &ObjectSpec::type, objectKinds(), o) && o.type == ObjectType::Fence && placed &&
+      readRequired(c, "end", o.end_map) && (o.end_map - o.position_map).norm() < 0.1) {
+    c.fail("end", "must be at least 0.1 m from position");
   }
   return o;
 }
 
-TerrainFeature readFeature(Reader& r, const YAML::Node& node, const std::string& path) {
-  TerrainFeature f;
-  const std::string type = r.text(node, path, "type", std::nullopt);
-  if (r.error) return f;
-  if (type == "plane") {
-    f.kind = TerrainFeature::Kind::Plane;
-    f.center_map = r.vec2(node, path, "origin", Eigen::Vector2d::Zero());
-    f.slope_deg = r.number(node, path, "slope_deg", std::nullopt);
-    f.direction_deg = r.number(node, path, "direction_deg", 0.0);
-  } else if (type == "hill") {
-    f.kind = TerrainFeature::Kind::Hill;
-    f.center_map = r.vec2(node, path, "center", std::nullopt);
-    f.radius_m = r.positive(node, path, "radius_m", std::nullopt);
-    f.height_m = r.number(node, path, "height_m", std::nullopt);
-  } else if (type == "ditch") {
-    f.kind = TerrainFeature::Kind::Ditch;
-    f.center_map = r.vec2(node, path, "from", std::nullopt);
-    f.end_map = r.vec2(node, path, "to", std::nullopt);
-    f.width_m = r.positive(node, path, "width_m", std::nullopt);
-    f.depth_m = r.positive(node, path, "depth_m", std::nullopt);
-  } else if (type == "rough") {
-    f.kind = TerrainFeature::Kind::Rough;
-    f.center_map = r.vec2(node, path, "center", std::nullopt);
-    f.radius_m = r.positive(node, path, "radius_m", std::nullopt);
-    f.amplitude_m = r.positive(node, path, "amplitude_m", std::nullopt);
-  } else if (type == "ramp") {
-    f.kind = TerrainFeature::Kind::Ramp;
-    f.center_map = r.vec2(node, path, "start", std::nullopt);
-    f.slope_deg = r.number(node, path, "slope_deg", std::nullopt);
-    f.direction_deg = r.number(node, path, "direction_deg", 0.0);
-    f.length_m = r.positive(node, path, "length_m", std::nullopt);
-  } else {
-    r.fail(Reader::join(path, "type"), "unknown feature '" + type + "' (plane, hill, ditch, rough, ramp)");
-  }
-  if (!r.error && std::abs(f.slope_deg) >= 60.0) r.fail(Reader::join(path, "slope_deg"), "must be within (-60, 60)");
-  return f;
+Region readRegion(const ConfigReader& c) {
+  Region r;
+  if (!c.has("terrain")) c.fail("terrain", "missing");
+  c.readChoice("terrain", r.terrain, terrainNames());
+  readOptional(c, "variant", r.variant);
+  readOptional<kPositive>(c, "grass_height_m", r.grass_height_m);
+  if (readOptional(c, "drag", r.drag) && !(r.drag >= 0.0 && r.drag < 1.0)) c.fail("drag", "must be within [0, 1)");
+  readKind(c, "shape", &Shape::kind, shapeKinds(), r.shape);  // the shape's keys sit in the region itself
+  return r;
 }
 
-template <typename Fn>
-void forEachItem(Reader& r, const YAML::Node& root, const char* key, Fn&& fn) {
-  if (r.error || !root[key].IsDefined()) return;
-  const YAML::Node seq = root[key];
-  if (!seq.IsSequence()) {
-    r.fail(key, "expected a list");
-    return;
+ScatterSpec readScatter(const ConfigReader& c) {
+  ScatterSpec s;
+  readRequiredSection(c, "object", [&](const ConfigReader& o) { s.object = readObject(o, false); });
+  if (readRequired(c, "count", s.count) && s.count < 0) c.fail("count", "must be >= 0");
+  readRequiredSection(c, "area", [&](const ConfigReader& a) { readKind(a, "shape", &Shape::kind, shapeKinds(), s.area); });
+  readOptional(c, "min_spacing_m", s.min_spacing_m);
+  if (Eigen::Vector2d scale(s.scale_min, s.scale_max); readOptional(c, "scale", scale)) {
+    s.scale_min = scale.x();
+    s.scale_max = scale.y();
   }
-  for (std::size_t i = 0; i < seq.size() && !r.error; ++i) {
-    fn(seq[i], std::string(key) + "[" + std::to_string(i) + "]");
+  readOptional(c, "path_clearance_m", s.path_clearance_m);
+  readOptional(c, "start_clearance_m", s.start_clearance_m);
+  return s;
+}
+
+LightingKey readLightingKey(const ConfigReader& c) {
+  LightingKey k;
+  readRequired(c, "time_s", k.time_s);
+  readRequired(c, "sun_elevation_deg", k.sun_elevation_deg);
+  readRequired(c, "sun_azimuth_deg", k.sun_azimuth_deg);
+  readOptional<kPositive>(c, "exposure", k.exposure);
+  return k;
+}
+
+void readScenario(const ConfigReader& c, Scenario& sc) {
+  readRequired(c, "name", sc.name);
+  readRequired(c, "seed", sc.seed);
+  c.subtree("description");  // free text for people
+  readRequiredSection(c, "bounds", [&](const ConfigReader& b) {
+    readRequired(b, "min", sc.bounds_min_map);
+    readRequired(b, "max", sc.bounds_max_map);
+  });
+  readOptional<kPositive>(c, "haze_visibility_m", sc.haze_visibility_m);
+
+  const ConfigReader terrain = c.section("terrain");
+  terrain.readChoice("base", sc.base_terrain, terrainNames());
+  readOptional(terrain, "variant", sc.base_variant);
+  if (readOptional(terrain, "roughness_m", sc.roughness_m) && sc.roughness_m < 0.0) {
+    terrain.fail("roughness_m", "must be >= 0");
+  }
+  for (const ConfigReader& item : terrain.items("features")) sc.features.push_back(readFeature(item));
+
+  for (const ConfigReader& item : c.items("regions")) sc.regions.push_back(readRegion(item));
+  for (const ConfigReader& item : c.items("objects")) sc.objects.push_back(readObject(item, true));
+  for (const ConfigReader& item : c.items("scatter")) sc.scatter.push_back(readScatter(item));
+  readRequiredSection(c, "start", [&](const ConfigReader& s) {
+    readRequired(s, "position", sc.start_map);
+    readOptional(s, "yaw_deg", sc.start_yaw_deg);
+  });
+  readRequiredSection(c, "goal", [&](const ConfigReader& g) { readRequired(g, "position", sc.goal_map); });
+  if (c.has("lighting")) {
+    sc.lighting.clear();  // the file's keys replace the default one
+    for (const ConfigReader& item : c.items("lighting")) sc.lighting.push_back(readLightingKey(item));
   }
 }
 
 }  // namespace
 
 const char* toString(TerrainType type) {
-  switch (type) {
-    case TerrainType::Gravel: return "gravel";
-    case TerrainType::Soil: return "soil";
-    case TerrainType::Grass: return "grass";
-    case TerrainType::Sand: return "sand";
-    case TerrainType::Mud: return "mud";
-    case TerrainType::TallGrass: return "tall_grass";
+  for (const auto& [name, value] : terrainNames()) {
+    if (value == type) return name.c_str();
   }
   return "?";
 }
 
 const char* toString(ObjectType type) {
-  switch (type) {
-    case ObjectType::Rock: return "rock";
-    case ObjectType::HayBale: return "hay_bale";
-    case ObjectType::Tree: return "tree";
-    case ObjectType::Bush: return "bush";
-    case ObjectType::Fence: return "fence";
+  for (const auto& kind : objectKinds()) {
+    if (kind.value == type) return kind.name.c_str();
   }
   return "?";
 }
@@ -429,120 +416,11 @@ Status Scenario::validate() const {
 }
 
 Result<Scenario> parseScenario(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return makeError(source_name + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  Reader r;
+  auto reader = ConfigReader::fromString(yaml_text, source_name);
+  if (!reader) return reader.error();
   Scenario sc;
-  r.onlyKeys(root, "",
-             {"name", "seed", "bounds", "terrain", "regions", "objects", "scatter", "start", "goal", "lighting",
-              "haze_visibility_m", "description"});
-  sc.name = r.text(root, "", "name", std::nullopt);
-  if (!r.error) {
-    if (!root["seed"].IsDefined()) {
-      r.fail("seed", "missing");
-    } else {
-      try {
-        sc.seed = root["seed"].as<std::uint64_t>();
-      } catch (const YAML::Exception&) {
-        r.fail("seed", "expected a non-negative integer");
-      }
-    }
-  }
-  if (!r.error) {
-    const YAML::Node b = root["bounds"];
-    if (!b.IsDefined()) {
-      r.fail("bounds", "missing");
-    } else {
-      r.onlyKeys(b, "bounds", {"min", "max"});
-      sc.bounds_min_map = r.vec2(b, "bounds", "min", std::nullopt);
-      sc.bounds_max_map = r.vec2(b, "bounds", "max", std::nullopt);
-    }
-  }
-  sc.haze_visibility_m = r.positive(root, "", "haze_visibility_m", 250.0);
-  if (!r.error && root["terrain"].IsDefined()) {
-    const YAML::Node t = root["terrain"];
-    r.onlyKeys(t, "terrain", {"base", "variant", "roughness_m", "features"});
-    sc.base_terrain = readTerrain(r, t, "terrain", "base", std::string("grass"));
-    sc.base_variant = r.integer(t, "terrain", "variant", 0);
-    sc.roughness_m = r.number(t, "terrain", "roughness_m", 0.05);
-    if (!r.error && sc.roughness_m < 0.0) r.fail("terrain.roughness_m", "must be >= 0");
-    if (!r.error && t["features"].IsDefined()) {
-      const YAML::Node fs = t["features"];
-      if (!fs.IsSequence()) r.fail("terrain.features", "expected a list");
-      for (std::size_t i = 0; !r.error && i < fs.size(); ++i) {
-        sc.features.push_back(readFeature(r, fs[i], "terrain.features[" + std::to_string(i) + "]"));
-      }
-    }
-  }
-  forEachItem(r, root, "regions", [&](const YAML::Node& n, const std::string& path) {
-    r.onlyKeys(n, path,
-               {"terrain", "variant", "grass_height_m", "drag", "shape", "center", "radius_m", "size_m", "yaw_deg",
-                "points", "width_m"});
-    Region reg;
-    reg.terrain = readTerrain(r, n, path, "terrain", std::nullopt);
-    reg.variant = r.integer(n, path, "variant", 0);
-    reg.grass_height_m = r.positive(n, path, "grass_height_m", 0.8);
-    reg.drag = r.number(n, path, "drag", 0.35);
-    if (!r.error && (reg.drag < 0.0 || reg.drag >= 1.0)) r.fail(Reader::join(path, "drag"), "must be within [0, 1)");
-    reg.shape = readShape(r, n, path);
-    sc.regions.push_back(reg);
-  });
-  forEachItem(r, root, "objects", [&](const YAML::Node& n, const std::string& path) {
-    sc.objects.push_back(readObject(r, n, path, true));
-  });
-  forEachItem(r, root, "scatter", [&](const YAML::Node& n, const std::string& path) {
-    ScatterSpec s;
-    r.onlyKeys(n, path, {"object", "count", "area", "min_spacing_m", "scale", "path_clearance_m", "start_clearance_m"});
-    if (!r.error && !n["object"].IsDefined()) r.fail(Reader::join(path, "object"), "missing");
-    if (!r.error) s.object = readObject(r, n["object"], Reader::join(path, "object"), false);
-    s.count = r.integer(n, path, "count", std::nullopt);
-    if (!r.error && s.count < 0) r.fail(Reader::join(path, "count"), "must be >= 0");
-    if (!r.error && !n["area"].IsDefined()) r.fail(Reader::join(path, "area"), "missing");
-    if (!r.error) s.area = readShape(r, n["area"], Reader::join(path, "area"));
-    s.min_spacing_m = r.number(n, path, "min_spacing_m", 1.0);
-    const Eigen::Vector2d scale = r.vec2(n, path, "scale", Eigen::Vector2d(0.8, 1.2));
-    s.scale_min = scale.x();
-    s.scale_max = scale.y();
-    s.path_clearance_m = r.number(n, path, "path_clearance_m", 0.0);
-    s.start_clearance_m = r.number(n, path, "start_clearance_m", 3.0);
-    sc.scatter.push_back(s);
-  });
-  if (!r.error) {
-    const YAML::Node s = root["start"];
-    if (!s.IsDefined()) {
-      r.fail("start", "missing");
-    } else {
-      r.onlyKeys(s, "start", {"position", "yaw_deg"});
-      sc.start_map = r.vec2(s, "start", "position", std::nullopt);
-      sc.start_yaw_deg = r.number(s, "start", "yaw_deg", 0.0);
-    }
-  }
-  if (!r.error) {
-    const YAML::Node g = root["goal"];
-    if (!g.IsDefined()) {
-      r.fail("goal", "missing");
-    } else {
-      r.onlyKeys(g, "goal", {"position"});
-      sc.goal_map = r.vec2(g, "goal", "position", std::nullopt);
-    }
-  }
-  if (!r.error && root["lighting"].IsDefined()) {
-    sc.lighting.clear();
-    forEachItem(r, root, "lighting", [&](const YAML::Node& n, const std::string& path) {
-      LightingKey k;
-      r.onlyKeys(n, path, {"time_s", "sun_elevation_deg", "sun_azimuth_deg", "exposure"});
-      k.time_s = r.number(n, path, "time_s", std::nullopt);
-      k.sun_elevation_deg = r.number(n, path, "sun_elevation_deg", std::nullopt);
-      k.sun_azimuth_deg = r.number(n, path, "sun_azimuth_deg", std::nullopt);
-      k.exposure = r.positive(n, path, "exposure", 1.0);
-      sc.lighting.push_back(k);
-    });
-  }
-  if (r.error) return makeError(source_name + ": " + *r.error);
+  readScenario(*reader, sc);
+  if (Status st = reader->finish(); !st.ok()) return st.error();
   if (Status st = sc.validate(); !st.ok()) return makeError(source_name + ": " + st.error().message);
   return sc;
 }

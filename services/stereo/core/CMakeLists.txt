@@ -1,5 +1,5 @@
 # farsight::stereo_core: disparity, point cloud and ground plane for one
-# stereo head. Pure algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
+# stereo head. Pure algorithms: OpenCV, Eigen, farsight::config (YAML); no DDS header.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ximgproc)
 
 farsight_add_library(stereo_core
@@ -12,7 +12,7 @@ farsight_add_library(stereo_core
     stereo_config.cpp
     stereo_head.cpp
   PUBLIC_DEPS
-    farsight::core Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d yaml-cpp
+    farsight::core farsight::config Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
   PRIVATE_DEPS
     opencv_imgcodecs opencv_ximgproc)
 

@@ -1,7 +1,5 @@
 #include "services/stereo/core/stereo_pipeline.hpp"
 
-#include "services/stereo/core/yaml_read.hpp"
-
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -9,13 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <optional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc.hpp>
-#include <yaml-cpp/yaml.h>
 
 namespace farsight::stereo {
 namespace {
@@ -349,141 +345,6 @@ Status StereoPipelineConfig::validate() const {
   }
   if (!finite(median.sigma) || median.sigma <= 0.0) return makeError("median.sigma: must be > 0");
   return okStatus();
-}
-
-// ---------------------------------------------------------------- YAML
-
-using detail::checkKeys;
-using detail::readEnum;
-using detail::readScalar;
-
-Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node) {
-  StereoCalibration c;
-  FARSIGHT_TRY(checkKeys(node, "", {"fx", "fy", "cx", "cy", "baseline", "doffs", "min_disparity", "max_disparity"}));
-  for (const char* required : {"fx", "fy", "cx", "cy", "baseline", "max_disparity"}) {
-    if (!node[required]) return makeError(std::string(required) + ": missing");
-  }
-  FARSIGHT_TRY(readScalar(node, "fx", "", c.fx_px));
-  FARSIGHT_TRY(readScalar(node, "fy", "", c.fy_px));
-  FARSIGHT_TRY(readScalar(node, "cx", "", c.cx_px));
-  FARSIGHT_TRY(readScalar(node, "cy", "", c.cy_px));
-  FARSIGHT_TRY(readScalar(node, "baseline", "", c.baseline_m));
-  FARSIGHT_TRY(readScalar(node, "doffs", "", c.doffs_px));
-  FARSIGHT_TRY(readScalar(node, "min_disparity", "", c.min_disparity_px));
-  FARSIGHT_TRY(readScalar(node, "max_disparity", "", c.max_disparity_px));
-  FARSIGHT_TRY(c.validate());
-  return c;
-}
-
-Result<StereoCalibration> loadCalibrationFile(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return makeError("calibration file '" + path + "': " + e.what());
-  }
-  auto calib = calibrationFromYaml(node);
-  if (!calib) return makeError("calibration file '" + path + "': " + calib.error().message);
-  return calib;
-}
-
-Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& root, StereoPipelineConfig c) {
-  if (!root || root.IsNull()) return c;
-  FARSIGHT_TRY(checkKeys(root, "", {"preset", "sgbm", "lr_check", "speckle", "hole_fill", "median"}));
-  if (root["preset"]) {
-    std::string preset;
-    FARSIGHT_TRY(readScalar(root, "preset", "", preset));
-    if (preset == "quality") {
-      c = StereoPipelineConfig::quality();
-    } else if (preset == "accurate") {
-      c = StereoPipelineConfig::accurate();
-    } else if (preset == "default") {
-      c = StereoPipelineConfig{};
-    } else {
-      return makeError("preset: unknown value '" + preset + "' (one of default, accurate, quality)");
-    }
-  }
-  if (const YAML::Node n = root["sgbm"]) {
-    const std::string p = "sgbm.";
-    FARSIGHT_TRY(checkKeys(n, p, {"mode", "block_size", "p1_per_pixel", "p2_per_pixel", "uniqueness_ratio",
-                                  "speckle_window_size", "speckle_range", "disp12_max_diff", "pre_filter_cap",
-                                  "use_colour", "recover_left_border"}));
-    FARSIGHT_TRY(readEnum(n, "mode", p,
-                          std::map<std::string, SgbmMode>{{"sgbm", SgbmMode::kSgbm},
-                                                          {"hh", SgbmMode::kHh},
-                                                          {"sgbm_3way", SgbmMode::kSgbm3Way},
-                                                          {"hh4", SgbmMode::kHh4}},
-                          c.sgbm.mode));
-    FARSIGHT_TRY(readScalar(n, "block_size", p, c.sgbm.block_size));
-    FARSIGHT_TRY(readScalar(n, "p1_per_pixel", p, c.sgbm.p1_per_pixel));
-    FARSIGHT_TRY(readScalar(n, "p2_per_pixel", p, c.sgbm.p2_per_pixel));
-    FARSIGHT_TRY(readScalar(n, "uniqueness_ratio", p, c.sgbm.uniqueness_ratio));
-    FARSIGHT_TRY(readScalar(n, "speckle_window_size", p, c.sgbm.speckle_window_size));
-    FARSIGHT_TRY(readScalar(n, "speckle_range", p, c.sgbm.speckle_range));
-    FARSIGHT_TRY(readScalar(n, "disp12_max_diff", p, c.sgbm.disp12_max_diff));
-    FARSIGHT_TRY(readScalar(n, "pre_filter_cap", p, c.sgbm.pre_filter_cap));
-    FARSIGHT_TRY(readScalar(n, "use_colour", p, c.sgbm.use_colour));
-    FARSIGHT_TRY(readScalar(n, "recover_left_border", p, c.sgbm.recover_left_border));
-  }
-  if (const YAML::Node n = root["lr_check"]) {
-    const std::string p = "lr_check.";
-    FARSIGHT_TRY(checkKeys(n, p, {"enabled", "max_diff_px"}));
-    FARSIGHT_TRY(readScalar(n, "enabled", p, c.lr_check.enabled));
-    FARSIGHT_TRY(readScalar(n, "max_diff_px", p, c.lr_check.max_diff_px));
-  }
-  if (const YAML::Node n = root["speckle"]) {
-    const std::string p = "speckle.";
-    FARSIGHT_TRY(checkKeys(n, p, {"enabled", "max_size_px", "max_diff_px"}));
-    FARSIGHT_TRY(readScalar(n, "enabled", p, c.speckle.enabled));
-    FARSIGHT_TRY(readScalar(n, "max_size_px", p, c.speckle.max_size_px));
-    FARSIGHT_TRY(readScalar(n, "max_diff_px", p, c.speckle.max_diff_px));
-  }
-  if (const YAML::Node n = root["hole_fill"]) {
-    const std::string p = "hole_fill.";
-    FARSIGHT_TRY(checkKeys(n, p, {"method", "rank", "occlusion_slack_px", "wls_lambda", "wls_sigma_color"}));
-    FARSIGHT_TRY(readEnum(n, "method", p,
-                          std::map<std::string, HoleFillMethod>{{"none", HoleFillMethod::kNone},
-                                                                {"background", HoleFillMethod::kBackground},
-                                                                {"directional", HoleFillMethod::kDirectional},
-                                                                {"wls", HoleFillMethod::kWls}},
-                          c.hole_fill.method));
-    FARSIGHT_TRY(readScalar(n, "rank", p, c.hole_fill.rank));
-    FARSIGHT_TRY(readScalar(n, "occlusion_slack_px", p, c.hole_fill.occlusion_slack_px));
-    FARSIGHT_TRY(readScalar(n, "wls_lambda", p, c.hole_fill.wls_lambda));
-    FARSIGHT_TRY(readScalar(n, "wls_sigma_color", p, c.hole_fill.wls_sigma_color));
-  }
-  if (const YAML::Node n = root["median"]) {
-    const std::string p = "median.";
-    FARSIGHT_TRY(checkKeys(n, p, {"method", "radius_px", "sigma", "only_filled", "edge_threshold_px", "dilate_px",
-                                  "window_step_px", "filled_weight"}));
-    FARSIGHT_TRY(readEnum(n, "method", p,
-                          std::map<std::string, MedianMethod>{{"none", MedianMethod::kNone},
-                                                              {"median", MedianMethod::kMedian},
-                                                              {"weighted", MedianMethod::kWeighted},
-                                                              {"sparse_weighted", MedianMethod::kSparseWeighted}},
-                          c.median.method));
-    FARSIGHT_TRY(readScalar(n, "radius_px", p, c.median.radius_px));
-    FARSIGHT_TRY(readScalar(n, "sigma", p, c.median.sigma));
-    FARSIGHT_TRY(readScalar(n, "only_filled", p, c.median.only_filled));
-    FARSIGHT_TRY(readScalar(n, "edge_threshold_px", p, c.median.edge_threshold_px));
-    FARSIGHT_TRY(readScalar(n, "dilate_px", p, c.median.dilate_px));
-    FARSIGHT_TRY(readScalar(n, "window_step_px", p, c.median.window_step_px));
-    FARSIGHT_TRY(readScalar(n, "filled_weight", p, c.median.filled_weight));
-  }
-  FARSIGHT_TRY(c.validate());
-  return c;
-}
-
-Result<StereoPipelineConfig> loadPipelineConfigFile(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    return makeError("stereo config '" + path + "': " + e.what());
-  }
-  auto config = pipelineConfigFromYaml(node);
-  if (!config) return makeError("stereo config '" + path + "': " + config.error().message);
-  return config;
 }
 
 // ---------------------------------------------------------------- pipeline

@@ -15,10 +15,6 @@
 
 #include "common/core/result.hpp"
 
-namespace YAML {
-class Node;
-}
-
 namespace farsight::stereo {
 
 inline constexpr float kInvalidDisparity = std::numeric_limits<float>::infinity();
@@ -39,11 +35,6 @@ struct StereoCalibration {
   // Rejects NaN / non-positive focal lengths, baseline <= 0, empty ranges.
   Status validate() const;
 };
-
-// Reads fx, fy, cx, cy, baseline [m], optional doffs, min_disparity,
-// max_disparity from a YAML map; errors name the key.
-Result<StereoCalibration> calibrationFromYaml(const YAML::Node& node);
-Result<StereoCalibration> loadCalibrationFile(const std::string& path);
 
 enum class SgbmMode { kSgbm, kHh, kSgbm3Way, kHh4 };
 enum class HoleFillMethod { kNone, kBackground, kDirectional, kWls };
@@ -122,7 +113,7 @@ struct StereoPipelineConfig {
     double filled_weight = 1.0;  // kSparseWeighted: vote weight of hole-filled pixels, [0, 1]
   } median;
 
-  // Presets (YAML `preset:`). accurate: the weighted median samples every
+  // Presets (YAML `preset:`, read by readPipelineConfig in stereo_config.hpp). accurate: the weighted median samples every
   // row/column of its window (mean bad-2 1.67 % vs 1.74 %, about 3x the
   // median's cost). quality: ximgproc weighted median over every pixel
   // (radius 4, sigma 25): several times slower and, on Middlebury, no more
@@ -133,12 +124,6 @@ struct StereoPipelineConfig {
   // Error names the field, e.g. "sgbm.block_size: must be odd and in [1, 11]".
   Status validate() const;
 };
-
-// Overrides fields present in `node` (optional `preset: default|accurate|quality`
-// applied first, then nested maps sgbm, lr_check, speckle, hole_fill, median). Unknown keys are errors so typos do not pass silently.
-Result<StereoPipelineConfig> pipelineConfigFromYaml(const YAML::Node& node,
-                                                    StereoPipelineConfig base = {});
-Result<StereoPipelineConfig> loadPipelineConfigFile(const std::string& path);
 
 // Per-stage wall time of the last compute() call [ms].
 struct StageTimings {

@@ -39,14 +39,11 @@ void StereoServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("pair_tolerance_s", pair_tolerance_s, 0.0, 1.0);
   c.readInRange("min_depth_m", min_depth_m, 0.05, 100.0);
   c.read("T_base_camera", T_base_camera);
-  if (const YAML::Node node = c.subtree("core"); node) {
-    auto parsed = stereoCoreConfigFromYaml(node);
-    if (parsed) core = *parsed;
-    else c.fail("core", parsed.error().message);
-  }
+  // A `core:` section starts from the core's own defaults (see defaultCore()).
+  if (c.has("core")) core = StereoCoreConfig{};
+  readStereoCoreConfig(c.section("core"), core);  // errors name "core.disparity.sgbm.block_size"
   if (head.empty()) c.fail("head", "must not be empty");
   if (!T_base_camera.empty() && T_base_camera.size() != 6) c.fail("T_base_camera", "must be [x, y, z, roll, pitch, yaw]");
-  if (Status s = core.validate(); !s) c.fail("core", s.error().message);
 }
 
 void StereoService::addOptions(CLI::App& app) {

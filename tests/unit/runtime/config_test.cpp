@@ -48,6 +48,8 @@ TEST(ConfigReader, PresentKeysOverwrite) {
   ASSERT_TRUE(config.ok());
   SgbmConfig sgbm;
   sgbm.read(config->section("sgbm"));
+  std::vector<int> sizes;
+  EXPECT_TRUE(config->section("sgbm").read("sizes", sizes));
   EXPECT_EQ(sgbm.block_size, 7);
   EXPECT_DOUBLE_EQ(sgbm.baseline_m, 0.12);
   EXPECT_FALSE(sgbm.wls);
@@ -64,6 +66,13 @@ TEST(ConfigReader, EveryMistakeNamesItsKey) {
   ASSERT_TRUE(config.ok());
   SgbmConfig sgbm;
   sgbm.read(config->section("sgbm"));
+  // read() says whether it set the value.
+  int block_size = 0;
+  double absent = 0.0;
+  std::vector<int> sizes;
+  EXPECT_FALSE(config->section("sgbm").read("block_size", block_size));
+  EXPECT_FALSE(config->section("sgbm").read("absent", absent));
+  EXPECT_FALSE(config->section("sgbm").read("sizes", sizes));
   const Status s = config->finish();
   ASSERT_FALSE(s.ok());
   const std::string& m = s.error().message;

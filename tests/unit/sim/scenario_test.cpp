@@ -90,7 +90,8 @@ TEST(sim_scenario, ValidParses) {
 TEST(sim_scenario, MalformedYamlNamesTheFile) {
   auto r = parseScenario("name: [unclosed\nseed: 1\n", "test.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("test.yaml: YAML syntax error"), std::string::npos) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind("test.yaml:", 0), 0U) << r.error().message;  // "test.yaml:<line>: ..."
+  EXPECT_NE(r.error().message.find(": invalid YAML: "), std::string::npos) << r.error().message;
 }
 
 TEST(sim_scenario, MissingKeysAreNamed) {
@@ -105,15 +106,88 @@ TEST(sim_scenario, MissingKeysAreNamed) {
 TEST(sim_scenario, BadValuesAreNamed) {
   expectError(replaced("radius_m: 0.6", "radius_m: -1"), "objects[0].radius_m: must be > 0");
   expectError(replaced("radius_m: 2", "radius_m: two"), "regions[0].radius_m: expected a number");
-  expectError(replaced("terrain: soil", "terrain: lava"), "regions[0].terrain: unknown terrain 'lava'");
-  expectError(replaced("type: hay_bale", "type: boulder"), "objects[0].type: unknown object type");
+  expectError(replaced("terrain: soil", "terrain: lava"),
+              "regions[0].terrain: unknown value 'lava' (one of gravel, soil, grass, sand, mud, tall_grass)");
+  expectError(replaced("type: hay_bale", "type: boulder"),
+              "objects[0].type: unknown value 'boulder' (one of rock, hay_bale, tree, bush, fence)");
   expectError(replaced("seed: 3", "seed: -4"), "seed: expected a non-negative integer");
   expectError(replaced("{time_s: 10,", "{time_s: 0,"), "lighting[1].time_s: must increase");
   expectError(replaced("goal: {position: [20, 0]}", "goal: {position: [200, 0]}"), "goal.position: outside bounds");
-  expectError(replaced("shape: circle", "shape: hexagon"), "regions[0].shape: unknown shape");
+  expectError(replaced("shape: circle", "shape: hexagon"), "regions[0].shape: unknown value 'hexagon' (one of circle, rect, path)");
   expectError(replaced("roughness_m: 0.05", "roughness_m: 0.05, colour: red"), "terrain.colour: unknown key");
   expectError(replaced("goal: {position: [20, 0]}", "goal: {position: [20]}"), "goal.position: expected [x, y]");
   expectError(replaced("radius_m: 2}", "radius_m: 2, radius: 3}"), "regions[0].radius: unknown key");
+}
+
+// finish() lists one problem per line, indented by two spaces: a whole line
+// must match, so a path missing its prefix does not pass.
+void expectLine(const std::string& yaml, const std::string& line) {
+  auto r = parseScenario(yaml, "test.yaml");
+  ASSERT_FALSE(r.ok()) << "expected the line '" << line << "'";
+  EXPECT_NE((r.error().message + "\n").find("\n  " + line + "\n"), std::string::npos) << r.error().message;
+  EXPECT_EQ(r.error().message.rfind("test.yaml: invalid configuration\n", 0), 0U) << r.error().message;
+}
+
+TEST(sim_scenario, UnknownKeysAreNamedWithTheirPath) {
+  expectLine(replaced("radius_m: 0.6}", "radius_m: 0.6, colour: red}"), "objects[0].colour: unknown key");
+  // A key of another kind of object is unknown too (a hay bale has no size_m).
+  expectLine(replaced("radius_m: 0.6}", "radius_m: 0.6, size_m: [1, 1, 1]}"), "objects[0].size_m: unknown key");
+  expectLine(replaced("roughness_m: 0.05}", "roughness_m: 0.05, features: [{type: hill, center: [1, 1], "
+                                            "radius_m: 3, height_m: 1, sigma: 2}]}"),
+             "terrain.features[0].sigma: unknown key");
+  expectLine(replaced("name: t\n", "name: t\nauthor: me\n"), "author: unknown key");
+  expectLine(replaced("goal: {position: [20, 0]}", "goal: {position: [20, 0], yaw_deg: 3}"), "goal.yaw_deg: unknown key");
+}
+
+TEST(sim_scenario, WrongTypesAreNamed) {
+  expectLine(replaced("radius_m: 0.6}", "radius_m: 0.6, standing: sometimes}"),
+             "objects[0].standing: expected true or false, got 'sometimes'");
+  expectLine(replaced("seed: 3", "seed: 1.5"), "seed: expected a non-negative integer, got '1.5'");
+  expectLine(replaced("radius_m: 2}", "radius_m: [2]}"), "regions[0].radius_m: expected a number, got a list");
+  expectLine(replaced("radius_m: 2}", "radius_m: .nan}"), "regions[0].radius_m: must be finite");
+  expectLine(replaced("{terrain: soil, shape: circle, center: [5, 0], radius_m: 2}",
+                      "{terrain: gravel, shape: path, width_m: 2, points: [[0, 0], [1, 1, 1]]}"),
+             "regions[0].points[1]: expected [x, y]");
+  expectLine(replaced("{time_s: 0,", "{time_s: now,"), "lighting[0].time_s: expected a number, got 'now'");
+  expectLine(replaced("lighting:\n  - {time_s: 0", "lighting:\n  - 4\n  - {time_s: 0"),
+             "lighting[0]: expected a mapping of keys to values, got '4'");
+}
+
+TEST(sim_scenario, UnknownChoicesListTheChoices) {
+  expectLine(replaced("terrain: {base: grass", "terrain: {base: snow"),
+             "terrain.base: unknown value 'snow' (one of gravel, soil, grass, sand, mud, tall_grass)");
+  expectLine(replaced("roughness_m: 0.05}", "roughness_m: 0.05, features: [{type: crater}]}"),
+             "terrain.features[0].type: unknown value 'crater' (one of plane, hill, ditch, rough, ramp)");
+  expectLine(replaced("objects:", "scatter:\n  - {object: {type: stone}, count: 3, area: {shape: circle, "
+                                  "center: [0, 0], radius_m: 5}}\nobjects:"),
+             "scatter[0].object.type: unknown value 'stone' (one of rock, hay_bale, tree, bush, fence)");
+}
+
+TEST(sim_scenario, NestedRecordsNameTheWholePath) {
+  const std::string scatter =
+      "scatter:\n"
+      "  - object: {type: bush, radius_m: -1}\n"
+      "    count: 3\n"
+      "    area: {shape: rect, center: [0, 0], size_m: [4, 0]}\n"
+      "  - object: {type: rock}\n"
+      "    count: 2\n"
+      "    area: {shape: circle, center: [0, 0]}\n"
+      "objects:";
+  const std::string yaml = replaced("objects:", scatter);
+  expectLine(yaml, "scatter[0].object.radius_m: must be > 0");
+  expectLine(yaml, "scatter[0].area.size_m: must be > 0");
+  expectLine(yaml, "scatter[1].area.radius_m: missing");
+  expectLine(replaced("objects:", "scatter:\n  - {count: 2, area: {shape: circle, center: [0, 0], radius_m: 1}}\nobjects:"),
+             "scatter[0].object: missing");
+}
+
+TEST(sim_scenario, EveryProblemIsReportedAtOnce) {
+  std::string yaml = replaced("seed: 3\n", "");
+  yaml.replace(yaml.find("radius_m: 2}"), 12, "radius_m: 2, radiu: 3}");
+  yaml.replace(yaml.find("position: [8, 0]"), 16, "position: [8]");
+  expectLine(yaml, "seed: missing");
+  expectLine(yaml, "objects[0].position: expected [x, y]");
+  expectLine(yaml, "regions[0].radiu: unknown key");
 }
 
 TEST(sim_scenario, MissingFileIsAnError) {

@@ -9,7 +9,7 @@ farsight_add_test(stereo_core_test
     stereo_config_test.cpp
     stereo_head_test.cpp
     middlebury_accuracy_test.cpp
-  DEPS farsight::stereo_core yaml-cpp
+  DEPS farsight::stereo_core
   LABELS unit stereo
   TIMEOUT 300)
 

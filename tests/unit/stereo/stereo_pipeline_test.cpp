@@ -1,13 +1,12 @@
-// StereoPipeline: config / calibration validation, YAML errors naming the
-// key, bad input rejected with a reason, and a synthetic constant-disparity
-// pair recovered.
+// StereoPipeline: config / calibration validation, bad input rejected with a
+// reason, and a synthetic constant-disparity pair recovered. Reading the
+// config from YAML: stereo_config_test.cpp.
 
 #include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "services/stereo/core/stereo_pipeline.hpp"
 
@@ -144,63 +143,6 @@ TEST(StereoPipelineConfigTest, ValidateNamesField) {
   c.hole_fill.rank = 8;
   EXPECT_NE(c.validate().error().message.find("hole_fill.rank"), std::string::npos);
   EXPECT_FALSE(StereoPipeline::create(c).ok());
-}
-
-TEST(StereoPipelineConfigTest, YamlOverridesAndErrorsNameTheKey) {
-  auto c = pipelineConfigFromYaml(YAML::Load(R"(
-sgbm: {mode: hh, block_size: 5, use_colour: true}
-lr_check: {enabled: true, max_diff_px: 1.5}
-hole_fill: {method: wls, wls_lambda: 4000}
-median: {method: weighted, radius_px: 6, sigma: 10})"));
-  ASSERT_TRUE(c.ok()) << c.error().message;
-  EXPECT_EQ(c->sgbm.mode, SgbmMode::kHh);
-  EXPECT_EQ(c->sgbm.block_size, 5);
-  EXPECT_TRUE(c->sgbm.use_colour);
-  EXPECT_TRUE(c->lr_check.enabled);
-  EXPECT_EQ(c->hole_fill.method, HoleFillMethod::kWls);
-  EXPECT_DOUBLE_EQ(c->hole_fill.wls_lambda, 4000.0);
-  EXPECT_EQ(c->median.radius_px, 6);
-  EXPECT_EQ(c->sgbm.uniqueness_ratio, StereoPipelineConfig{}.sgbm.uniqueness_ratio);  // untouched default
-
-  auto preset = pipelineConfigFromYaml(YAML::Load("preset: quality"));
-  ASSERT_TRUE(preset.ok());
-  EXPECT_EQ(preset->median.method, MedianMethod::kWeighted);
-
-  auto err = [](const char* text) {
-    auto r = pipelineConfigFromYaml(YAML::Load(text));
-    return r.ok() ? std::string("<ok>") : r.error().message;
-  };
-  EXPECT_NE(err("sgbm: {block_size: two}").find("sgbm.block_size"), std::string::npos);
-  EXPECT_NE(err("sgbm: {blocksize: 3}").find("sgbm.blocksize: unknown key"), std::string::npos);
-  EXPECT_NE(err("sgbm: {block_size: 4}").find("sgbm.block_size"), std::string::npos);
-  EXPECT_NE(err("median: {method: mean}").find("median.method: unknown value 'mean'"), std::string::npos);
-  EXPECT_NE(err("hole_fill: {method: magic}").find("hole_fill.method"), std::string::npos);
-  EXPECT_NE(err("wls: {}").find("wls: unknown key"), std::string::npos);
-  EXPECT_NE(err("preset: turbo").find("preset: unknown value"), std::string::npos);
-  auto accurate = pipelineConfigFromYaml(YAML::Load("preset: accurate"));
-  ASSERT_TRUE(accurate.ok());
-  EXPECT_EQ(accurate->median.window_step_px, 1);
-  EXPECT_EQ(StereoPipelineConfig{}.median.window_step_px, 2);
-}
-
-TEST(StereoCalibrationTest, YamlRequiredKeysAndValidation) {
-  auto c = calibrationFromYaml(
-      YAML::Load("{fx: 400, fy: 401, cx: 160, cy: 120, baseline: 0.11, doffs: 2, max_disparity: 63}"));
-  ASSERT_TRUE(c.ok()) << c.error().message;
-  EXPECT_DOUBLE_EQ(c->fy_px, 401.0);
-  EXPECT_DOUBLE_EQ(c->doffs_px, 2.0);
-  EXPECT_EQ(c->min_disparity_px, 0);
-  auto missing = calibrationFromYaml(YAML::Load("{fx: 400, fy: 401, cx: 160, cy: 120, max_disparity: 63}"));
-  ASSERT_FALSE(missing.ok());
-  EXPECT_NE(missing.error().message.find("baseline: missing"), std::string::npos);
-  auto negative =
-      calibrationFromYaml(YAML::Load("{fx: 400, fy: 401, cx: 160, cy: 120, baseline: -1, max_disparity: 63}"));
-  ASSERT_FALSE(negative.ok());
-  EXPECT_NE(negative.error().message.find("baseline"), std::string::npos);
-  auto nan = calibrationFromYaml(YAML::Load("{fx: .nan, fy: 401, cx: 160, cy: 120, baseline: 1, max_disparity: 63}"));
-  ASSERT_FALSE(nan.ok());
-  EXPECT_NE(nan.error().message.find("fx"), std::string::npos);
-  EXPECT_FALSE(loadCalibrationFile("/nonexistent/calib.yaml").ok());
 }
 
 TEST(PlainSgbmTest, RunsOnTheSamePair) {
