@@ -200,7 +200,19 @@ bool ConfigReader::read(const std::string& key, T& value) const {
   state_->visited.insert(full);
   std::string expected;
   if (!convert(child, value, expected)) {
-    state_->errors.push_back(full + ": expected " + expected + ", got " + describeValue(child));
+    std::string got = describeValue(child);
+    if constexpr (detail::IsVector<T>::value) {
+      // Name the first bad item rather than "got a list" for a list.
+      for (std::size_t i = 0; child.IsSequence() && i < child.size(); ++i) {
+        typename T::value_type item{};
+        std::string ignored;
+        if (!convert(child[i], item, ignored)) {
+          got = describeValue(child[i]) + " at [" + std::to_string(i) + "]";
+          break;
+        }
+      }
+    }
+    state_->errors.push_back(full + ": expected " + expected + ", got " + got);
     return false;
   }
   return true;

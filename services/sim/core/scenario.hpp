@@ -122,8 +122,13 @@ struct Scenario {
   Status validate() const;
 };
 
-// Parses a scenario; errors name the YAML key, e.g.
-// "culdesac.yaml: objects[2].radius_m: must be > 0".
+// Parses a scenario (read with config::ConfigReader). All problems of the
+// file come in one error, a line each naming the full key:
+//   "culdesac.yaml: invalid configuration\n  objects[2].radius_m: must be > 0\n
+//    objects[3].type: unknown value 'stone' (one of rock, hay_bale, tree, bush, fence)"
+// Keys the schema does not have for that record (a typo, or a key of another
+// kind such as size_m on a bush) are errors too. A file that reads cleanly is
+// then validated: "culdesac.yaml: lighting[1].time_s: must increase".
 Result<Scenario> parseScenario(const std::string& yaml_text, const std::string& source_name);
 Result<Scenario> loadScenario(const std::string& path);
 

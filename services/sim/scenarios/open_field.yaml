@@ -1,5 +1,5 @@
 # Open field: a LAGR-style start-to-goal course over mostly open grass.
-# Schema (every scenario):
+# Schema (every scenario; a key not listed for a record is an error):
 #   name, seed               scenario name (file stem) and world seed (uint)
 #   description              free text
 #   bounds: {min, max}       map-frame extent [m]; the ground continues flat-ish outside
@@ -19,7 +19,7 @@
 #     rock {size_m: [x, y, z]}   hay_bale {radius_m, length_m, standing}
 #     tree {height_m, trunk_radius_m, canopy_radius_m}   bush {radius_m, height_m, variant}
 #     fence {end, height_m}
-#   scatter: list of {object: <object without position>, count, area: <shape>,
+#   scatter: list of {object: <object without position (or a fence's end)>, count, area: <shape>,
 #                     min_spacing_m, scale: [min, max], path_clearance_m, start_clearance_m}
 #   start: {position, yaw_deg}   goal: {position}
 #   lighting: list of {time_s, sun_elevation_deg, sun_azimuth_deg, exposure}, interpolated

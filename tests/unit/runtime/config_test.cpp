@@ -79,7 +79,7 @@ TEST(ConfigReader, EveryMistakeNamesItsKey) {
   EXPECT_NE(m.find("sgbm.block_size: expected an integer, got 'five'"), std::string::npos) << m;
   EXPECT_NE(m.find("sgbm.baseline_m: expected a number"), std::string::npos) << m;
   EXPECT_NE(m.find("sgbm.wls: expected true or false, got 'maybe'"), std::string::npos) << m;
-  EXPECT_NE(m.find("sgbm.sizes: expected a list, each item an integer"), std::string::npos) << m;
+  EXPECT_NE(m.find("sgbm.sizes: expected a list, each item an integer, got 'x' at [1]"), std::string::npos) << m;
   EXPECT_NE(m.find("sgbm.blok_size: unknown key"), std::string::npos) << m;
   EXPECT_NE(m.find("unknown_section: unknown key"), std::string::npos) << m;
   // A value that failed to parse keeps its default.

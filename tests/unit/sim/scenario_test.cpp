@@ -149,6 +149,8 @@ TEST(sim_scenario, WrongTypesAreNamed) {
                       "{terrain: gravel, shape: path, width_m: 2, points: [[0, 0], [1, 1, 1]]}"),
              "regions[0].points[1]: expected [x, y]");
   expectLine(replaced("{time_s: 0,", "{time_s: now,"), "lighting[0].time_s: expected a number, got 'now'");
+  expectLine(replaced("position: [8, 0]", "position: [8, east]"),
+             "objects[0].position: expected a list, each item a number, got 'east' at [1]");
   expectLine(replaced("lighting:\n  - {time_s: 0", "lighting:\n  - 4\n  - {time_s: 0"),
              "lighting[0]: expected a mapping of keys to values, got '4'");
 }

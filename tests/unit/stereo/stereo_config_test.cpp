@@ -83,7 +83,7 @@ TEST(StereoCoreConfigTest, ErrorsNameTheKeyPath) {
   EXPECT_TRUE(hasLine(errorOf("ground_plane: {wedge: {control_point: [1, 2]}}"),
                       "ground_plane.wedge.control_point: must be [x, y, z] in metres"));
   EXPECT_TRUE(hasLine(errorOf("ground_plane: {wedge: {control_point: [1, a, 2]}}"),
-                      "ground_plane.wedge.control_point: expected a list, each item a number, got a list"));
+                      "ground_plane.wedge.control_point: expected a list, each item a number, got 'a' at [1]"));
   EXPECT_TRUE(hasLine(errorOf("ground_plane: {hough: {height_step_m: 0}}"),
                       "ground_plane.hough.height_step_m: must be > 0"));
   EXPECT_TRUE(hasLine(errorOf("stereo: {}"), "stereo: unknown key"));
