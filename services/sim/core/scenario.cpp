@@ -125,19 +125,22 @@ void readRequiredSection(const ConfigReader& c, const char* key, Fn&& read) {
 // One key of a record of type S, as a table entry: required, or set to a
 // default first (the defaults differ by kind: a tree is 7 m high, a bush 1 m).
 template <typename S>
-using Field = std::function<void(const ConfigReader&, S&)>;
+struct Field {
+  const char* key;
+  std::function<void(const ConfigReader&, S&)> read;
+};
 
 template <Check kCheck = Check::kAny, typename S, typename V>
 Field<S> required(const char* key, V S::*member) {
-  return [key, member](const ConfigReader& c, S& s) { readRequired<kCheck>(c, key, s.*member); };
+  return {key, [key, member](const ConfigReader& c, S& s) { readRequired<kCheck>(c, key, s.*member); }};
 }
 
 template <Check kCheck = Check::kAny, typename S, typename V>
 Field<S> defaulted(const char* key, V S::*member, std::type_identity_t<V> fallback) {
-  return [key, member, fallback](const ConfigReader& c, S& s) {
-    s.*member = fallback;
-    readOptional<kCheck>(c, key, s.*member);
-  };
+  return {key, [key, member, fallback](const ConfigReader& c, S& s) {
+            s.*member = fallback;
+            readOptional<kCheck>(c, key, s.*member);
+          }};
 }
 
 // One value of a record's tag key ("type: hill") and the keys that kind has.
@@ -160,9 +163,16 @@ bool readKind(const ConfigReader& c, const char* tag, E S::*kind, const std::vec
   std::vector<std::pair<std::string, std::size_t>> names;
   for (std::size_t i = 0; i < kinds.size(); ++i) names.emplace_back(kinds[i].name, i);
   std::size_t index = 0;
-  if (!c.readChoice(tag, index, names)) return false;
+  if (!c.readChoice(tag, index, names)) {
+    // The kind is unknown, so its keys cannot be checked: the tag's error is
+    // the one to fix, not "unknown key" for each key some known kind has.
+    for (const auto& k : kinds) {
+      for (const Field<S>& field : k.fields) c.subtree(field.key);
+    }
+    return false;
+  }
   s.*kind = kinds[index].value;
-  for (const Field<S>& field : kinds[index].fields) field(c, s);
+  for (const Field<S>& field : kinds[index].fields) field.read(c, s);
   return true;
 }
 
@@ -216,11 +226,20 @@ const std::vector<KindSpec<Shape, Shape::Kind>>& shapeKinds() {
   return kinds;
 }
 
-// Common to every object: position (placed objects only) and yaw_deg; a
-// placed fence also has `end` (a scattered one runs along its yaw).
-const std::vector<KindSpec<ObjectSpec, ObjectType>>& objectKinds() {
+// Common to every object: position (placed objects only) and yaw_deg. A
+// placed fence also has `end`; a scattered one (a template, `placed` false)
+// runs along its random yaw instead.
+std::vector<KindSpec<ObjectSpec, ObjectType>> makeObjectKinds(bool placed) {
   using O = ObjectSpec;
-  static const std::vector<KindSpec<O, ObjectType>> kinds{
+  std::vector<Field<O>> fence{defaulted<kPositive>("height_m", &O::height_m, 1.2)};
+  if (placed) {
+    fence.push_back({"end", [](const ConfigReader& c, O& o) {  // position is read before the kind's keys
+                       if (readRequired(c, "end", o.end_map) && (o.end_map - o.position_map).norm() < 0.1) {
+                         c.fail("end", "must be at least 0.1 m from position");
+                       }
+                     }});
+  }
+  return {
       {"rock", ObjectType::Rock, {defaulted<kPositive>("size_m", &O::size_m, Eigen::Vector3d(0.6, 0.5, 0.4))}},
       {"hay_bale",
        ObjectType::HayBale,
@@ -235,9 +254,14 @@ const std::vector<KindSpec<ObjectSpec, ObjectType>>& objectKinds() {
        ObjectType::Bush,
        {defaulted<kPositive>("radius_m", &O::radius_m, 0.7), defaulted<kPositive>("height_m", &O::height_m, 1.0),
         defaulted("variant", &O::variant, 0)}},
-      {"fence", ObjectType::Fence, {defaulted<kPositive>("height_m", &O::height_m, 1.2)}},
+      {"fence", ObjectType::Fence, std::move(fence)},
   };
-  return kinds;
+}
+
+const std::vector<KindSpec<ObjectSpec, ObjectType>>& objectKinds(bool placed) {
+  static const std::vector<KindSpec<ObjectSpec, ObjectType>> placed_kinds = makeObjectKinds(true);
+  static const std::vector<KindSpec<ObjectSpec, ObjectType>> template_kinds = makeObjectKinds(false);
+  return placed ? placed_kinds : template_kinds;
 }
 
 TerrainFeature readFeature(const ConfigReader& c) {
@@ -252,10 +276,7 @@ ObjectSpec readObject(const ConfigReader& c, bool placed) {
   ObjectSpec o;
   if (placed) readRequired(c, "position", o.position_map);
   readOptional(c, "yaw_deg", o.yaw_deg);
-  if (readKind(c, "type", &ObjectSpec::type, objectKinds(), o) && o.type == ObjectType::Fence && placed &&
-      readRequired(c, "end", o.end_map) && (o.end_map - o.position_map).norm() < 0.1) {
-    c.fail("end", "must be at least 0.1 m from position");
-  }
+  readKind(c, "type", &ObjectSpec::type, objectKinds(placed), o);
   return o;
 }
 
@@ -336,7 +357,7 @@ const char* toString(TerrainType type) {
 }
 
 const char* toString(ObjectType type) {
-  for (const auto& kind : objectKinds()) {
+  for (const auto& kind : objectKinds(true)) {
     if (kind.value == type) return kind.name.c_str();
   }
   return "?";

@@ -19,7 +19,7 @@ void failInvalid(const ConfigReader& c, const Status& status, const std::string&
   if (message.rfind(own_prefix, 0) == 0) message.erase(0, own_prefix.size());
   const std::size_t colon = message.find(": ");
   if (colon == std::string::npos) {
-    c.fail("validate", message);
+    c.fail("validate", message);  // every validate() here names its field; keep any other message whole
   } else {
     c.fail(message.substr(0, colon), message.substr(colon + 2));
   }

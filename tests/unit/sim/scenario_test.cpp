@@ -165,6 +165,52 @@ TEST(sim_scenario, UnknownChoicesListTheChoices) {
              "scatter[0].object.type: unknown value 'stone' (one of rock, hay_bale, tree, bush, fence)");
 }
 
+TEST(sim_scenario, AnUnknownKindIsOneError) {
+  // radius_m belongs to known kinds: not reported again; a key no kind has still is.
+  auto r = parseScenario(replaced("type: hay_bale, position: [8, 0], radius_m: 0.6",
+                                  "type: boulder, position: [8, 0], radius_m: 0.6, radiuss: 1"),
+                         "test.yaml");
+  ASSERT_FALSE(r.ok());
+  const std::string& m = r.error().message;
+  EXPECT_NE(m.find("\n  objects[0].type: unknown value 'boulder'"), std::string::npos) << m;
+  EXPECT_NE(m.find("\n  objects[0].radiuss: unknown key"), std::string::npos) << m;
+  EXPECT_EQ(m.find("objects[0].radius_m"), std::string::npos) << m;
+  EXPECT_EQ(m.find("objects[0].position"), std::string::npos) << m;
+}
+
+TEST(sim_scenario, PlacedFencesNeedAnEndTemplatesHaveNone) {
+  expectLine(replaced("type: hay_bale, position: [8, 0], radius_m: 0.6", "type: fence, position: [8, 0]"),
+             "objects[0].end: missing");
+  expectLine(replaced("type: hay_bale, position: [8, 0], radius_m: 0.6", "type: fence, position: [8, 0], end: [8, 0.05]"),
+             "objects[0].end: must be at least 0.1 m from position");
+  expectLine(replaced("objects:", "scatter:\n  - {object: {type: fence, end: [1, 1]}, count: 2, "
+                                  "area: {shape: circle, center: [0, 0], radius_m: 5}}\nobjects:"),
+             "scatter[0].object.end: unknown key");
+  auto fence = parseScenario(replaced("type: hay_bale, position: [8, 0], radius_m: 0.6",
+                                      "type: fence, position: [8, 0], end: [8, 4]"),
+                             "test.yaml");
+  ASSERT_TRUE(fence.ok()) << fence.error().message;
+  EXPECT_TRUE(fence->objects[0].end_map.isApprox(Eigen::Vector2d(8, 4)));
+  EXPECT_DOUBLE_EQ(fence->objects[0].height_m, 1.2);  // the fence's own default
+}
+
+TEST(sim_scenario, KindsGetTheirOwnDefaults) {
+  auto r = parseScenario(replaced("type: hay_bale, position: [8, 0], radius_m: 0.6",
+                                  "type: tree, position: [8, 0]}\n  - {type: bush, position: [9, 0], variant: 1"),
+                         "test.yaml");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->objects.size(), 2U);
+  EXPECT_EQ(r->objects[0].type, ObjectType::Tree);
+  EXPECT_DOUBLE_EQ(r->objects[0].height_m, 7.0);
+  EXPECT_DOUBLE_EQ(r->objects[0].canopy_radius_m, 2.2);
+  EXPECT_EQ(r->objects[1].type, ObjectType::Bush);
+  EXPECT_DOUBLE_EQ(r->objects[1].radius_m, 0.7);
+  EXPECT_DOUBLE_EQ(r->objects[1].height_m, 1.0);
+  EXPECT_EQ(r->objects[1].variant, 1);
+  EXPECT_STREQ(toString(ObjectType::HayBale), "hay_bale");
+  EXPECT_STREQ(toString(TerrainType::TallGrass), "tall_grass");
+}
+
 TEST(sim_scenario, NestedRecordsNameTheWholePath) {
   const std::string scatter =
       "scatter:\n"
