@@ -16,4 +16,5 @@ farsight_add_executable(farsight
     farsight::map_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
-add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-map)
+add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-appearance farsight-map
+  farsight-planner)

@@ -89,13 +89,14 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     std::ofstream g(geometry_yaml);
     g << "heads: [left, right]\n";
     if (!config.model_path.empty()) g << "model_path: " << config.model_path << "\n";
+    g << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
   }
   const std::string map_yaml = path(config.out_dir, "map.yaml");
-  std::ofstream(map_yaml) << "layers: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
+  std::ofstream(map_yaml) << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
                           << "frame_sources: "
                           << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]"
                                   : "[geometry:left, geometry:right]")
-                          << "\nsnapshot_dir: " << path(config.out_dir, "map-snapshots") << "\n";
+                          << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
   const std::string planner_yaml = path(config.out_dir, "planner.yaml");
   std::ofstream(planner_yaml) << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
                               << "goal_tolerance_m: " << config.goal_tolerance_m << "\nplan_on: map_update\n";

@@ -341,6 +341,12 @@ void readScenario(const ConfigReader& c, Scenario& sc) {
     readOptional(s, "yaw_deg", sc.start_yaw_deg);
   });
   readRequiredSection(c, "goal", [&](const ConfigReader& g) { readRequired(g, "position", sc.goal_map); });
+  if (c.has("trap")) {  // evaluation only: a region the robot should never enter
+    const ConfigReader t = c.section("trap");
+    Shape trap;
+    readKind(t, "shape", &Shape::kind, shapeKinds(), trap);
+    sc.trap = trap;
+  }
   if (c.has("lighting")) {
     sc.lighting.clear();  // the file's keys replace the default one
     for (const ConfigReader& item : c.items("lighting")) sc.lighting.push_back(readLightingKey(item));

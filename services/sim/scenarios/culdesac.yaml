@@ -51,6 +51,8 @@ scatter:
     count: 25
     area: {shape: rect, center: [72, 0], size_m: [12, 78]}
     min_spacing_m: 4
+# Evaluation (farsight sim-test): the inside of the U, which the robot should never enter.
+trap: {shape: rect, center: [28, 0], size_m: [6, 9.6]}
 start: {position: [0, 0], yaw_deg: 0}
 goal: {position: [51, 0]}
 lighting:

@@ -22,6 +22,7 @@
 #   scatter: list of {object: <object without position (or a fence's end)>, count, area: <shape>,
 #                     min_spacing_m, scale: [min, max], path_clearance_m, start_clearance_m}
 #   start: {position, yaw_deg}   goal: {position}
+#   trap: <shape>            evaluation only: a region the robot should never enter (culdesac)
 #   lighting: list of {time_s, sun_elevation_deg, sun_azimuth_deg, exposure}, interpolated
 name: open_field
 seed: 101
