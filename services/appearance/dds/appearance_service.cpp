@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -177,8 +178,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   for (const auto& c : *in.cells) cells.emplace(grid::CellIndex{c.ix, c.iy}, &c);
   frame.points_camera.create(bgr.size(), CV_32FC3);
   frame.label_cost = cv::Mat::zeros(bgr.size(), CV_8U);
-  frame.cell_features.create(bgr.size(), CV_32FC(8));
-  frame.cell_features.setTo(cv::Scalar::all(kNaN));
+  frame.cell_features.create(bgr.size(), CV_32FC(8));  // continuous; cv::Scalar has only 4 channels for setTo
+  std::fill_n(frame.cell_features.ptr<float>(), frame.cell_features.total() * 8, kNaN);
   const PinholeCamera& cam = frame.camera;
   const double fb = in.focal_px * in.baseline_m;
   const double near_sq = config_.near_range_m * config_.near_range_m;

@@ -212,7 +212,12 @@ void MapService::publish(double stamp_s) {
                             static_cast<std::int32_t>(std::ceil(config_.window_m / res)),
                             static_cast<std::int32_t>(std::ceil(config_.window_m / res)));
   } else {
+    // Every known cell, and the ground around the robot even before it is
+    // seen (stereo starts a metre ahead): a planner must find the robot on the map.
     window = layers_->knownBounds();
+    const double res = config_.core.layers.resolution_m;
+    window.include(grid::cellOf(robot_xy_.x() - 2.0, robot_xy_.y() - 2.0, res));
+    window.include(grid::cellOf(robot_xy_.x() + 2.0, robot_xy_.y() + 2.0, res));
   }
   const msg::Time stamp = runtime::toTime(stamp_s);
   const Eigen::Vector2d origin = window.empty() ? robot_xy_ : layers_->windowOrigin(window);
