@@ -1,5 +1,5 @@
 # Unit tests, one folder per library or service core.
-set(FARSIGHT_UNIT_TEST_DIRS bus runtime convert sim stereo)
+set(FARSIGHT_UNIT_TEST_DIRS bus runtime convert sim stereo appearance_pyramid)
 foreach(dir IN LISTS FARSIGHT_UNIT_TEST_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

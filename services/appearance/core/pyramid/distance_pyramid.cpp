@@ -1,0 +1,79 @@
+#include "services/appearance/core/pyramid/distance_pyramid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace farsight::appearance::pyramid {
+
+namespace {
+constexpr int kMaxPyramidLevels = 6;
+}
+
+Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& geometry, const PyramidConfig& config,
+                             const WindowLayout& layout, Pyramid& out) {
+  const PinholeCamera& cam = geometry.camera();
+  if (image_bgr.empty() || image_bgr.type() != CV_8UC3) return makeError("image: must be a non-empty CV_8UC3");
+  if (image_bgr.cols != cam.width || image_bgr.rows != cam.height) {
+    return makeError("image: size differs from the camera's");
+  }
+  const int row0 = config.footline_row - (layout.rows - 1) / 2;
+  if (layout.cols < 1 || layout.stride < 1 || row0 < 0 || row0 + layout.rows > config.band_rows) {
+    return makeError("window layout: window does not fit the band");
+  }
+  const double pad = 0.5 * (layout.cols - 1);
+  out.bands = layoutBands(geometry, config, pad);
+  out.images.resize(out.bands.size());
+  out.windows.clear();
+  out.band_window_begin.assign(1, 0);
+  out.row0 = row0;
+  out.valid_windows = 0;
+  out.band_of_scale.assign(static_cast<std::size_t>(config.scale_count), -1);
+
+  levels_.resize(1);
+  levels_[0] = image_bgr;
+  const double u_max = cam.width - 0.5;
+  const double v_max = cam.height - 0.5;
+  for (std::size_t b = 0; b < out.bands.size(); ++b) {
+    const BandGeometry& band = out.bands[b];
+    out.band_of_scale[static_cast<std::size_t>(band.index)] = static_cast<int>(b);
+    // Sample from the pyramid level where the band subsamples by at most 2x.
+    int level = 0;
+    while (level < kMaxPyramidLevels && band.scale * (1 << (level + 1)) <= 1.0) ++level;
+    while (static_cast<int>(levels_.size()) <= level) {
+      cv::Mat next;
+      cv::pyrDown(levels_.back(), next);
+      levels_.push_back(next);
+    }
+    // pyrDown keeps level-L pixel i at level-0 pixel 2^L i.
+    cv::Matx23d A;
+    const double inv_level = 1.0 / (1 << level);
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 3; ++c) A(r, c) = band.band_to_image(r, c) * inv_level;
+    }
+    cv::warpAffine(levels_[static_cast<std::size_t>(level)], warped_, cv::Mat(A), cv::Size(band.width, config.band_rows),
+                   cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+    warped_.convertTo(out.images[b], CV_32FC3, 1.0 / 255.0);
+
+    for (int col0 = 0; col0 + layout.cols <= band.width; col0 += layout.stride) {
+      PyramidWindow w;
+      w.band = static_cast<int>(b);
+      w.col0 = col0;
+      const Eigen::Vector2d p = band.imagePoint(col0 + pad, config.footline_row);
+      w.pixel = p.cast<float>();
+      Eigen::Vector3d ground;
+      if (p.x() >= -0.5 && p.x() < u_max && p.y() >= -0.5 && p.y() < v_max &&
+          geometry.groundPointOfPixel(p, ground)) {
+        w.valid = true;
+        w.ground_camera = ground.cast<float>();
+        ++out.valid_windows;
+      }
+      out.windows.push_back(w);
+    }
+    out.band_window_begin.push_back(static_cast<int>(out.windows.size()));
+  }
+  return okStatus();
+}
+
+}  // namespace farsight::appearance::pyramid

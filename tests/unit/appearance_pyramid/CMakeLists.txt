@@ -1,0 +1,7 @@
+# Unit tests of farsight::appearance_pyramid (N's learner).
+farsight_add_test(farsight-test-appearance-pyramid
+  SOURCES
+    pyramid_geometry_test.cpp
+  DEPS farsight::appearance_pyramid opencv_imgproc
+  LABELS unit
+  TIMEOUT 120)
