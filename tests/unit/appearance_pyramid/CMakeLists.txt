@@ -2,6 +2,10 @@
 farsight_add_test(farsight-test-appearance-pyramid
   SOURCES
     pyramid_geometry_test.cpp
+    view_quad_tree_test.cpp
+    online_learning_test.cpp
+    features_test.cpp
+    pyramid_learner_test.cpp
   DEPS farsight::appearance_pyramid opencv_imgproc
   LABELS unit
   TIMEOUT 120)

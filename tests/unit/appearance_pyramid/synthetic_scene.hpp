@@ -7,6 +7,7 @@
 // points come from the same geometry (a "stereo" range cut-off).
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -61,10 +62,16 @@ inline double hashNoise(std::int64_t i, std::int64_t j, std::uint32_t salt) {
   return static_cast<double>(h & 0xFFFF) / 65535.0;  // [0, 1]
 }
 
+// Per pixel: 0 sky, 1 grass, 2 obstacle; and the horizontal range [m] of its ground point.
+struct SceneTruth {
+  cv::Mat cls;      // CV_8U
+  cv::Mat range_m;  // CV_32F, 0 for sky
+};
+
 // Renders the frame; pixels whose ground point is nearer than label_range_m
 // get points and labels (255 inside an obstacle rectangle, 25 elsewhere).
 inline AppearanceFrame renderScene(const SceneCamera& sc, const std::vector<Rect2>& obstacles, double label_range_m,
-                                   double stamp_s = 0.0) {
+                                   double stamp_s = 0.0, SceneTruth* truth = nullptr) {
   AppearanceFrame f;
   f.stamp_s = stamp_s;
   f.camera = sc.pinhole();
@@ -74,6 +81,10 @@ inline AppearanceFrame renderScene(const SceneCamera& sc, const std::vector<Rect
   f.points_camera.create(sc.height, sc.width, CV_32FC3);
   f.points_camera.setTo(cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
   f.label_cost = cv::Mat::zeros(sc.height, sc.width, CV_8UC1);
+  if (truth) {
+    truth->cls = cv::Mat::zeros(sc.height, sc.width, CV_8UC1);
+    truth->range_m = cv::Mat::zeros(sc.height, sc.width, CV_32FC1);
+  }
   const Eigen::Isometry3d T = f.T_odom_camera;
   const PinholeCamera cam = f.camera;
   for (int v = 0; v < sc.height; ++v) {
@@ -102,8 +113,13 @@ inline AppearanceFrame renderScene(const SceneCamera& sc, const std::vector<Rect
         px = cv::Vec3b(static_cast<std::uint8_t>(45 + 20 * n), static_cast<std::uint8_t>(120 + 50 * n),
                        static_cast<std::uint8_t>(55 + 25 * n));
       }
+      const double range = (p - T.translation()).head<2>().norm();
+      if (truth) {
+        truth->cls.at<std::uint8_t>(v, u) = obstacle ? 2 : 1;
+        truth->range_m.at<float>(v, u) = static_cast<float>(range);
+      }
       const Eigen::Vector3d p_cam = ray * t;  // camera frame (ray has z = 1, so t scales to depth)
-      if ((p - T.translation()).head<2>().norm() < label_range_m) {
+      if (range < label_range_m) {
         f.points_camera.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p_cam.x()), static_cast<float>(p_cam.y()),
                                                          static_cast<float>(p_cam.z()));
         f.label_cost.at<std::uint8_t>(v, u) = obstacle ? 255 : 25;

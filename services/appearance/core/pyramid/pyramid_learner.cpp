@@ -157,12 +157,14 @@ PyramidLearner::FrameState& PyramidLearner::prepare(const AppearanceFrame& frame
   key.data = frame.image_bgr.data;
   key.rows = frame.image_bgr.rows;
   key.cols = frame.image_bgr.cols;
-  key.stamp_s = frame.stamp_s;
-  key.T = frame.T_odom_camera.matrix();
-  key.plane << frame.ground.normal, frame.ground.valid ? frame.ground.offset_m : std::numeric_limits<double>::quiet_NaN();
-  // NaN never compares equal, so an invalid plane re-prepares (and is skipped again cheaply).
-  if (state_.key == key && key.data != nullptr) return state_;
+  key.values[0] = frame.stamp_s;
+  std::copy(frame.T_odom_camera.matrix().data(), frame.T_odom_camera.matrix().data() + 16, key.values.begin() + 1);
+  std::copy(frame.ground.normal.data(), frame.ground.normal.data() + 3, key.values.begin() + 17);
+  key.values[20] = frame.ground.offset_m;
+  key.values[21] = frame.ground.valid ? 1.0 : 0.0;
+  if (state_.prepared && state_.key.same(key)) return state_;
   state_.key = key;
+  state_.prepared = true;
   state_.valid = false;
   state_.has_features = false;
   state_.input_rows = frame.image_bgr.rows;

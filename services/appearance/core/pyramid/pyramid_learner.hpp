@@ -26,7 +26,9 @@
 // wrong image type or size, a frame of one colour) is a counted skip: learn()
 // does nothing, predict() returns all kNoPrediction. NaN points are ignored.
 // Deterministic for a seed. Not thread safe.
+#include <array>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <random>
@@ -142,16 +144,20 @@ class PyramidLearner final : public AppearanceLearner {
   bool ready() const { return ready_; }
 
  private:
+  // Identity of a frame: buffer, size, stamp, pose and plane. Compared
+  // bytewise so a NaN plane still matches itself (one skip per frame).
   struct FrameKey {
     const void* data = nullptr;
     int rows = 0, cols = 0;
-    double stamp_s = 0.0;
-    Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d plane = Eigen::Vector4d::Zero();
-    bool operator==(const FrameKey&) const = default;
+    std::array<double, 22> values{};  // stamp, T_odom_camera (16), normal (3), offset, valid
+    bool same(const FrameKey& o) const {
+      return data == o.data && rows == o.rows && cols == o.cols &&
+             std::memcmp(values.data(), o.values.data(), sizeof(double) * values.size()) == 0;
+    }
   };
   struct FrameState {
     FrameKey key;
+    bool prepared = false;
     bool valid = false;
     double scale = 1.0;         // working / input resolution
     int input_rows = 0, input_cols = 0;

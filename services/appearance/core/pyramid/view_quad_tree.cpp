@@ -45,7 +45,7 @@ void ViewQuadTree::growToContain(const Eigen::Vector2f& p) {
     // Copies: newNode() may reallocate nodes_.
     const Eigen::Vector2f rc = nodes_[static_cast<std::size_t>(root_)].centre;
     const float rh = nodes_[static_cast<std::size_t>(root_)].half;
-    if (std::abs(p.x() - rc.x()) < rh && std::abs(p.y() - rc.y()) < rh) return;
+    if (contains(rc, rh, p)) return;
     // New root twice the size with the old root as the quadrant facing away from p.
     const float sx = p.x() >= rc.x() ? 1.0f : -1.0f;
     const float sy = p.y() >= rc.y() ? 1.0f : -1.0f;
@@ -103,7 +103,7 @@ bool ViewQuadTree::remove(std::uint32_t id, const Eigen::Vector2f& xy) {
   path.reserve(32);
   std::int32_t node = root_;
   const Node& r = nodes_[static_cast<std::size_t>(root_)];
-  if (!(std::abs(xy.x() - r.centre.x()) < r.half && std::abs(xy.y() - r.centre.y()) < r.half)) return false;
+  if (!contains(r.centre, r.half, xy)) return false;
   while (!nodes_[static_cast<std::size_t>(node)].leaf()) {
     path.push_back(node);
     const Node& n = nodes_[static_cast<std::size_t>(node)];

@@ -49,6 +49,10 @@ class ViewQuadTree {
   static int quadrant(const Node& n, const Eigen::Vector2f& p) {
     return (p.x() >= n.centre.x() ? 1 : 0) | (p.y() >= n.centre.y() ? 2 : 0);
   }
+  // Squares are half-open, [c - h, c + h), matching quadrant().
+  static bool contains(const Eigen::Vector2f& c, float h, const Eigen::Vector2f& p) {
+    return p.x() >= c.x() - h && p.x() < c.x() + h && p.y() >= c.y() - h && p.y() < c.y() + h;
+  }
   std::int32_t newNode(const Eigen::Vector2f& centre, float half);
   void growToContain(const Eigen::Vector2f& p);
   void split(std::int32_t node, int depth);
