@@ -58,7 +58,7 @@ std::uint8_t costFromMargin(double margin, double scale);
 
 class ChromaLut {
  public:
-  static constexpr int kBins = 512;  // per axis over [0, 1]: 0.002 chromaticity resolution
+  static constexpr int kBins = 256;  // per axis over [0, 1]: 0.004, finer than any model spread (>= 0.01)
 
   // Fills the table with cost_of(bin centre) for every bin.
   void build(const std::function<std::uint8_t(const Chroma&)>& cost_of);

@@ -13,7 +13,7 @@
 // is traversable"; Z > Z_thr is not traversable. sigma is chosen on every
 // learn() among sigma_candidates by the balanced error of that rule on the
 // buffer (J selects it by cross-validation); a single candidate fixes it.
-// predict() reads a 512x512 (r, g) table built after each learn().
+// predict() reads a 256x256 (r, g) table built after each learn().
 // Deterministic (seed); not thread safe.
 
 #include <cstdint>

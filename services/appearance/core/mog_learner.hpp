@@ -13,7 +13,7 @@
 // (the Bayes decision with J's prior Pr(T = 0) = 0.65) plus log_ratio_offset;
 // the cost grows with L - log p0/p1 (costFromMargin, scale llr_scale).
 // Until both classes have min_samples_per_class samples there is no model
-// and predict() says kNoPrediction. predict() reads a 512x512 (r, g) table
+// and predict() says kNoPrediction. predict() reads a 256x256 (r, g) table
 // built after each fit. Deterministic (seed); not thread safe.
 
 #include <cstdint>
