@@ -1,5 +1,6 @@
 #include "tools/farsight/appearance_sim_frames.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -47,15 +48,21 @@ Result<std::unique_ptr<SimFrameSource>> SimFrameSource::create(const sim::Scenar
   stereo_config.point_cloud_measured_only = true;  // as farsight-stereo
   auto head = stereo::StereoHead::create(stereo_config);
   if (!head) return head.error();
-  return std::unique_ptr<SimFrameSource>(new SimFrameSource(std::move(*simulator), std::move(*head), options));
+  auto fitter = appearance::GroundPlaneFitter::create(fitConfig(options.near_range_m));
+  if (!fitter) return fitter.error();
+  auto labeler = appearance::NearRangeLabeler::create(labelerConfig(options.near_range_m));
+  if (!labeler) return labeler.error();
+  return std::unique_ptr<SimFrameSource>(
+      new SimFrameSource(std::move(*simulator), std::move(*head), *fitter, *labeler, options));
 }
 
-SimFrameSource::SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, const Options& options)
+SimFrameSource::SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, appearance::GroundPlaneFitter fitter,
+                               appearance::NearRangeLabeler labeler, const Options& options)
     : simulator_(std::move(simulator)),
       head_(std::move(head)),
       options_(options),
-      fitter_(fitConfig(options.near_range_m)),
-      labeler_(labelerConfig(options.near_range_m)) {}
+      fitter_(std::move(fitter)),
+      labeler_(std::move(labeler)) {}
 
 void SimFrameSource::drive() {
   // Proportional heading control towards the goal at constant speed.

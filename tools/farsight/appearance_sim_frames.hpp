@@ -40,7 +40,8 @@ class SimFrameSource {
   double simTime() const { return simulator_.simTime(); }
 
  private:
-  SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, const Options& options);
+  SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, appearance::GroundPlaneFitter fitter,
+                 appearance::NearRangeLabeler labeler, const Options& options);
   void drive();
 
   sim::Simulator simulator_;

@@ -140,10 +140,14 @@ AppearanceFrame loadLabelledFrame(const std::string& image, const std::string& d
   if (!frame) fail(image + ": " + frame.error().message);
   appearance::GroundFitConfig fit;
   fit.max_depth_m = near_range_m;
-  appearance::GroundPlaneFitter(fit).fitIfMissing(*frame);
+  auto fitter = appearance::GroundPlaneFitter::create(fit);
+  if (!fitter) fail("--near-range: " + fitter.error().message);
+  fitter->fitIfMissing(*frame);
   appearance::NearRangeLabelerConfig label;
   label.near_range_m = near_range_m;
-  appearance::NearRangeLabeler(label).apply(*frame);
+  auto labeler = appearance::NearRangeLabeler::create(label);
+  if (!labeler) fail("--near-range: " + labeler.error().message);
+  labeler->apply(*frame);
   return std::move(*frame);
 }
 

@@ -66,9 +66,14 @@ Status GroundFitConfig::validate() const {
   return okStatus();
 }
 
+Result<GroundPlaneFitter> GroundPlaneFitter::create(const GroundFitConfig& config) {
+  if (Status s = config.validate(); !s) return s.error();
+  return GroundPlaneFitter(config);
+}
+
 GroundFit GroundPlaneFitter::fit(const cv::Mat& points_camera) const {
   GroundFit out;
-  if (points_camera.empty() || points_camera.type() != CV_32FC3 || !config_.validate()) return out;
+  if (points_camera.empty() || points_camera.type() != CV_32FC3) return out;
 
   std::vector<Eigen::Vector3d> pts;
   for (int r = 0; r < points_camera.rows; ++r) {

@@ -41,7 +41,8 @@ struct GroundFit {
 
 class GroundPlaneFitter {
  public:
-  explicit GroundPlaneFitter(const GroundFitConfig& config) : config_(config) {}
+  // Errors: an invalid config (named by field).
+  static Result<GroundPlaneFitter> create(const GroundFitConfig& config);
 
   // points_camera: CV_32FC3 (NaN = none). Never fails: too few or
   // inconsistent points give plane.valid = false. The fitted plane has the
@@ -55,6 +56,7 @@ class GroundPlaneFitter {
   const GroundFitConfig& config() const { return config_; }
 
  private:
+  explicit GroundPlaneFitter(const GroundFitConfig& config) : config_(config) {}
   GroundFitConfig config_;
 };
 

@@ -35,6 +35,11 @@ cv::Mat classifyHeights(const cv::Mat& points_camera, const CameraGroundPlane& g
   return out;
 }
 
+Result<NearRangeLabeler> NearRangeLabeler::create(const NearRangeLabelerConfig& config) {
+  if (Status s = config.validate(); !s) return makeError("labels." + s.error().message);
+  return NearRangeLabeler(config);
+}
+
 cv::Mat NearRangeLabeler::label(const AppearanceFrame& frame) const {
   const cv::Mat classes = classifyHeights(frame.points_camera, frame.ground, config_.rule, 0.0, config_.near_range_m);
   if (classes.empty()) return cv::Mat(frame.image_bgr.size(), CV_8UC1, cv::Scalar(0));

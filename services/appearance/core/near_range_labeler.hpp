@@ -53,7 +53,8 @@ struct NearRangeLabelerConfig {
 
 class NearRangeLabeler {
  public:
-  explicit NearRangeLabeler(const NearRangeLabelerConfig& config) : config_(config) {}
+  // Errors: an invalid config (named by field).
+  static Result<NearRangeLabeler> create(const NearRangeLabelerConfig& config);
 
   // label_cost for the frame (CV_8U, see AppearanceFrame::label_cost); all
   // zeros without a valid ground plane or points.
@@ -64,6 +65,7 @@ class NearRangeLabeler {
   const NearRangeLabelerConfig& config() const { return config_; }
 
  private:
+  explicit NearRangeLabeler(const NearRangeLabelerConfig& config) : config_(config) {}
   NearRangeLabelerConfig config_;
 };
 

@@ -16,6 +16,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+GroundPlaneFitter fitter() { return *GroundPlaneFitter::create(GroundFitConfig{}); }
+
 // Points of a camera `height` above flat ground, pitched down by `pitch_deg`:
 // ground everywhere below the horizon with 1 cm noise, a 1 m box at 6 m and
 // 20 % uniform outliers.
@@ -54,7 +56,7 @@ TEST(GroundFit, RecoversPitchedPlaneWithin1DegAnd2Cm) {
   for (double pitch : {0.0, 8.0, 15.0}) {
     CameraGroundPlane truth;
     const cv::Mat pts = pitchedScene(1.4, pitch, truth, 7);
-    const GroundFit fit = GroundPlaneFitter(GroundFitConfig{}).fit(pts);
+    const GroundFit fit = fitter().fit(pts);
     ASSERT_TRUE(fit.plane.valid) << "pitch " << pitch;
     EXPECT_LT(std::acos(std::min(1.0, fit.plane.normal.dot(truth.normal))) / kDeg, 1.0) << "pitch " << pitch;
     EXPECT_NEAR(fit.plane.offset_m, truth.offset_m, 0.02) << "pitch " << pitch;
@@ -64,8 +66,8 @@ TEST(GroundFit, RecoversPitchedPlaneWithin1DegAnd2Cm) {
 TEST(GroundFit, SameSeedSamePlane) {
   CameraGroundPlane truth;
   const cv::Mat pts = pitchedScene(1.0, 5.0, truth, 3);
-  const GroundFit a = GroundPlaneFitter(GroundFitConfig{}).fit(pts);
-  const GroundFit b = GroundPlaneFitter(GroundFitConfig{}).fit(pts);
+  const GroundFit a = fitter().fit(pts);
+  const GroundFit b = fitter().fit(pts);
   EXPECT_EQ(a.plane.normal, b.plane.normal);
   EXPECT_EQ(a.plane.offset_m, b.plane.offset_m);
 }
@@ -73,8 +75,8 @@ TEST(GroundFit, SameSeedSamePlane) {
 TEST(GroundFit, NoPointsOrOnlyAWallGiveNoPlane) {
   const PinholeCamera cam = test::smallCamera();
   cv::Mat none(cam.height, cam.width, CV_32FC3, cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
-  EXPECT_FALSE(GroundPlaneFitter(GroundFitConfig{}).fit(none).plane.valid);
-  EXPECT_FALSE(GroundPlaneFitter(GroundFitConfig{}).fit(cv::Mat()).plane.valid);
+  EXPECT_FALSE(fitter().fit(none).plane.valid);
+  EXPECT_FALSE(fitter().fit(cv::Mat()).plane.valid);
   cv::Mat wall(cam.height, cam.width, CV_32FC3);  // a vertical wall 5 m ahead: tilt 90 deg
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -82,7 +84,20 @@ TEST(GroundFit, NoPointsOrOnlyAWallGiveNoPlane) {
                                            static_cast<float>((v - cam.cy) / cam.fy * 5.0), 5.0f);
     }
   }
-  EXPECT_FALSE(GroundPlaneFitter(GroundFitConfig{}).fit(wall).plane.valid);
+  EXPECT_FALSE(fitter().fit(wall).plane.valid);
+}
+
+TEST(Configs, InvalidValuesAreNamed) {
+  GroundFitConfig fit;
+  fit.max_tilt_deg = 95.0;
+  auto f = GroundPlaneFitter::create(fit);
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().message.find("max_tilt_deg"), std::string::npos);
+  NearRangeLabelerConfig label;
+  label.near_range_m = -1.0;
+  auto l = NearRangeLabeler::create(label);
+  ASSERT_FALSE(l.ok());
+  EXPECT_NE(l.error().message.find("near_range_m"), std::string::npos);
 }
 
 TEST(HeightRule, ObstacleAboveGroundWithinToleranceElseNone) {
@@ -107,7 +122,7 @@ TEST(NearRangeLabeler, LabelsByHeightInsideTheNearRangeOnly) {
   f.points_camera.at<cv::Vec3f>(0, 3) = cv::Vec3f(0, 0.0f, 15);   // high but beyond the near range
   NearRangeLabelerConfig config;
   config.near_range_m = 12.0;
-  const NearRangeLabeler labeler(config);
+  const NearRangeLabeler labeler = *NearRangeLabeler::create(config);
   EXPECT_EQ(labeler.apply(f), 2);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), grid::kCostLow);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 1), grid::kCostLethal);

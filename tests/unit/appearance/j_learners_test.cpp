@@ -86,7 +86,7 @@ TEST_P(JLearner, BadFramesGiveNoPredictionAndDoNotCrash) {
   // NaN depth: the labeler labels nothing, so there is nothing to learn.
   AppearanceFrame nan = test::twoColourFrame(kObstacleCols, 0, 1);
   nan.points_camera = cv::Mat(nan.image_bgr.size(), CV_32FC3, cv::Scalar::all(std::nanf("")));
-  NearRangeLabeler(NearRangeLabelerConfig{}).apply(nan);
+  NearRangeLabeler::create(NearRangeLabelerConfig{})->apply(nan);
   EXPECT_EQ(cv::countNonZero(nan.label_cost), 0);
   learner->learn(nan);
   EXPECT_EQ(cv::countNonZero(learner->predict(nan)), 0);
