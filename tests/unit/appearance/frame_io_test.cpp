@@ -1,8 +1,11 @@
 // Calibration parsing, depth decoding and depth -> points in closed form.
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "services/appearance/core/frame_io.hpp"
 #include "tests/unit/appearance/synthetic_scene.hpp"
@@ -86,6 +89,39 @@ TEST(Depth, PointsFromDepthBackProjectThroughThePinhole) {
   EXPECT_FLOAT_EQ(p[2], 4.0f);
   EXPECT_TRUE(std::isnan(pts->at<cv::Vec3f>(0, 0)[2]));
   EXPECT_FALSE(pointsFromDepth(cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0f)), cam).ok());  // wrong size
+}
+
+TEST(Files, OrfdSequenceFolderLoadsInTimeOrder) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(::testing::TempDir()) / "appearance_orfd_seq";
+  fs::remove_all(root);
+  for (const char* sub : {"image_data", "dense_depth", "calib"}) fs::create_directories(root / sub);
+  const PinholeCamera cam = test::smallCamera();
+  for (const char* stem : {"200", "100"}) {
+    cv::imwrite((root / "image_data" / (std::string(stem) + ".png")).string(),
+                cv::Mat(cam.height, cam.width, CV_8UC3, cv::Scalar(10, 20, 30)));
+    cv::imwrite((root / "dense_depth" / (std::string(stem) + ".png")).string(),
+                cv::Mat(cam.height, cam.width, CV_16UC1, cv::Scalar(256 * 3)));
+    std::ofstream(root / "calib" / (std::string(stem) + ".txt")) << "cam_K: 200 0 79.5 0 200 59.5 0 0 1";
+  }
+  auto entries = listSequence(root.string());
+  ASSERT_TRUE(entries.ok()) << entries.error().message;
+  ASSERT_EQ(entries->size(), 2u);
+  EXPECT_EQ((*entries)[0].stem, "100");
+  EXPECT_FALSE((*entries)[0].calib_path.empty());
+  auto calib = loadCalibration((*entries)[0].calib_path, cam.width, cam.height);
+  ASSERT_TRUE(calib.ok()) << calib.error().message;
+  auto frame = loadAppearanceFrame((*entries)[0].image_path, (*entries)[0].depth_path, *calib, 0.1);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  EXPECT_FLOAT_EQ(frame->points_camera.at<cv::Vec3f>(5, 5)[2], 3.0f);
+  EXPECT_EQ(frame->image_bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 20, 30));
+  // A calibration of another size is an error naming both sizes.
+  CameraCalibration other = *calib;
+  other.camera.width = 80;
+  auto bad = loadAppearanceFrame((*entries)[0].image_path, (*entries)[0].depth_path, other);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("80x120"), std::string::npos) << bad.error().message;
+  fs::remove_all(root);
 }
 
 TEST(Files, MissingFilesAreErrorsNotCrashes) {
