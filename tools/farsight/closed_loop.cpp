@@ -99,7 +99,9 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
                           << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
   const std::string planner_yaml = path(config.out_dir, "planner.yaml");
   std::ofstream(planner_yaml) << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
-                              << "goal_tolerance_m: " << config.goal_tolerance_m << "\nplan_on: map_update\n";
+                              // The planner aims closer than the harness's tolerance: it steers by the
+                              // pose estimate, the harness judges by the truth.
+                              << "goal_tolerance_m: " << config.goal_tolerance_m / 2.0 << "\nplan_on: map_update\n";
 
   LocalSystem system(config.domain, path(config.out_dir, "logs"));
   system.start("sim", "farsight-sim", {"--config", sim_yaml});

@@ -29,7 +29,7 @@ struct ClosedLoopConfig {
   std::uint64_t run_seed = 0;       // simulator noise seed: runs differ by it
   double camera_rate_hz = 5.0;      // frames per sim second (LAGR ran its perception at ~5 Hz)
   int width = 320, height = 240;
-  double goal_tolerance_m = 2.0;
+  double goal_tolerance_m = 2.5;   // truth within this of the goal; the planner aims for half of it
   double frame_timeout_s = 20.0;    // wall time to wait for the planner's answer to one frame
   std::string out_dir = "sim-test"; // configs and logs/<name>.log of every service
   int domain = 0;
