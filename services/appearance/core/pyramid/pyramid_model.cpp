@@ -4,9 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-// farsight_add_proto_library (CMake 3.25 FindProtobuf) generates next to the
-// proto's own directory level, so the header is found by its bare name.
-#include "pyramid_model.pb.h"
+#include "services/appearance/core/pyramid/pyramid_model.pb.h"
 
 namespace farsight::appearance::pyramid {
 
