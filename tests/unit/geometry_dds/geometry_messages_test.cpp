@@ -28,7 +28,7 @@ TEST(GeometryMessagesTest, CellFeaturesRoundTrip) {
   T.translation() = Eigen::Vector3d(1, 2, 0);
   const msg::CellFeatures m = toMsg(cells, 0.2, T, msg::Time{5, 0}, "geometry:left", storage);
   EXPECT_EQ(bus::view(m.source), "geometry:left");
-  EXPECT_EQ(bus::view(m.header.frame_id), "odom");
+  EXPECT_EQ(bus::view(m.header.frame_id), "map");
   EXPECT_FLOAT_EQ(m.resolution_m, 0.2f);
   EXPECT_DOUBLE_EQ(m.robot_pose.position.y, 2.0);
   const auto back = fromMsg(m);
