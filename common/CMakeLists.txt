@@ -4,6 +4,7 @@
 #   bus      - RAII C++ layer over the Cyclone DDS C API (the only code that calls dds_*)
 #   runtime  - config, logging, lifecycle, signals, health: what every service binary runs on
 #   grid     - cell indices of the odom/map grids and the cost scale (H 0-255, Nav2, OccupancyGrid)
+#   files    - durable atomic file writes (snapshots, persisted state)
 #   spatial  - pose history (pose at a sensor stamp) and frame helpers; Eigen only
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
 #   learn    - MLP + SCG, baseline classifiers, cross-validation, saliency, model/data-set files (no DDS)
@@ -15,5 +16,6 @@ add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(grid)
 add_subdirectory(spatial)
+add_subdirectory(files)
 add_subdirectory(convert)
 add_subdirectory(learn)

@@ -13,9 +13,11 @@
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
 #include "common/convert/camera_info.hpp"
+#include "common/convert/cost_grid.hpp"
 #include "common/convert/image.hpp"
 #include "common/convert/pose.hpp"
 #include "common/grid/cell_index.hpp"
+#include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 
@@ -174,8 +176,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
 
   // Per-pixel 3-D from the disparity; labels and features from the geometry
   // cell under each point within the near range.
-  std::unordered_map<grid::CellIndex, const msg::Cell*, grid::CellIndexHash> cells;
-  for (const auto& c : *in.cells) cells.emplace(grid::CellIndex{c.ix, c.iy}, &c);
+  std::unordered_map<grid::CellIndex, const msg::Cell*, grid::CellIndexHash> geometry_cells;
+  for (const auto& c : *in.cells) geometry_cells.emplace(grid::CellIndex{c.ix, c.iy}, &c);
   frame.points_camera.create(bgr.size(), CV_32FC3);
   frame.label_cost = cv::Mat::zeros(bgr.size(), CV_8U);
   frame.cell_features.create(bgr.size(), CV_32FC(8));  // continuous; cv::Scalar has only 4 channels for setTo
@@ -199,8 +201,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
       p_row[u] = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
       if (p.squaredNorm() > near_sq) continue;
       const Eigen::Vector3d p_odom = frame.T_odom_camera * p;
-      const auto it = cells.find(grid::cellOf(p_odom.x(), p_odom.y(), in.cell_resolution_m));
-      if (it == cells.end()) continue;
+      const auto it = geometry_cells.find(grid::cellOf(p_odom.x(), p_odom.y(), in.cell_resolution_m));
+      if (it == geometry_cells.end()) continue;
       l_row[u] = std::max<std::uint8_t>(1, it->second->cost);
       std::copy(std::begin(it->second->features), std::end(it->second->features), f_row + 8 * u);
     }
@@ -219,36 +221,11 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
 
   auto placed = rasteriseCosts(frame, cost, config_.placement);
   if (!placed) throw std::runtime_error(placed.error().message);
-  std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = std::numeric_limits<std::int32_t>::min(), y1 = x1;
-  for (const auto& c : *placed) {
-    x0 = std::min(x0, c.index.ix);
-    y0 = std::min(y0, c.index.iy);
-    x1 = std::max(x1, c.index.ix);
-    y1 = std::max(y1, c.index.iy);
-  }
-  const std::uint32_t w = placed->empty() ? 0 : static_cast<std::uint32_t>(x1 - x0 + 1);
-  const std::uint32_t h = placed->empty() ? 0 : static_cast<std::uint32_t>(y1 - y0 + 1);
-  std::vector<std::uint8_t> costs(static_cast<std::size_t>(w) * h, 0), flags(costs.size(), 0);
-  for (const auto& c : *placed) {
-    const std::size_t i = static_cast<std::size_t>(c.index.iy - y0) * w + static_cast<std::size_t>(c.index.ix - x0);
-    costs[i] = c.cost;
-    flags[i] = static_cast<std::uint8_t>(farsight_msg_CostGrid_Constants_FLAG_KNOWN |
-                                         (c.cost >= 255 ? farsight_msg_CostGrid_Constants_FLAG_LETHAL : 0));
-  }
-  static const std::string kMap = "map", kLayer = "appearance";
-  const std::string source = instance_ + ":" + head.name;
-  msg::CostGrid m{};
-  m.header.stamp = runtime::toTime(stamp_s);
-  m.header.frame_id = bus::borrow(kMap);
-  m.layer = bus::borrow(kLayer);
-  m.source = bus::borrow(source);
-  m.resolution_m = static_cast<float>(config_.placement.cell_size_m);
-  m.origin_ix = placed->empty() ? 0 : x0;
-  m.origin_iy = placed->empty() ? 0 : y0;
-  m.width = w;
-  m.height = h;
-  bus::borrow(m.cost, costs);
-  bus::borrow(m.flags, flags);
+  std::vector<convert::GridCell> grid_cells;
+  grid_cells.reserve(placed->size());
+  for (const auto& c : *placed) grid_cells.push_back({c.index, c.cost, 0, c.cost >= grid::kCostLethal});
+  const msg::CostGrid m = convert::toCostGridMsg(grid_cells, config_.placement.cell_size_m, runtime::toTime(stamp_s), "map",
+                                                 "appearance", instance_ + ":" + head.name, false, grid_storage_);
   (void)grid_writer_->write(m);
 }
 

@@ -21,6 +21,7 @@
 
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
+#include "common/convert/cost_grid.hpp"
 #include "common/convert/transforms.hpp"
 #include "common/runtime/service.hpp"
 #include "common/spatial/pose_history.hpp"
@@ -77,6 +78,7 @@ class AppearanceService final : public runtime::Service {
   std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
   std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
+  convert::CostGridStorage grid_storage_;  // reused per frame
   std::string instance_;
 };
 

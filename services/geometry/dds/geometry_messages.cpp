@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "common/bus/sequence.hpp"
 #include "common/convert/pose.hpp"
@@ -55,42 +54,14 @@ std::vector<ClassifiedCell> fromMsg(const msg::CellFeatures& message) {
 }
 
 msg::CostGrid toCostGrid(const std::vector<ClassifiedCell>& cells, double resolution_m, msg::Time stamp,
-                         const std::string& source, CostGridStorage& storage) {
-  storage.source = source;
-  std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0;
-  std::int32_t x1 = std::numeric_limits<std::int32_t>::min(), y1 = x1;
+                         const std::string& source, convert::CostGridStorage& storage) {
+  std::vector<convert::GridCell> grid_cells;
+  grid_cells.reserve(cells.size());
   for (const auto& c : cells) {
-    x0 = std::min(x0, c.record.cell.ix);
-    y0 = std::min(y0, c.record.cell.iy);
-    x1 = std::max(x1, c.record.cell.ix);
-    y1 = std::max(y1, c.record.cell.iy);
+    const auto confidence = static_cast<std::uint8_t>(std::lround(std::clamp(c.record.confidence, 0.0f, 1.0f) * 255.0f));
+    grid_cells.push_back({c.record.cell, c.cost, confidence, c.lethal});
   }
-  const std::uint32_t w = cells.empty() ? 0 : static_cast<std::uint32_t>(x1 - x0 + 1);
-  const std::uint32_t h = cells.empty() ? 0 : static_cast<std::uint32_t>(y1 - y0 + 1);
-  storage.cost.assign(static_cast<std::size_t>(w) * h, 0);
-  storage.confidence.assign(storage.cost.size(), 0);
-  storage.flags.assign(storage.cost.size(), 0);
-  for (const auto& c : cells) {
-    const std::size_t i = static_cast<std::size_t>(c.record.cell.iy - y0) * w + static_cast<std::size_t>(c.record.cell.ix - x0);
-    storage.cost[i] = c.cost;
-    storage.confidence[i] = static_cast<std::uint8_t>(std::lround(std::clamp(c.record.confidence, 0.0f, 1.0f) * 255.0f));
-    storage.flags[i] = static_cast<std::uint8_t>(farsight_msg_CostGrid_Constants_FLAG_KNOWN |
-                                                 (c.lethal ? farsight_msg_CostGrid_Constants_FLAG_LETHAL : 0));
-  }
-  msg::CostGrid out{};
-  out.header.stamp = stamp;
-  out.header.frame_id = bus::borrow(storage.frame_id);
-  out.layer = bus::borrow(storage.layer);
-  out.source = bus::borrow(storage.source);
-  out.resolution_m = static_cast<float>(resolution_m);
-  out.origin_ix = cells.empty() ? 0 : x0;
-  out.origin_iy = cells.empty() ? 0 : y0;
-  out.width = w;
-  out.height = h;
-  bus::borrow(out.cost, storage.cost);
-  bus::borrow(out.confidence, storage.confidence);
-  bus::borrow(out.flags, storage.flags);
-  return out;
+  return convert::toCostGridMsg(grid_cells, resolution_m, stamp, "map", "stereo", source, true, storage);
 }
 
 std::optional<GroundPlane> planeInOdom(const msg::GroundPlane& plane_base, const Eigen::Isometry3d& T_odom_base) {

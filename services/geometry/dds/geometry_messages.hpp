@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "common/bus/messages.hpp"
+#include "common/convert/cost_grid.hpp"
 #include "services/geometry/core/cell_record.hpp"
 
 namespace farsight::geometry {
@@ -38,13 +39,9 @@ msg::CellFeatures toMsg(const std::vector<ClassifiedCell>& cells, double resolut
 std::vector<ClassifiedCell> fromMsg(const msg::CellFeatures& message);
 
 // The local cost grid of one frame: the bounding box of `cells`, unknown
-// where no cell was seen.
-struct CostGridStorage {
-  std::string frame_id = "map", layer = "stereo", source;
-  std::vector<std::uint8_t> cost, confidence, flags;
-};
+// where no cell was seen, layer "stereo", frame map.
 msg::CostGrid toCostGrid(const std::vector<ClassifiedCell>& cells, double resolution_m, msg::Time stamp,
-                         const std::string& source, CostGridStorage& storage);
+                         const std::string& source, convert::CostGridStorage& storage);
 
 // The stereo head's GroundPlane (base_link) in odom at the frame's pose.
 // nullopt when the message says the plane is not valid or is non-finite.

@@ -12,6 +12,7 @@
 #include "common/bus/topics.hpp"
 #include "common/convert/point_cloud.hpp"
 #include "common/convert/pose.hpp"
+#include "common/files/atomic_file.hpp"
 #include "common/learn/model_io.hpp"
 #include "common/runtime/clock.hpp"
 
@@ -29,20 +30,6 @@ std::vector<std::string> allFeatureNames() {
 float featureColumn(const CellRecord& r, int column) {
   return column < kCellFeatureCount ? r.features[static_cast<std::size_t>(column)]
                                     : r.voxel_features[static_cast<std::size_t>(column - kCellFeatureCount)];
-}
-
-// Written to a temporary file and renamed: a crash never leaves half a file.
-Status writeAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out.flush()) return makeError("cannot write " + tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return makeError("cannot rename " + tmp + " to " + path + ": " + ec.message());
-  return okStatus();
 }
 
 }  // namespace
@@ -242,7 +229,7 @@ void GeometryService::publishThreshold(double stamp_s) {
 
 void GeometryService::persistThreshold() const {
   if (config_.state_path.empty()) return;
-  if (Status s = writeAtomically(config_.state_path, lethal_->state().toYaml()); !s) {
+  if (Status s = files::writeFileAtomic(config_.state_path, lethal_->state().toYaml()); !s) {
     spdlog::warn("lethal threshold not persisted: {}", s.error().message);
   }
 }

@@ -82,7 +82,7 @@ class GeometryService final : public runtime::Service {
   GeometryFrameOutput frame_;
   std::vector<ClassifiedCell> classified_;
   CellFeaturesStorage cells_storage_;
-  CostGridStorage grid_storage_;
+  convert::CostGridStorage grid_storage_;
   std::string last_blamed_;
 };
 

@@ -17,7 +17,7 @@ farsight_add_library(map_core
     map_export.cpp
     map_config.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid farsight::map_proto Eigen3::Eigen octomap
+    farsight::core farsight::config farsight::files farsight::grid farsight::map_proto Eigen3::Eigen octomap
   PRIVATE_DEPS
     ZLIB::ZLIB opencv_core opencv_imgproc opencv_imgcodecs)
 

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "common/core/result.hpp"
+#include "common/files/atomic_file.hpp"
 #include "services/map/core/global_map.hpp"
 #include "services/map/core/layered_map.hpp"
 
@@ -106,9 +107,7 @@ class SnapshotStore {
 // CRC-32 (zlib's) of a byte string.
 std::uint32_t crc32Of(std::string_view bytes);
 
-// Writes bytes to path atomically: temporary file in the same directory,
-// fsync, rename over path, fsync of the directory. Errors name the path and
-// the system error.
-Status writeFileAtomic(const std::string& path, std::string_view bytes);
+// Snapshots and exports are written with files::writeFileAtomic.
+using files::writeFileAtomic;
 
 }  // namespace farsight::map

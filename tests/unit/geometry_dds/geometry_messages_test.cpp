@@ -46,7 +46,7 @@ TEST(GeometryMessagesTest, CellFeaturesRoundTrip) {
 
 TEST(GeometryMessagesTest, CostGridCoversTheCellsBoundingBox) {
   const std::vector<ClassifiedCell> cells{cell(3, -2, 25, false, 0.5f), cell(5, 0, 255, true, 1.0f)};
-  CostGridStorage storage;
+  convert::CostGridStorage storage;
   const msg::CostGrid g = toCostGrid(cells, 0.2, msg::Time{}, "geometry:left", storage);
   EXPECT_EQ(g.origin_ix, 3);
   EXPECT_EQ(g.origin_iy, -2);
