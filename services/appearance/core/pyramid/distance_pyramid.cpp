@@ -31,6 +31,10 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
   out.valid_windows = 0;
   out.band_of_scale.assign(static_cast<std::size_t>(config.scale_count), -1);
 
+  const double detail_scale =
+      config.detail_distance_m > 0.0
+          ? config.band_rows * geometry.depthOfDistance(config.detail_distance_m) / (geometry.focalPx() * config.band_height_m)
+          : 0.0;
   levels_.resize(1);
   levels_[0] = image_bgr;
   const double u_max = cam.width - 0.5;
@@ -55,6 +59,15 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
     cv::warpAffine(levels_[static_cast<std::size_t>(level)], warped_, cv::Mat(A), cv::Size(band.width, config.band_rows),
                    cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
     warped_.convertTo(out.images[b], CV_32FC3, 1.0 / 255.0);
+    if (detail_scale > 0.0) {
+      // A band pixel already averages max(1, scale) band pixels' worth of
+      // image; blur up to the footprint of an image pixel at detail_distance_m.
+      const double have = std::max(1.0, band.scale);
+      if (detail_scale > have) {
+        const double sigma = 0.5 * std::sqrt(detail_scale * detail_scale - have * have);
+        cv::GaussianBlur(out.images[b], out.images[b], cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
+      }
+    }
 
     for (int col0 = 0; col0 + layout.cols <= band.width; col0 += layout.stride) {
       PyramidWindow w;

@@ -18,6 +18,9 @@ Status PyramidConfig::validate() const {
   if (!(band_height_m > 0.0) || !std::isfinite(band_height_m)) {
     return makeError("pyramid.band_height_m: must be > 0");
   }
+  if (!(detail_distance_m >= 0.0) || !std::isfinite(detail_distance_m)) {
+    return makeError("pyramid.detail_distance_m: must be >= 0");
+  }
   if (footline_row < 0 || footline_row >= band_rows) {
     return makeError("pyramid.footline_row: must be within 0..band_rows-1");
   }

@@ -39,6 +39,12 @@ struct PyramidConfig {
   double band_height_m = 1.5;
   // Band row the footline runs through (N: bands are centred on it).
   int footline_row = 10;
+  // Resolution equalisation: nearer bands are low-pass filtered to the detail
+  // an image pixel carries at this distance, so near windows (where labels
+  // are) look as sharp as far ones (where predictions are). 0 = off (N has
+  // no such step; 40 m lowers the offline RBF error but not the online one,
+  // see README). [m]
+  double detail_distance_m = 0.0;
   Status validate() const;  // errors name the field: "pyramid.band_rows: must be >= 4"
 };
 

@@ -50,10 +50,17 @@ Status PyramidLearnerConfig::validate() const {
   if (buffer_capacity < 1) return makeError("n.buffer_capacity: must be >= 1");
   if (min_samples_per_class < 1) return makeError("n.min_samples_per_class: must be >= 1");
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) return makeError("n.learning_rate: must be > 0");
+  if (!(untrained_learning_rate > 0.0) || !std::isfinite(untrained_learning_rate)) {
+    return makeError("n.untrained_learning_rate: must be > 0");
+  }
   if (!(weight_decay >= 0.0) || !std::isfinite(weight_decay)) return makeError("n.weight_decay: must be >= 0");
+  if (!(untrained_weight_decay >= 0.0) || !std::isfinite(untrained_weight_decay)) {
+    return makeError("n.untrained_weight_decay: must be >= 0");
+  }
   if (epochs_per_frame < 0) return makeError("n.epochs_per_frame: must be >= 0");
   if (max_sgd_steps_per_frame < 2) return makeError("n.max_sgd_steps_per_frame: must be >= 2");
   if (!(min_image_stddev >= 0.0)) return makeError("n.min_image_stddev: must be >= 0");
+  if (!(max_object_height_m >= 0.0)) return makeError("n.max_object_height_m: must be >= 0");
   return okStatus();
 }
 
@@ -405,8 +412,8 @@ void PyramidLearner::train() {
     return;
   }
   std::vector<BalancedRingBuffers::Ref> order;
-  const auto lr = static_cast<float>(config_.learning_rate);
-  const auto decay = static_cast<float>(config_.weight_decay);
+  const auto lr = static_cast<float>(defaults_trained_ ? config_.learning_rate : config_.untrained_learning_rate);
+  const auto decay = static_cast<float>(defaults_trained_ ? config_.weight_decay : config_.untrained_weight_decay);
   double loss = 0.0;
   std::size_t steps = 0;
   for (int e = 0; e < config_.epochs_per_frame; ++e) {
@@ -495,7 +502,10 @@ cv::Mat PyramidLearner::predict(const AppearanceFrame& frame) {
       if (top == cam.height) continue;
       const std::uint8_t v = work.at<std::uint8_t>(top, col);
       if (v < kTraversableBelow) continue;
-      for (int r = 0; r < top; ++r) work.at<std::uint8_t>(r, col) = v;
+      double d = 0.0;
+      if (!g.distanceAtLevelledRow(g.toLevelled(Eigen::Vector2d(col, top)).y(), d)) continue;
+      const int rows = static_cast<int>(std::ceil(config_.max_object_height_m * cam.fy / g.depthOfDistance(d)));
+      for (int r = std::max(0, top - rows); r < top; ++r) work.at<std::uint8_t>(r, col) = v;
     }
   }
   if (work.size() == input_size) {

@@ -82,14 +82,23 @@ struct PyramidLearnerConfig {
   // Ring buffers and SGD (N §IV-C, §IV-D).
   int buffer_capacity = 3000;    // per class
   int min_samples_per_class = 20;
-  double learning_rate = 0.02;
-  double weight_decay = 1e-4;    // towards the default weights
+  // Chosen on simulator drives (README): with offline-trained defaults, near
+  // labels alone pull far predictions off unless the decay keeps them close.
+  double learning_rate = 0.005;
+  double weight_decay = 0.05;    // towards the default weights (trained ones, from the model)
+  // Without trained defaults (n-rbf without a model) learning starts from
+  // zero: faster, and the decay towards zero is plain, weak L2.
+  double untrained_learning_rate = 0.02;
+  double untrained_weight_decay = 1e-4;
   int epochs_per_frame = 1;
   int max_sgd_steps_per_frame = 6000;
 
-  // Output: pixels above a column's farthest painted ground (objects and sky
-  // above the horizon) take that ground's cost when it is an obstacle.
+  // Output: pixels above a column's farthest painted ground (objects standing
+  // there, reaching above the horizon) take that ground's cost when it is an
+  // obstacle, up to the image rows of an object max_object_height_m tall
+  // standing at that ground's distance (so open sky stays unpredicted).
   bool extend_obstacles_upward = true;
+  double max_object_height_m = 6.0;
   double min_image_stddev = 2.0;  // 8-bit counts; flatter frames count as one colour
   std::uint32_t seed = 1;
 

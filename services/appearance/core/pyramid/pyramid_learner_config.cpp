@@ -24,6 +24,7 @@ void readPyramidLearnerConfig(const config::ConfigReader& r, PyramidLearnerConfi
   p.read("band_rows", c.pyramid.band_rows);
   p.read("band_height_m", c.pyramid.band_height_m);
   p.read("footline_row", c.pyramid.footline_row);
+  p.read("detail_distance_m", c.pyramid.detail_distance_m);
   const config::ConfigReader b = r.section("rbf");
   b.read("centre_count", c.rbf.centre_count);
   b.read("window_cols", c.rbf.window_cols);
@@ -45,10 +46,13 @@ void readPyramidLearnerConfig(const config::ConfigReader& r, PyramidLearnerConfi
   r.read("buffer_capacity", c.buffer_capacity);
   r.read("min_samples_per_class", c.min_samples_per_class);
   r.read("learning_rate", c.learning_rate);
+  r.read("untrained_learning_rate", c.untrained_learning_rate);
   r.read("weight_decay", c.weight_decay);
+  r.read("untrained_weight_decay", c.untrained_weight_decay);
   r.read("epochs_per_frame", c.epochs_per_frame);
   r.read("max_sgd_steps_per_frame", c.max_sgd_steps_per_frame);
   r.read("extend_obstacles_upward", c.extend_obstacles_upward);
+  r.read("max_object_height_m", c.max_object_height_m);
   r.read("min_image_stddev", c.min_image_stddev);
   r.read("seed", c.seed);
   if (Status s = c.validate(); !s) {

@@ -70,6 +70,9 @@ Status checkModelGeometry(const PyramidConfig& model, const PyramidConfig& learn
     return makeError("pyramid.band_height_m: differs from the model's");
   }
   if (model.footline_row != learner.footline_row) return makeError("pyramid.footline_row: differs from the model's");
+  if (std::abs(model.detail_distance_m - learner.detail_distance_m) > 1e-6) {
+    return makeError("pyramid.detail_distance_m: differs from the model's");
+  }
   return okStatus();
 }
 
@@ -84,6 +87,7 @@ Status savePyramidModel(const PyramidModel& model, const std::string& path) {
   g->set_band_rows(static_cast<std::uint32_t>(model.pyramid.band_rows));
   g->set_band_height_m(model.pyramid.band_height_m);
   g->set_footline_row(static_cast<std::uint32_t>(model.pyramid.footline_row));
+  g->set_detail_distance_m(model.pyramid.detail_distance_m);
   m.set_description(model.description);
   if (model.cnn) {
     const CnnWeights& w = *model.cnn;
@@ -140,6 +144,7 @@ Result<PyramidModel> loadPyramidModel(const std::string& path) {
   model.pyramid.band_rows = static_cast<int>(g.band_rows());
   model.pyramid.band_height_m = g.band_height_m();
   model.pyramid.footline_row = static_cast<int>(g.footline_row());
+  model.pyramid.detail_distance_m = g.detail_distance_m();
   model.description = m.description();
   const auto fail = [&path](const Status& s) { return makeError(path + ": " + s.error().message); };
   if (m.has_cnn()) {

@@ -11,13 +11,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <random>
+#include <sstream>
 #include <map>
 #include <string>
 #include <vector>
 
 #pragma GCC diagnostic ignored "-Wnull-dereference"  // CLI11 false positive (GCC 12)
 #include <CLI/CLI.hpp>
+#include <Eigen/Eigenvalues>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -87,6 +92,118 @@ struct BandScore {
   double coverage() const { return obst + trav ? static_cast<double>(covered) / (obst + trav) : 0.0; }
 };
 
+// Per-pixel truth for scoring: H cost (0 = none) and horizontal range [m].
+struct Truth {
+  cv::Mat cost;
+  cv::Mat range_m;
+};
+
+// ORFD frames (dev check on real data; `farsight eval appearance` is the
+// reference): depth below near_range plays stereo. Labels and truth follow
+// issue #7: a point > 0.3 m above the plane fitted (RANSAC, seeded) to the
+// near points is an obstacle, within 0.1 m traversable, others unlabelled.
+// No odometry: every frame at the identity pose.
+Result<std::vector<AppearanceFrame>> loadOrfd(const std::string& dir, double near_range, std::vector<Truth>& truths) {
+  std::vector<cv::String> images;
+  cv::glob(dir + "/image_data/*.png", images, false);
+  std::sort(images.begin(), images.end());
+  if (images.empty()) return makeError(dir + ": no image_data/*.png");
+  std::vector<AppearanceFrame> frames;
+  for (const cv::String& image_path : images) {
+    const std::string stem = image_path.substr(image_path.find_last_of('/') + 1, image_path.size() - image_path.find_last_of('/') - 5);
+    AppearanceFrame f;
+    f.image_bgr = cv::imread(image_path, cv::IMREAD_COLOR);
+    const cv::Mat depth16 = cv::imread(dir + "/dense_depth/" + stem + ".png", cv::IMREAD_UNCHANGED);
+    std::ifstream calib(dir + "/calib/" + stem + ".txt");
+    if (f.image_bgr.empty() || depth16.type() != CV_16UC1 || depth16.size() != f.image_bgr.size() || !calib) {
+      return makeError(dir + ": frame " + stem + " incomplete");
+    }
+    std::string line;
+    double K[9] = {0};
+    while (std::getline(calib, line)) {
+      if (line.rfind("cam_K:", 0) != 0) continue;
+      std::istringstream in(line.substr(6));
+      for (double& k : K) in >> k;
+    }
+    f.camera = {K[0], K[4], K[2], K[5], f.image_bgr.cols, f.image_bgr.rows};
+    f.stamp_s = std::stod(stem) * 1e-3;
+    f.points_camera = cv::Mat(f.image_bgr.size(), CV_32FC3, cv::Scalar::all(std::numeric_limits<float>::quiet_NaN()));
+    std::vector<Eigen::Vector3d> near;
+    for (int v = 0; v < depth16.rows; ++v) {
+      for (int u = 0; u < depth16.cols; ++u) {
+        const int d = depth16.at<std::uint16_t>(v, u);
+        if (d == 0) continue;
+        const double z = d / 256.0;
+        const Eigen::Vector3d p((u - f.camera.cx) * z / f.camera.fx, (v - f.camera.cy) * z / f.camera.fy, z);
+        f.points_camera.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+        if (z < near_range && (u + v) % 7 == 0) near.push_back(p);
+      }
+    }
+    if (near.size() < 100) return makeError(dir + ": frame " + stem + " has too few near points");
+    std::mt19937 rng(1);
+    std::uniform_int_distribution<std::size_t> pick(0, near.size() - 1);
+    Eigen::Vector3d best_n = -Eigen::Vector3d::UnitY();
+    double best_d = 0.0;
+    std::size_t best_count = 0;
+    for (int it = 0; it < 300; ++it) {
+      const Eigen::Vector3d a = near[pick(rng)], b = near[pick(rng)], c = near[pick(rng)];
+      Eigen::Vector3d n = (b - a).cross(c - a);
+      if (n.norm() < 1e-9) continue;
+      n.normalize();
+      if (n.y() > 0) n = -n;
+      if (n.y() > -0.8) continue;  // within ~37 deg of level
+      const double d = -n.dot(a);
+      std::size_t count = 0;
+      for (const auto& p : near) count += std::abs(n.dot(p) + d) < 0.1;
+      if (count > best_count) {
+        best_count = count;
+        best_n = n;
+        best_d = d;
+      }
+    }
+    // Least-squares refinement on the inliers.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> in;
+    for (const auto& p : near) {
+      if (std::abs(best_n.dot(p) + best_d) < 0.1) in.push_back(p);
+    }
+    for (const auto& p : in) mean += p;
+    mean /= static_cast<double>(std::max<std::size_t>(1, in.size()));
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : in) cov += (p - mean) * (p - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Eigen::Vector3d n = eig.eigenvectors().col(0);
+    if (n.y() > 0) n = -n;
+    f.ground.normal = n;
+    f.ground.offset_m = -n.dot(mean);
+    f.ground.valid = in.size() > 50;
+    f.label_cost = cv::Mat::zeros(f.image_bgr.size(), CV_8UC1);
+    Truth t{cv::Mat::zeros(f.image_bgr.size(), CV_8UC1), cv::Mat::zeros(f.image_bgr.size(), CV_32FC1)};
+    for (int v = 0; v < depth16.rows; ++v) {
+      for (int u = 0; u < depth16.cols; ++u) {
+        const cv::Vec3f q = f.points_camera.at<cv::Vec3f>(v, u);
+        if (!std::isfinite(q[2])) continue;
+        const double h = f.ground.heightOf(Eigen::Vector3d(q[0], q[1], q[2]));
+        const std::uint8_t cost = h > 0.3 ? 255 : (std::abs(h) < 0.1 ? 25 : 0);
+        if (cost == 0) continue;
+        t.cost.at<std::uint8_t>(v, u) = cost;
+        t.range_m.at<float>(v, u) = std::hypot(q[0], q[2]);
+        if (q[2] < near_range) f.label_cost.at<std::uint8_t>(v, u) = cost;
+      }
+    }
+    // Stereo only reaches near_range: the far points are not input.
+    for (int v = 0; v < depth16.rows; ++v) {
+      for (int u = 0; u < depth16.cols; ++u) {
+        cv::Vec3f& q = f.points_camera.at<cv::Vec3f>(v, u);
+        if (std::isfinite(q[2]) && q[2] >= near_range) q = cv::Vec3f::all(std::numeric_limits<float>::quiet_NaN());
+      }
+    }
+    frames.push_back(std::move(f));
+    truths.push_back(std::move(t));
+  }
+  return frames;
+}
+
 std::string bandName(double lo, double hi) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g_%gm", lo, hi);
@@ -107,7 +224,17 @@ int main(int argc, char** argv) {
   double speed = 1.0, rate = 10.0;
   std::vector<std::string> overrides;
   std::string dump_dir;
+  int trace_every = 0;
+  int dump_frame = -1;
+  app.add_option("--dump-frame", dump_frame, "frame --dump writes (default: the last)");
+  app.add_option("--trace", trace_every, "print buffer sizes and this frame's 12-40 m errors every N frames");
   app.add_option("--dump", dump_dir, "write the last frame's image, truth and each learner's cost as PNG here");
+  std::string orfd_dir;
+  std::vector<double> edges{12, 25, 40, 70};
+  app.add_option("--orfd", orfd_dir, "score on an ORFD sequence folder instead of the simulator (no odometry: no propagation)");
+  app.add_option("--bands", edges, "range band edges [m]; the first and last two edges also give a combined band")
+      ->delimiter(',')
+      ->expected(3, -1);
   app.add_option("--scenario", scenario_name, "bundled scenario name or YAML path");
   app.add_option("--frames", frames, "frames of the drive (at --rate Hz)")->check(CLI::PositiveNumber);
   app.add_option("--model", model_path, "pyramid model file (needed by n-cnn)");
@@ -121,38 +248,56 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(0);
 
-  auto scenario = sim::loadScenarioByNameOrPath(scenario_name);
-  if (!scenario) {
-    std::cerr << scenario.error().message << "\n";
-    return 2;
-  }
-  sim_frames::SimFrameConfig fc;
-  fc.near_range_m = near_range;
-  fc.width = width;
-  fc.height = width * 3 / 4;
-  auto source = sim_frames::SimFrameSource::create(*scenario, fc);
-  if (!source) {
-    std::cerr << source.error().message << "\n";
-    return 2;
-  }
-  const auto poses = sim_frames::planDrive(source->world(), speed, rate, frames);
   std::vector<AppearanceFrame> seq;
-  std::vector<sim_frames::SimTruth> truths(poses.size());
-  const auto t_render = Clock::now();
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    seq.push_back(source->render(poses[i].x_m, poses[i].y_m, poses[i].yaw_rad, poses[i].stamp_s, &truths[i]));
+  std::vector<Truth> truths;
+  if (!orfd_dir.empty()) {
+    auto orfd = loadOrfd(orfd_dir, near_range, truths);
+    if (!orfd) {
+      std::cerr << orfd.error().message << "\n";
+      return 2;
+    }
+    seq = std::move(*orfd);
+    overrides.push_back("propagate_labels=false");
+    std::cout << "dataset=" << orfd_dir << "\nframes=" << seq.size() << "\nwidth=" << seq.front().camera.width
+              << "\nheight=" << seq.front().camera.height << "\nnear_range_m=" << near_range << "\n";
+  } else {
+    auto scenario = sim::loadScenarioByNameOrPath(scenario_name);
+    if (!scenario) {
+      std::cerr << scenario.error().message << "\n";
+      return 2;
+    }
+    sim_frames::SimFrameConfig fc;
+    fc.near_range_m = near_range;
+    fc.width = width;
+    fc.height = width * 3 / 4;
+    auto source = sim_frames::SimFrameSource::create(*scenario, fc);
+    if (!source) {
+      std::cerr << source.error().message << "\n";
+      return 2;
+    }
+    const auto poses = sim_frames::planDrive(source->world(), speed, rate, frames);
+    const auto t_render = Clock::now();
+    for (const auto& pose : poses) {
+      sim_frames::SimTruth st;
+      seq.push_back(source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s, &st));
+      // Canopies overhang the ground they are scored by: no truth of their own.
+      st.cost.setTo(0, st.cls == static_cast<std::uint8_t>(sim::SemanticClass::Canopy));
+      truths.push_back({st.cost, st.range_m});
+    }
+    std::cout << "scenario=" << scenario->name << "\nframes=" << seq.size() << "\nwidth=" << fc.width
+              << "\nheight=" << fc.height << "\nnear_range_m=" << near_range << "\ndrive_m="
+              << std::hypot(poses.back().x_m - poses.front().x_m, poses.back().y_m - poses.front().y_m)
+              << "\nrender_ms_per_frame="
+              << std::chrono::duration<double, std::milli>(Clock::now() - t_render).count() / seq.size() << "\n";
   }
-  std::cout << "scenario=" << scenario->name << "\nframes=" << seq.size() << "\nwidth=" << fc.width
-            << "\nheight=" << fc.height << "\nnear_range_m=" << near_range << "\ndrive_m="
-            << std::hypot(poses.back().x_m - poses.front().x_m, poses.back().y_m - poses.front().y_m)
-            << "\nrender_ms_per_frame="
-            << std::chrono::duration<double, std::milli>(Clock::now() - t_render).count() / seq.size()
-            << "\nn_paper_hz=3-4\n";
+  std::cout << "n_paper_hz=3-4\n";
 
+  const std::size_t dump_index =
+      dump_frame >= 0 ? std::min(seq.size() - 1, static_cast<std::size_t>(dump_frame)) : seq.size() - 1;
   if (!dump_dir.empty() && !seq.empty()) {
-    cv::imwrite(dump_dir + "/image.png", seq.back().image_bgr);
-    cv::imwrite(dump_dir + "/truth.png", overlay(seq.back().image_bgr, truths.back().cost));
-    cv::imwrite(dump_dir + "/labels.png", overlay(seq.back().image_bgr, seq.back().label_cost));
+    cv::imwrite(dump_dir + "/image.png", seq[dump_index].image_bgr);
+    cv::imwrite(dump_dir + "/truth.png", overlay(seq[dump_index].image_bgr, truths[dump_index].cost));
+    cv::imwrite(dump_dir + "/labels.png", overlay(seq[dump_index].image_bgr, seq[dump_index].label_cost));
   }
   for (const std::string& name : tools::splitList(learners)) {
     PyramidLearnerConfig config;
@@ -179,7 +324,9 @@ int main(int argc, char** argv) {
       continue;
     }
     std::map<std::string, std::vector<double>> stage;
-    std::vector<BandScore> scores{{0, 12}, {12, 25}, {25, 40}, {40, 70}, {12, 40}};
+    std::vector<BandScore> scores{{0, edges.front()}};
+    for (std::size_t e = 0; e + 1 < edges.size(); ++e) scores.push_back({edges[e], edges[e + 1]});
+    scores.push_back({edges.front(), edges[edges.size() - 2]});
     for (std::size_t i = 0; i < seq.size(); ++i) {
       const double cpu0 = threadCpuMs();
       const auto t0 = Clock::now();
@@ -201,24 +348,34 @@ int main(int argc, char** argv) {
         stage["windows"].push_back(st.windows);
         stage["bands"].push_back(st.bands);
       }
-      if (static_cast<int>(i) < warmup) continue;
-      const sim_frames::SimTruth& t = truths[i];
+      if (static_cast<int>(i) < warmup && trace_every == 0) continue;
+      const Truth& t = truths[i];
+      BandScore frame_score = scores.back();
       for (int r = 0; r < cost.rows; ++r) {
         for (int c = 0; c < cost.cols; ++c) {
           const std::uint8_t truth = t.cost.at<std::uint8_t>(r, c);
-          // Canopies overhang the ground they are scored by: no truth of their own.
-          if (truth == 0 || t.cls.at<std::uint8_t>(r, c) == static_cast<std::uint8_t>(sim::SemanticClass::Canopy)) continue;
+          if (truth == 0) continue;
           const float range = t.range_m.at<float>(r, c);
-          for (BandScore& b : scores) {
-            if (range >= b.lo && range < b.hi) b.add(truth, cost.at<std::uint8_t>(r, c));
+          if (static_cast<int>(i) >= warmup) {
+            for (BandScore& b : scores) {
+              if (range >= b.lo && range < b.hi) b.add(truth, cost.at<std::uint8_t>(r, c));
+            }
           }
+          if (range >= frame_score.lo && range < frame_score.hi) frame_score.add(truth, cost.at<std::uint8_t>(r, c));
         }
       }
+      if (!dump_dir.empty() && i == dump_index) {
+        cv::imwrite(dump_dir + "/" + name + "_cost.png", overlay(seq[i].image_bgr, cost));
+      }
+      if (trace_every > 0 && i % static_cast<std::size_t>(trace_every) == 0) {
+        std::cout << name << ".trace frame=" << i << " buffer_traversable=" << st.buffer_traversable
+                  << " buffer_obstacle=" << st.buffer_obstacle << " propagated=" << st.propagated_samples
+                  << " obstacle_error=" << (frame_score.obst ? static_cast<double>(frame_score.obst_wrong) / frame_score.obst : -1)
+                  << " traversable_error=" << (frame_score.trav ? static_cast<double>(frame_score.trav_wrong) / frame_score.trav : -1)
+                  << " obstacle_pixels=" << frame_score.obst << "\n";
+      }
     }
-    if (!dump_dir.empty() && !seq.empty()) {
-      const cv::Mat cost = (*learner)->predict(seq.back());
-      cv::imwrite(dump_dir + "/" + name + "_cost.png", overlay(seq.back().image_bgr, cost));
-    }
+
     for (const auto& [key, v] : stage) std::cout << name << "." << key << "=" << median(v) << "\n";
     std::cout << name << ".cycle_ms_p90=" << percentile(stage["cycle_ms"], 0.9) << "\n";
     std::cout << name << ".hz=" << 1000.0 / std::max(1e-9, median(stage["cycle_ms"])) << "\n";
