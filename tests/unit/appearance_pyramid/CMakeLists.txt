@@ -6,6 +6,6 @@ farsight_add_test(farsight-test-appearance-pyramid
     online_learning_test.cpp
     features_test.cpp
     pyramid_learner_test.cpp
-  DEPS farsight::appearance_pyramid opencv_imgproc
+  DEPS farsight::appearance_pyramid farsight::config opencv_imgproc
   LABELS unit
   TIMEOUT 120)

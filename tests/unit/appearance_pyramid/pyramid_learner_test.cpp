@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/config/config_reader.hpp"
 #include "services/appearance/core/pyramid/pyramid_learner.hpp"
 #include "tests/unit/appearance_pyramid/synthetic_scene.hpp"
 
@@ -255,6 +256,38 @@ TEST(PyramidLearner, CreateErrorsNameTheProblem) {
   auto mismatch = PyramidLearner::create(cnn, model);
   ASSERT_FALSE(mismatch.ok());
   EXPECT_NE(mismatch.error().message.find("band_height_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace farsight::appearance::pyramid
+
+namespace farsight::appearance::pyramid {
+namespace {
+
+TEST(PyramidLearnerConfig, ReadsYamlKeysAndNamesBadOnes) {
+  auto reader = config::ConfigReader::fromString(
+      "features: rbf\npyramid: {band_height_m: 1.25, scale_count: 30}\nrbf: {centre_count: 60}\n"
+      "learning_rate: 0.01\npropagate_labels: false\n");
+  ASSERT_TRUE(reader.ok());
+  PyramidLearnerConfig c;
+  readPyramidLearnerConfig(*reader, c);
+  ASSERT_TRUE(reader->finish().ok()) << reader->finish().error().message;
+  EXPECT_EQ(c.features, PyramidFeatureKind::kRbf);
+  EXPECT_EQ(c.pyramid.band_height_m, 1.25);
+  EXPECT_EQ(c.pyramid.scale_count, 30);
+  EXPECT_EQ(c.rbf.centre_count, 60);
+  EXPECT_EQ(c.learning_rate, 0.01);
+  EXPECT_FALSE(c.propagate_labels);
+
+  auto bad = config::ConfigReader::fromString("features: sift\nlearning_rat: 1\nweight_decay: -1\n");
+  ASSERT_TRUE(bad.ok());
+  PyramidLearnerConfig d;
+  readPyramidLearnerConfig(*bad, d);
+  const Status s = bad->finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("features"), std::string::npos);
+  EXPECT_NE(s.error().message.find("learning_rat"), std::string::npos);
+  EXPECT_NE(s.error().message.find("weight_decay"), std::string::npos);
 }
 
 }  // namespace

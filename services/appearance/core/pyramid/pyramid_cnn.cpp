@@ -337,53 +337,62 @@ void PyramidCnn::computeBand(const cv::Mat& band, int row0, const int* col0, int
   // windows), then S0, then C1 at each window.
   const int w0 = band.cols - k + 1;
   if (w0 < a.c0Cols()) return;
-  im2col_.resize(static_cast<Eigen::Index>(r0) * w0, 3 * k * k);
+  using Map = Eigen::Map<FeatureMatrix>;
+  const auto grown = [](std::vector<float>& v, Eigen::Index n) {
+    if (v.size() < static_cast<std::size_t>(n)) v.resize(static_cast<std::size_t>(n));
+    return v.data();
+  };
+  const Eigen::Index positions = static_cast<Eigen::Index>(r0) * w0;
+  Map im2col(grown(im2col_, positions * 3 * k * k), positions, 3 * k * k);
   for (int r = 0; r < r0; ++r) {
     for (int c = 0; c < w0; ++c) {
-      float* dst = im2col_.row(static_cast<Eigen::Index>(r) * w0 + c).data();
+      float* dst = im2col.row(static_cast<Eigen::Index>(r) * w0 + c).data();
       for (int kr = 0; kr < k; ++kr) {
         const float* src = band.ptr<float>(row0 + r + kr) + 3 * c;
         for (int i = 0; i < 3 * k; ++i) *dst++ = src[i] - kInputOffset;
       }
     }
   }
-  c0_.noalias() = im2col_ * weights_.c0_weights.transpose();
-  c0_.rowwise() += weights_.c0_bias.transpose();
-  c0_ = c0_.array().tanh().matrix();
+  Map c0(grown(c0_, positions * maps), positions, maps);
+  c0.noalias() = im2col * weights_.c0_weights.transpose();
+  c0.rowwise() += weights_.c0_bias.transpose();
+  c0 = c0.array().tanh().matrix();
   // S0 over the band: row i, column j (in pooled units), maps contiguous.
   const int s_rows = r0 / pool;
   const int s_cols = w0 / pool;
   const float inv = 1.0f / static_cast<float>(pool * pool);
-  s0_.setZero(static_cast<Eigen::Index>(s_rows) * s_cols, maps);
+  Map s0(grown(s0_, static_cast<Eigen::Index>(s_rows) * s_cols * maps), static_cast<Eigen::Index>(s_rows) * s_cols, maps);
+  s0.setZero();
   for (int i = 0; i < s_rows; ++i) {
     for (int j = 0; j < s_cols; ++j) {
-      float* dst = s0_.row(static_cast<Eigen::Index>(i) * s_cols + j).data();
+      float* dst = s0.row(static_cast<Eigen::Index>(i) * s_cols + j).data();
       for (int ar = 0; ar < pool; ++ar) {
         for (int ac = 0; ac < pool; ++ac) {
-          const float* src = c0_.row(static_cast<Eigen::Index>(pool * i + ar) * w0 + pool * j + ac).data();
+          const float* src = c0.row(static_cast<Eigen::Index>(pool * i + ar) * w0 + pool * j + ac).data();
           for (int m = 0; m < maps; ++m) dst[m] += src[m] * inv;
         }
       }
     }
   }
-  c1_in_.resize(count, sk * sk * maps);
+  Map c1_in(grown(c1_in_, static_cast<Eigen::Index>(count) * sk * sk * maps), count, sk * sk * maps);
   std::vector<int> odd;
   for (int wdx = 0; wdx < count; ++wdx) {
     const int c = col0[wdx];
     if (c % pool != 0 || c / pool + sk > s_cols) {
       odd.push_back(wdx);
-      c1_in_.row(wdx).setZero();
+      c1_in.row(wdx).setZero();
       continue;
     }
-    float* dst = c1_in_.row(wdx).data();
+    float* dst = c1_in.row(wdx).data();
     for (int i = 0; i < sk; ++i) {
-      const float* src = s0_.row(static_cast<Eigen::Index>(i) * s_cols + c / pool).data();
+      const float* src = s0.row(static_cast<Eigen::Index>(i) * s_cols + c / pool).data();
       std::copy(src, src + sk * maps, dst + i * sk * maps);
     }
   }
-  c1_out_.noalias() = c1_in_ * weights_.c1_weights.transpose();
-  c1_out_.rowwise() += weights_.c1_bias.transpose();
-  out.middleRows(first_row, count) = c1_out_.array().tanh().matrix();
+  Map c1(grown(c1_out_, static_cast<Eigen::Index>(count) * a.c1_maps), count, a.c1_maps);
+  c1.noalias() = c1_in * weights_.c1_weights.transpose();
+  c1.rowwise() += weights_.c1_bias.transpose();
+  out.middleRows(first_row, count) = c1.array().tanh().matrix();
   if (!odd.empty()) {
     // Windows off the pooling grid: one patch each.
     FeatureMatrix patches(static_cast<Eigen::Index>(odd.size()), a.input_rows * a.input_cols * 3);

@@ -123,7 +123,8 @@ class PyramidCnn final : public WindowFeatureExtractor {
  private:
   explicit PyramidCnn(CnnWeights weights) : weights_(std::move(weights)) {}
   CnnWeights weights_;
-  FeatureMatrix im2col_, c0_, s0_, c1_in_, c1_out_;
+  // Scratch that only grows: per-band resizing would page-fault every frame.
+  std::vector<float> im2col_, c0_, s0_, c1_in_, c1_out_;
 };
 
 }  // namespace farsight::appearance::pyramid
