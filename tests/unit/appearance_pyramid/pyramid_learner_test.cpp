@@ -253,6 +253,11 @@ TEST(PyramidLearner, CreateErrorsNameTheProblem) {
   model.pyramid.band_height_m = 2.5;
   PyramidLearnerConfig cnn;
   cnn.features = PyramidFeatureKind::kCnn;
+  auto by_name = makePyramidLearner("n-rbf", PyramidLearnerConfig{});
+  ASSERT_TRUE(by_name.ok());
+  EXPECT_EQ((*by_name)->name(), "n-rbf");
+  EXPECT_FALSE(makePyramidLearner("n-cnn", PyramidLearnerConfig{}).ok());  // no model
+  EXPECT_FALSE(makePyramidLearner("h", PyramidLearnerConfig{}).ok());
   auto mismatch = PyramidLearner::create(cnn, model);
   ASSERT_FALSE(mismatch.ok());
   EXPECT_NE(mismatch.error().message.find("band_height_m"), std::string::npos);

@@ -296,36 +296,52 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
   if ((!frame.label_cost.empty() && !has_labels) || (!frame.points_camera.empty() && !has_points)) {
     ++stats_.frames_bad_supervision;
   }
-  cv::Mat labelled_int, obstacle_int, depth_int, depth_count_int;
+  // Supervision is counted at the working resolution: masks are area-averaged
+  // down (so sparse labels, as from a lidar, keep their weight) and summed
+  // over each window's footprint with integral images.
+  const PyramidGeometry& g = *st.geometry;
+  const cv::Size work_size(g.camera().width, g.camera().height);
+  const auto toWork = [&work_size, &input_size](const cv::Mat& full, cv::Mat& out) {
+    if (work_size == input_size) {
+      out = full;
+    } else {
+      cv::resize(full, out, work_size, 0, 0, cv::INTER_AREA);
+    }
+  };
+  // Input pixels per working pixel.
+  const double pixel_area = static_cast<double>(input_size.area()) / static_cast<double>(work_size.area());
+  cv::Mat labelled_int, obstacle_int, depth_int, depth_count_int, tmp;
   if (has_labels) {
-    cv::Mat labelled = frame.label_cost > 0;
-    cv::Mat obstacle = frame.label_cost >= kTraversableBelow;
-    cv::integral(labelled / 255, labelled_int, CV_32S);
-    cv::integral(obstacle / 255, obstacle_int, CV_32S);
+    cv::Mat labelled, obstacle;
+    cv::Mat(frame.label_cost > 0).convertTo(labelled, CV_32F, 1.0 / 255.0);
+    cv::Mat(frame.label_cost >= kTraversableBelow).convertTo(obstacle, CV_32F, 1.0 / 255.0);
+    toWork(labelled, tmp);
+    cv::integral(tmp, labelled_int, CV_64F);
+    toWork(obstacle, tmp);
+    cv::integral(tmp, obstacle_int, CV_64F);
   }
   if (has_labels && has_points) {
-    cv::Mat z(input_size, CV_32F), valid(input_size, CV_8U);
+    cv::Mat z(input_size, CV_32F), valid(input_size, CV_32F);
     for (int r = 0; r < input_size.height; ++r) {
-      const cv::Vec3f* p = frame.points_camera.ptr<cv::Vec3f>(r);
+      const cv::Vec3f* q = frame.points_camera.ptr<cv::Vec3f>(r);
       float* zr = z.ptr<float>(r);
-      std::uint8_t* vr = valid.ptr<std::uint8_t>(r);
+      float* vr = valid.ptr<float>(r);
       for (int c = 0; c < input_size.width; ++c) {
-        const bool ok = std::isfinite(p[c][0]) && std::isfinite(p[c][1]) && std::isfinite(p[c][2]) && p[c][2] > 0.0f;
-        zr[c] = ok ? p[c][2] : 0.0f;
-        vr[c] = ok ? 1 : 0;
+        const bool ok = std::isfinite(q[c][0]) && std::isfinite(q[c][1]) && std::isfinite(q[c][2]) && q[c][2] > 0.0f;
+        zr[c] = ok ? q[c][2] : 0.0f;
+        vr[c] = ok ? 1.0f : 0.0f;
       }
     }
-    cv::integral(z, depth_int, CV_64F);
-    cv::integral(valid, depth_count_int, CV_32S);
+    toWork(z, tmp);
+    cv::integral(tmp, depth_int, CV_64F);
+    toWork(valid, tmp);
+    cv::integral(tmp, depth_count_int, CV_64F);
   }
 
   const Pyramid& p = st.pyramid;
-  const PyramidGeometry& g = *st.geometry;
   const double half_step = std::sqrt(config_.pyramid.scale_ratio);
-  const double inv_scale = 1.0 / st.scale;
-  const int max_x = input_size.width - 1;
-  const int max_y = input_size.height - 1;
-  const auto toInput = [inv_scale](double x) { return (x + 0.5) * inv_scale - 0.5; };
+  const int max_x = work_size.width - 1;
+  const int max_y = work_size.height - 1;
   // Per window: -1 unlabelled, 0 traversable, 1 obstacle; occluded flag.
   std::vector<std::int8_t> label(p.windows.size(), -1);
   std::vector<std::uint8_t> occluded(p.windows.size(), 0);
@@ -339,19 +355,19 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
       const double hw = 0.5 * config_.window_stride_px / band.scale;
       const double dv_far = g.footlineLevelledRow(band.distance_m * half_step) - band.footline_v_levelled;
       const double dv_near = g.footlineLevelledRow(band.distance_m / half_step) - band.footline_v_levelled;
-      const int x0 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.x() - hw))), 0, max_x);
-      const int x1 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.x() + hw))), x0, max_x);
-      const int y0 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.y() + dv_far))), 0, max_y);
-      const int y1 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.y() + dv_near))), y0, max_y);
+      const int x0 = std::clamp(static_cast<int>(std::lround(w.pixel.x() - hw)), 0, max_x);
+      const int x1 = std::clamp(static_cast<int>(std::lround(w.pixel.x() + hw)), x0, max_x);
+      const int y0 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_far)), 0, max_y);
+      const int y1 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_near)), y0, max_y);
       const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
-      const double n_lab = rectSum<int>(labelled_int, x0, y0, x1, y1);
-      if (n_lab < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
-      const double n_obs = rectSum<int>(obstacle_int, x0, y0, x1, y1);
+      const double n_lab = rectSum<double>(labelled_int, x0, y0, x1, y1);
+      if (n_lab * pixel_area < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
+      const double n_obs = rectSum<double>(obstacle_int, x0, y0, x1, y1);
       label[i] = n_obs >= config_.obstacle_fraction * n_lab ? 1 : 0;
       ++labelled_count;
       if (!depth_int.empty()) {
-        const double n_z = rectSum<int>(depth_count_int, x0, y0, x1, y1);
-        if (n_z > 0.0) {
+        const double n_z = rectSum<double>(depth_count_int, x0, y0, x1, y1);
+        if (n_z > 1e-9) {
           const double mean_z = rectSum<double>(depth_int, x0, y0, x1, y1) / n_z;
           occluded[i] = mean_z < config_.occlusion_depth_ratio * band.depth_m ? 1 : 0;
         }
@@ -493,15 +509,16 @@ cv::Mat PyramidLearner::predict(const AppearanceFrame& frame) {
       row[col] = cost[static_cast<std::size_t>(begin + j)];
     }
   }
-  if (config_.extend_obstacles_upward) {
+  if (config_.extend_upward != PyramidLearnerConfig::ExtendUpward::kNone) {
     // Above the farthest ground in a column stand the objects whose feet are
-    // there (and sky): an obstacle there extends to the top of the image.
+    // there, or the terrain rises beyond the plane: both continue upwards
+    // for at most an object's height.
     for (int col = 0; col < cam.width; ++col) {
       int top = 0;
       while (top < cam.height && work.at<std::uint8_t>(top, col) == kNoPrediction) ++top;
       if (top == cam.height) continue;
       const std::uint8_t v = work.at<std::uint8_t>(top, col);
-      if (v < kTraversableBelow) continue;
+      if (v < kTraversableBelow && config_.extend_upward == PyramidLearnerConfig::ExtendUpward::kObstacles) continue;
       double d = 0.0;
       if (!g.distanceAtLevelledRow(g.toLevelled(Eigen::Vector2d(col, top)).y(), d)) continue;
       const int rows = static_cast<int>(std::ceil(config_.max_object_height_m * cam.fy / g.depthOfDistance(d)));
@@ -515,6 +532,19 @@ cv::Mat PyramidLearner::predict(const AppearanceFrame& frame) {
   }
   stats_.ms_paint = msSince(t_paint);
   return out;
+}
+
+Result<std::unique_ptr<AppearanceLearner>> makePyramidLearner(std::string_view name, PyramidLearnerConfig config) {
+  if (name == "n-rbf") {
+    config.features = PyramidFeatureKind::kRbf;
+  } else if (name == "n-cnn") {
+    config.features = PyramidFeatureKind::kCnn;
+  } else {
+    return makeError("learner: '" + std::string(name) + "' is not an N learner (n-rbf, n-cnn)");
+  }
+  auto learner = PyramidLearner::create(config);
+  if (!learner) return learner.error();
+  return std::unique_ptr<AppearanceLearner>(std::move(*learner));
 }
 
 }  // namespace farsight::appearance::pyramid

@@ -94,10 +94,12 @@ struct PyramidLearnerConfig {
   int max_sgd_steps_per_frame = 6000;
 
   // Output: pixels above a column's farthest painted ground (objects standing
-  // there, reaching above the horizon) take that ground's cost when it is an
-  // obstacle, up to the image rows of an object max_object_height_m tall
-  // standing at that ground's distance (so open sky stays unpredicted).
-  bool extend_obstacles_upward = true;
+  // there reaching above the horizon, terrain rising beyond the fitted plane)
+  // take that ground's cost, up to the image rows of an object
+  // max_object_height_m tall standing at its distance (open sky stays
+  // unpredicted). kObstacles extends only obstacle costs.
+  enum class ExtendUpward { kNone, kObstacles, kAll };
+  ExtendUpward extend_upward = ExtendUpward::kObstacles;
   double max_object_height_m = 6.0;
   double min_image_stddev = 2.0;  // 8-bit counts; flatter frames count as one colour
   std::uint32_t seed = 1;
@@ -143,8 +145,8 @@ class PyramidLearner final : public AppearanceLearner {
   cv::Mat predict(const AppearanceFrame& frame) override;
   void reset() override;
 
-  // P(not traversable) of every window of the frame's pyramid (after the
-  // same preparation as predict()); empty when the frame is skipped.
+  // The pyramid (bands, windows) of the last prepared frame; null when that
+  // frame was skipped.
   const Pyramid* lastPyramid() const { return state_.valid ? &state_.pyramid : nullptr; }
   const PyramidLearnerStats& stats() const { return stats_; }
   const OnlineLogistic& classifier() const { return *classifier_; }
@@ -205,5 +207,9 @@ class PyramidLearner final : public AppearanceLearner {
   PyramidLearnerStats stats_;
   std::vector<float> scratch_;
 };
+
+// The learner for a config-key name: "n-rbf" or "n-cnn" (sets
+// config.features). Errors: another name, or PyramidLearner::create's.
+Result<std::unique_ptr<AppearanceLearner>> makePyramidLearner(std::string_view name, PyramidLearnerConfig config);
 
 }  // namespace farsight::appearance::pyramid

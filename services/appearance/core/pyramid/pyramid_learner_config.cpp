@@ -51,7 +51,19 @@ void readPyramidLearnerConfig(const config::ConfigReader& r, PyramidLearnerConfi
   r.read("untrained_weight_decay", c.untrained_weight_decay);
   r.read("epochs_per_frame", c.epochs_per_frame);
   r.read("max_sgd_steps_per_frame", c.max_sgd_steps_per_frame);
-  r.read("extend_obstacles_upward", c.extend_obstacles_upward);
+  if (r.has("extend_upward")) {
+    std::string mode = "obstacles";
+    r.read("extend_upward", mode);
+    if (mode == "none") {
+      c.extend_upward = PyramidLearnerConfig::ExtendUpward::kNone;
+    } else if (mode == "obstacles") {
+      c.extend_upward = PyramidLearnerConfig::ExtendUpward::kObstacles;
+    } else if (mode == "all") {
+      c.extend_upward = PyramidLearnerConfig::ExtendUpward::kAll;
+    } else {
+      r.fail("extend_upward", "must be none, obstacles or all, got '" + mode + "'");
+    }
+  }
   r.read("max_object_height_m", c.max_object_height_m);
   r.read("min_image_stddev", c.min_image_stddev);
   r.read("seed", c.seed);

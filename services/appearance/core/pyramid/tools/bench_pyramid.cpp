@@ -73,23 +73,28 @@ double percentile(std::vector<double> v, double q) {
 
 struct BandScore {
   double lo, hi;
-  std::int64_t obst = 0, trav = 0, obst_wrong = 0, trav_wrong = 0, covered = 0;
+  std::int64_t obst = 0, trav = 0;                  // labelled pixels
+  std::int64_t obst_covered = 0, trav_covered = 0;  // ... with a prediction
+  std::int64_t obst_wrong = 0, trav_wrong = 0;
   void add(std::uint8_t truth, std::uint8_t predicted) {
     const bool o = truth >= kTraversableBelow;
     (o ? obst : trav)++;
     if (predicted == kNoPrediction) return;
-    ++covered;
+    (o ? obst_covered : trav_covered)++;
     const bool said = predicted >= kTraversableBelow;
     if (o && !said) ++obst_wrong;
     if (!o && said) ++trav_wrong;
   }
-  // Error rates among predicted pixels of each class.
+  // Error rates among the predicted pixels of each class.
+  double obstacleError() const { return obst_covered ? static_cast<double>(obst_wrong) / obst_covered : 0.0; }
+  double traversableError() const { return trav_covered ? static_cast<double>(trav_wrong) / trav_covered : 0.0; }
   double balancedError() const {
-    const std::int64_t po = obst, pt = trav;
-    if (po == 0 || pt == 0) return -1.0;
-    return 0.5 * (static_cast<double>(obst_wrong) / po + static_cast<double>(trav_wrong) / pt);
+    if (obst_covered == 0 || trav_covered == 0) return -1.0;
+    return 0.5 * (obstacleError() + traversableError());
   }
-  double coverage() const { return obst + trav ? static_cast<double>(covered) / (obst + trav) : 0.0; }
+  double coverage() const {
+    return obst + trav ? static_cast<double>(obst_covered + trav_covered) / static_cast<double>(obst + trav) : 0.0;
+  }
 };
 
 // Per-pixel truth for scoring: H cost (0 = none) and horizontal range [m].
@@ -350,7 +355,7 @@ int main(int argc, char** argv) {
       }
       if (static_cast<int>(i) < warmup && trace_every == 0) continue;
       const Truth& t = truths[i];
-      BandScore frame_score = scores.back();
+      BandScore frame_score{scores.back().lo, scores.back().hi};
       for (int r = 0; r < cost.rows; ++r) {
         for (int c = 0; c < cost.cols; ++c) {
           const std::uint8_t truth = t.cost.at<std::uint8_t>(r, c);
@@ -370,8 +375,8 @@ int main(int argc, char** argv) {
       if (trace_every > 0 && i % static_cast<std::size_t>(trace_every) == 0) {
         std::cout << name << ".trace frame=" << i << " buffer_traversable=" << st.buffer_traversable
                   << " buffer_obstacle=" << st.buffer_obstacle << " propagated=" << st.propagated_samples
-                  << " obstacle_error=" << (frame_score.obst ? static_cast<double>(frame_score.obst_wrong) / frame_score.obst : -1)
-                  << " traversable_error=" << (frame_score.trav ? static_cast<double>(frame_score.trav_wrong) / frame_score.trav : -1)
+                  << " obstacle_error=" << frame_score.obstacleError()
+                  << " traversable_error=" << frame_score.traversableError()
                   << " obstacle_pixels=" << frame_score.obst << "\n";
       }
     }
@@ -390,8 +395,8 @@ int main(int argc, char** argv) {
       const std::string band = bandName(b.lo, b.hi);
       std::cout << name << ".balanced_error_" << band << "=" << b.balancedError() << "\n"
                 << name << ".coverage_" << band << "=" << b.coverage() << "\n"
-                << name << ".obstacle_error_" << band << "=" << (b.obst ? static_cast<double>(b.obst_wrong) / b.obst : 0.0) << "\n"
-                << name << ".traversable_error_" << band << "=" << (b.trav ? static_cast<double>(b.trav_wrong) / b.trav : 0.0) << "\n"
+                << name << ".obstacle_error_" << band << "=" << b.obstacleError() << "\n"
+                << name << ".traversable_error_" << band << "=" << b.traversableError() << "\n"
                 << name << ".labelled_pixels_" << band << "=" << b.obst + b.trav << "\n"
                 << name << ".obstacle_share_" << band << "="
                 << (b.obst + b.trav ? static_cast<double>(b.obst) / (b.obst + b.trav) : 0.0) << "\n";
