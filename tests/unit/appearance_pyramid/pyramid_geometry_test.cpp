@@ -179,3 +179,48 @@ TEST(PyramidConfig, ValidateNamesTheField) {
 
 }  // namespace
 }  // namespace farsight::appearance::pyramid
+
+namespace farsight::appearance::pyramid {
+namespace {
+
+TEST(PyramidBuilder, GroundMeanNormalisationCancelsExposure) {
+  SceneCamera sc;
+  const test::Rect2 rock{6.0, 8.0, -1.0, 1.0};
+  const AppearanceFrame f = test::renderScene(sc, {rock}, 10.0);
+  cv::Mat dark;
+  f.image_bgr.convertTo(dark, CV_8UC3, 0.5);
+  const PyramidGeometry g = makeGeometry(sc);
+  PyramidConfig config;
+  config.ground_mean_target = 110.0;
+  PyramidBuilder builder;
+  Pyramid bright_p, dark_p;
+  ASSERT_TRUE(builder.build(f.image_bgr, g, config, WindowLayout{}, bright_p).ok());
+  ASSERT_TRUE(builder.build(dark, g, config, WindowLayout{}, dark_p).ok());
+  ASSERT_EQ(bright_p.images.size(), dark_p.images.size());
+  double worst = 0.0, mean_b = 0.0;
+  for (std::size_t b = 0; b < bright_p.images.size(); ++b) {
+    cv::Mat diff;
+    cv::absdiff(bright_p.images[b], dark_p.images[b], diff);
+    double mx = 0.0;
+    cv::minMaxLoc(diff.reshape(1), nullptr, &mx);
+    worst = std::max(worst, mx);
+    mean_b += cv::mean(bright_p.images[b])[1];
+  }
+  // Halving the exposure changes the normalised bands by the 8-bit rounding
+  // only (half a count, doubled back, plus the gain's own rounding).
+  EXPECT_LE(worst, 4.0 / 255.0 + 1e-6);
+  PyramidConfig raw;
+  Pyramid raw_bright, raw_dark;
+  ASSERT_TRUE(builder.build(f.image_bgr, g, raw, WindowLayout{}, raw_bright).ok());
+  ASSERT_TRUE(builder.build(dark, g, raw, WindowLayout{}, raw_dark).ok());
+  cv::Mat raw_diff;
+  cv::absdiff(raw_bright.images.back(), raw_dark.images.back(), raw_diff);
+  EXPECT_GT(cv::mean(raw_diff)[1], 20.0 / 255.0);  // without it the bands follow the exposure
+  // The green channel's ground mean is ~target (sky is excluded from the gain).
+  EXPECT_GT(mean_b / bright_p.images.size(), 0.3);
+  config.ground_mean_target = 300.0;
+  EXPECT_FALSE(config.validate().ok());
+}
+
+}  // namespace
+}  // namespace farsight::appearance::pyramid

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,8 +36,33 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
       config.detail_distance_m > 0.0
           ? config.band_rows * geometry.depthOfDistance(config.detail_distance_m) / (geometry.focalPx() * config.band_height_m)
           : 0.0;
-  levels_.resize(1);
+  // Levels above 0 keep their buffers between frames (pyrDown reuses them).
+  if (levels_.empty()) levels_.resize(1);
   levels_[0] = image_bgr;
+  if (config.ground_mean_target > 0.0) {
+    // Grey-world gains over the ground (below the horizon, 2 px margin).
+    const double horizon = geometry.horizonLevelledRow() + 2.0;
+    const Eigen::Vector2d& m = geometry.downNormal();
+    double sum[3] = {0, 0, 0};
+    std::int64_t n = 0;
+    for (int r = 0; r < image_bgr.rows; ++r) {
+      const cv::Vec3b* row = image_bgr.ptr<cv::Vec3b>(r);
+      for (int c = 0; c < image_bgr.cols; ++c) {
+        if (m.x() * (c - cam.cx) + m.y() * (r - cam.cy) <= horizon) continue;
+        for (int ch = 0; ch < 3; ++ch) sum[ch] += row[c][ch];
+        ++n;
+      }
+    }
+    if (n > 0) {
+      cv::Scalar gain;
+      for (int ch = 0; ch < 3; ++ch) {
+        gain[ch] = std::clamp(config.ground_mean_target * static_cast<double>(n) / std::max(1.0, sum[ch]), 0.25, 4.0);
+      }
+      cv::multiply(image_bgr, gain, normalised_);
+      levels_[0] = normalised_;
+    }
+  }
+  int built = 0;
   const double u_max = cam.width - 0.5;
   const double v_max = cam.height - 0.5;
   for (std::size_t b = 0; b < out.bands.size(); ++b) {
@@ -45,10 +71,9 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
     // Sample from the pyramid level where the band subsamples by at most 2x.
     int level = 0;
     while (level < kMaxPyramidLevels && band.scale * (1 << (level + 1)) <= 1.0) ++level;
-    while (static_cast<int>(levels_.size()) <= level) {
-      cv::Mat next;
-      cv::pyrDown(levels_.back(), next);
-      levels_.push_back(next);
+    if (static_cast<int>(levels_.size()) <= level) levels_.resize(static_cast<std::size_t>(level) + 1);
+    for (; built < level; ++built) {
+      cv::pyrDown(levels_[static_cast<std::size_t>(built)], levels_[static_cast<std::size_t>(built) + 1]);
     }
     // pyrDown keeps level-L pixel i at level-0 pixel 2^L i.
     cv::Matx23d A;

@@ -4,7 +4,9 @@
 // (one affine warp per band, from the Gaussian image pyramid level that keeps
 // the residual subsampling within 2x so small bands do not alias), and the
 // overlapping windows along each band with the ground point each one's
-// footline centre sees. Not thread safe (reuses its buffers).
+// footline centre sees. With PyramidConfig::ground_mean_target the frame's
+// channels are first scaled to that mean below the horizon. Not thread safe
+// (reuses its buffers).
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +55,7 @@ class PyramidBuilder {
  private:
   std::vector<cv::Mat> levels_;  // Gaussian pyramid of the frame (level 0 = the frame)
   cv::Mat warped_;
+  cv::Mat normalised_;
 };
 
 }  // namespace farsight::appearance::pyramid

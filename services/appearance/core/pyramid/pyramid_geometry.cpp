@@ -21,6 +21,9 @@ Status PyramidConfig::validate() const {
   if (!(detail_distance_m >= 0.0) || !std::isfinite(detail_distance_m)) {
     return makeError("pyramid.detail_distance_m: must be >= 0");
   }
+  if (!(ground_mean_target >= 0.0 && ground_mean_target <= 255.0)) {
+    return makeError("pyramid.ground_mean_target: must be within 0..255");
+  }
   if (footline_row < 0 || footline_row >= band_rows) {
     return makeError("pyramid.footline_row: must be within 0..band_rows-1");
   }

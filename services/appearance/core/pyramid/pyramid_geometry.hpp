@@ -45,6 +45,10 @@ struct PyramidConfig {
   // no such step; 40 m lowers the offline RBF error but not the online one,
   // see README). [m]
   double detail_distance_m = 0.0;
+  // Exposure / colour-cast normalisation: each channel is scaled so its mean
+  // over the pixels below the horizon becomes this (8-bit counts); features
+  // then follow lighting changes less. 0 = off.
+  double ground_mean_target = 0.0;
   Status validate() const;  // errors name the field: "pyramid.band_rows: must be >= 4"
 };
 

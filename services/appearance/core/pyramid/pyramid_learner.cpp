@@ -301,40 +301,51 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
   // over each window's footprint with integral images.
   const PyramidGeometry& g = *st.geometry;
   const cv::Size work_size(g.camera().width, g.camera().height);
-  const auto toWork = [&work_size, &input_size](const cv::Mat& full, cv::Mat& out) {
+  const auto toWork = [&work_size, &input_size](const cv::Mat& in, cv::Mat& out) {
     if (work_size == input_size) {
-      out = full;
+      in.copyTo(out);
     } else {
-      cv::resize(full, out, work_size, 0, 0, cv::INTER_AREA);
+      cv::resize(in, out, work_size, 0, 0, cv::INTER_AREA);
     }
   };
   // Input pixels per working pixel.
   const double pixel_area = static_cast<double>(input_size.area()) / static_cast<double>(work_size.area());
-  cv::Mat labelled_int, obstacle_int, depth_int, depth_count_int, tmp;
+  // Members, not locals: per-frame megabyte allocations page-fault every frame.
+  cv::Mat& labelled_int = scratch_mats_[0];
+  cv::Mat& obstacle_int = scratch_mats_[1];
+  cv::Mat& depth_int = scratch_mats_[2];
+  cv::Mat& depth_count_int = scratch_mats_[3];
+  cv::Mat& mask = scratch_mats_[4];
+  cv::Mat& full = scratch_mats_[5];
+  cv::Mat& full2 = scratch_mats_[6];
+  cv::Mat& tmp = scratch_mats_[7];
+  depth_int.release();
   if (has_labels) {
-    cv::Mat labelled, obstacle;
-    cv::Mat(frame.label_cost > 0).convertTo(labelled, CV_32F, 1.0 / 255.0);
-    cv::Mat(frame.label_cost >= kTraversableBelow).convertTo(obstacle, CV_32F, 1.0 / 255.0);
-    toWork(labelled, tmp);
+    cv::compare(frame.label_cost, 0, mask, cv::CMP_GT);
+    mask.convertTo(full, CV_32F, 1.0 / 255.0);
+    toWork(full, tmp);
     cv::integral(tmp, labelled_int, CV_64F);
-    toWork(obstacle, tmp);
+    cv::compare(frame.label_cost, kTraversableBelow, mask, cv::CMP_GE);
+    mask.convertTo(full, CV_32F, 1.0 / 255.0);
+    toWork(full, tmp);
     cv::integral(tmp, obstacle_int, CV_64F);
   }
   if (has_labels && has_points) {
-    cv::Mat z(input_size, CV_32F), valid(input_size, CV_32F);
+    full.create(input_size, CV_32F);   // depth where measured, else 0
+    full2.create(input_size, CV_32F);  // 1 where measured
     for (int r = 0; r < input_size.height; ++r) {
       const cv::Vec3f* q = frame.points_camera.ptr<cv::Vec3f>(r);
-      float* zr = z.ptr<float>(r);
-      float* vr = valid.ptr<float>(r);
+      float* zr = full.ptr<float>(r);
+      float* vr = full2.ptr<float>(r);
       for (int c = 0; c < input_size.width; ++c) {
         const bool ok = std::isfinite(q[c][0]) && std::isfinite(q[c][1]) && std::isfinite(q[c][2]) && q[c][2] > 0.0f;
         zr[c] = ok ? q[c][2] : 0.0f;
         vr[c] = ok ? 1.0f : 0.0f;
       }
     }
-    toWork(z, tmp);
+    toWork(full, tmp);
     cv::integral(tmp, depth_int, CV_64F);
-    toWork(valid, tmp);
+    toWork(full2, tmp);
     cv::integral(tmp, depth_count_int, CV_64F);
   }
 

@@ -206,6 +206,7 @@ class PyramidLearner final : public AppearanceLearner {
   bool ready_ = false;
   PyramidLearnerStats stats_;
   std::vector<float> scratch_;
+  std::array<cv::Mat, 8> scratch_mats_;  // supervision masks and integral images, reused
 };
 
 // The learner for a config-key name: "n-rbf" or "n-cnn" (sets

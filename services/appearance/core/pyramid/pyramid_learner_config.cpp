@@ -25,6 +25,7 @@ void readPyramidLearnerConfig(const config::ConfigReader& r, PyramidLearnerConfi
   p.read("band_height_m", c.pyramid.band_height_m);
   p.read("footline_row", c.pyramid.footline_row);
   p.read("detail_distance_m", c.pyramid.detail_distance_m);
+  p.read("ground_mean_target", c.pyramid.ground_mean_target);
   const config::ConfigReader b = r.section("rbf");
   b.read("centre_count", c.rbf.centre_count);
   b.read("window_cols", c.rbf.window_cols);

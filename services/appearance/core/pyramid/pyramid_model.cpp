@@ -73,6 +73,9 @@ Status checkModelGeometry(const PyramidConfig& model, const PyramidConfig& learn
   if (std::abs(model.detail_distance_m - learner.detail_distance_m) > 1e-6) {
     return makeError("pyramid.detail_distance_m: differs from the model's");
   }
+  if (std::abs(model.ground_mean_target - learner.ground_mean_target) > 1e-6) {
+    return makeError("pyramid.ground_mean_target: differs from the model's");
+  }
   return okStatus();
 }
 
@@ -88,6 +91,7 @@ Status savePyramidModel(const PyramidModel& model, const std::string& path) {
   g->set_band_height_m(model.pyramid.band_height_m);
   g->set_footline_row(static_cast<std::uint32_t>(model.pyramid.footline_row));
   g->set_detail_distance_m(model.pyramid.detail_distance_m);
+  g->set_ground_mean_target(model.pyramid.ground_mean_target);
   m.set_description(model.description);
   if (model.cnn) {
     const CnnWeights& w = *model.cnn;
@@ -145,6 +149,7 @@ Result<PyramidModel> loadPyramidModel(const std::string& path) {
   model.pyramid.band_height_m = g.band_height_m();
   model.pyramid.footline_row = static_cast<int>(g.footline_row());
   model.pyramid.detail_distance_m = g.detail_distance_m();
+  model.pyramid.ground_mean_target = g.ground_mean_target();
   model.description = m.description();
   const auto fail = [&path](const Status& s) { return makeError(path + ": " + s.error().message); };
   if (m.has_cnn()) {

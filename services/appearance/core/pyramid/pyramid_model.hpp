@@ -38,7 +38,8 @@ Status savePyramidModel(const PyramidModel& model, const std::string& path);
 Result<PyramidModel> loadPyramidModel(const std::string& path);
 
 // The pyramid settings a model's features depend on must match the
-// learner's (band_rows, band_height_m, footline_row, detail_distance_m); error names the field.
+// learner's (band_rows, band_height_m, footline_row, detail_distance_m,
+// ground_mean_target); error names the field.
 Status checkModelGeometry(const PyramidConfig& model, const PyramidConfig& learner);
 
 }  // namespace farsight::appearance::pyramid

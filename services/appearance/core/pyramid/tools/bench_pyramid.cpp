@@ -377,6 +377,7 @@ int main(int argc, char** argv) {
                   << " buffer_obstacle=" << st.buffer_obstacle << " propagated=" << st.propagated_samples
                   << " obstacle_error=" << frame_score.obstacleError()
                   << " traversable_error=" << frame_score.traversableError()
+                  << " balanced_error=" << frame_score.balancedError()
                   << " obstacle_pixels=" << frame_score.obst << "\n";
       }
     }
