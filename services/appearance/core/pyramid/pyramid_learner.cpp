@@ -260,7 +260,8 @@ void PyramidLearner::collectRbfPatches(const FrameState& st) {
   const FeatureMatrix patches = rbf_patches_.topRows(std::min(rbf_patch_count_, cap));
   auto rbf = RbfFeatures::train(patches, rc);
   rbf_patches_.resize(0, 0);
-  if (!rbf) return;  // only from degenerate input (validated config); try again on later frames
+  rbf_patch_count_ = 0;
+  if (!rbf) return;  // only from degenerate input (validated config): collect afresh from later frames
   extractor_ = std::make_unique<RbfFeatures>(std::move(*rbf));
   ensureClassifier(extractor_->dim());
 }
