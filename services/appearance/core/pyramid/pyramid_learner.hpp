@@ -20,7 +20,8 @@
 // with p = P(not traversable) (so >= 128 iff p >= 0.5), on the image pixels
 // whose ground distance is nearest its band's footline.
 //
-// learn() and predict() on the same frame share one pyramid and feature pass.
+// learn() and predict() on the same frame share one pyramid and feature pass
+// (a frame is recognised by its image buffer, size, stamp, pose and plane).
 // Frames wider than max_image_width are area-downscaled first (the costs are
 // painted back at full size). Bad input (no or implausible ground plane,
 // wrong image type or size, a frame of one colour) is a counted skip: learn()
