@@ -50,10 +50,17 @@ Status PyramidLearnerConfig::validate() const {
   if (buffer_capacity < 1) return makeError("n.buffer_capacity: must be >= 1");
   if (min_samples_per_class < 1) return makeError("n.min_samples_per_class: must be >= 1");
   if (!(learning_rate > 0.0) || !std::isfinite(learning_rate)) return makeError("n.learning_rate: must be > 0");
+  if (!(untrained_learning_rate > 0.0) || !std::isfinite(untrained_learning_rate)) {
+    return makeError("n.untrained_learning_rate: must be > 0");
+  }
   if (!(weight_decay >= 0.0) || !std::isfinite(weight_decay)) return makeError("n.weight_decay: must be >= 0");
+  if (!(untrained_weight_decay >= 0.0) || !std::isfinite(untrained_weight_decay)) {
+    return makeError("n.untrained_weight_decay: must be >= 0");
+  }
   if (epochs_per_frame < 0) return makeError("n.epochs_per_frame: must be >= 0");
   if (max_sgd_steps_per_frame < 2) return makeError("n.max_sgd_steps_per_frame: must be >= 2");
   if (!(min_image_stddev >= 0.0)) return makeError("n.min_image_stddev: must be >= 0");
+  if (!(max_object_height_m >= 0.0)) return makeError("n.max_object_height_m: must be >= 0");
   return okStatus();
 }
 
@@ -253,7 +260,8 @@ void PyramidLearner::collectRbfPatches(const FrameState& st) {
   const FeatureMatrix patches = rbf_patches_.topRows(std::min(rbf_patch_count_, cap));
   auto rbf = RbfFeatures::train(patches, rc);
   rbf_patches_.resize(0, 0);
-  if (!rbf) return;  // only from degenerate input (validated config); try again on later frames
+  rbf_patch_count_ = 0;
+  if (!rbf) return;  // only from degenerate input (validated config): collect afresh from later frames
   extractor_ = std::make_unique<RbfFeatures>(std::move(*rbf));
   ensureClassifier(extractor_->dim());
 }
@@ -289,36 +297,63 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
   if ((!frame.label_cost.empty() && !has_labels) || (!frame.points_camera.empty() && !has_points)) {
     ++stats_.frames_bad_supervision;
   }
-  cv::Mat labelled_int, obstacle_int, depth_int, depth_count_int;
+  // Supervision is counted at the working resolution: masks are area-averaged
+  // down (so sparse labels, as from a lidar, keep their weight) and summed
+  // over each window's footprint with integral images.
+  const PyramidGeometry& g = *st.geometry;
+  const cv::Size work_size(g.camera().width, g.camera().height);
+  const auto toWork = [&work_size, &input_size](const cv::Mat& in, cv::Mat& out) {
+    if (work_size == input_size) {
+      in.copyTo(out);
+    } else {
+      cv::resize(in, out, work_size, 0, 0, cv::INTER_AREA);
+    }
+  };
+  // Input pixels per working pixel.
+  const double pixel_area = static_cast<double>(input_size.area()) / static_cast<double>(work_size.area());
+  // Members, not locals: per-frame megabyte allocations page-fault every frame.
+  cv::Mat& labelled_int = scratch_mats_[0];
+  cv::Mat& obstacle_int = scratch_mats_[1];
+  cv::Mat& depth_int = scratch_mats_[2];
+  cv::Mat& depth_count_int = scratch_mats_[3];
+  cv::Mat& mask = scratch_mats_[4];
+  cv::Mat& full = scratch_mats_[5];
+  cv::Mat& full2 = scratch_mats_[6];
+  cv::Mat& tmp = scratch_mats_[7];
+  depth_int.release();
   if (has_labels) {
-    cv::Mat labelled = frame.label_cost > 0;
-    cv::Mat obstacle = frame.label_cost >= kTraversableBelow;
-    cv::integral(labelled / 255, labelled_int, CV_32S);
-    cv::integral(obstacle / 255, obstacle_int, CV_32S);
+    cv::compare(frame.label_cost, 0, mask, cv::CMP_GT);
+    mask.convertTo(full, CV_32F, 1.0 / 255.0);
+    toWork(full, tmp);
+    cv::integral(tmp, labelled_int, CV_64F);
+    cv::compare(frame.label_cost, kTraversableBelow, mask, cv::CMP_GE);
+    mask.convertTo(full, CV_32F, 1.0 / 255.0);
+    toWork(full, tmp);
+    cv::integral(tmp, obstacle_int, CV_64F);
   }
   if (has_labels && has_points) {
-    cv::Mat z(input_size, CV_32F), valid(input_size, CV_8U);
+    full.create(input_size, CV_32F);   // depth where measured, else 0
+    full2.create(input_size, CV_32F);  // 1 where measured
     for (int r = 0; r < input_size.height; ++r) {
-      const cv::Vec3f* p = frame.points_camera.ptr<cv::Vec3f>(r);
-      float* zr = z.ptr<float>(r);
-      std::uint8_t* vr = valid.ptr<std::uint8_t>(r);
+      const cv::Vec3f* q = frame.points_camera.ptr<cv::Vec3f>(r);
+      float* zr = full.ptr<float>(r);
+      float* vr = full2.ptr<float>(r);
       for (int c = 0; c < input_size.width; ++c) {
-        const bool ok = std::isfinite(p[c][0]) && std::isfinite(p[c][1]) && std::isfinite(p[c][2]) && p[c][2] > 0.0f;
-        zr[c] = ok ? p[c][2] : 0.0f;
-        vr[c] = ok ? 1 : 0;
+        const bool ok = std::isfinite(q[c][0]) && std::isfinite(q[c][1]) && std::isfinite(q[c][2]) && q[c][2] > 0.0f;
+        zr[c] = ok ? q[c][2] : 0.0f;
+        vr[c] = ok ? 1.0f : 0.0f;
       }
     }
-    cv::integral(z, depth_int, CV_64F);
-    cv::integral(valid, depth_count_int, CV_32S);
+    toWork(full, tmp);
+    cv::integral(tmp, depth_int, CV_64F);
+    toWork(full2, tmp);
+    cv::integral(tmp, depth_count_int, CV_64F);
   }
 
   const Pyramid& p = st.pyramid;
-  const PyramidGeometry& g = *st.geometry;
   const double half_step = std::sqrt(config_.pyramid.scale_ratio);
-  const double inv_scale = 1.0 / st.scale;
-  const int max_x = input_size.width - 1;
-  const int max_y = input_size.height - 1;
-  const auto toInput = [inv_scale](double x) { return (x + 0.5) * inv_scale - 0.5; };
+  const int max_x = work_size.width - 1;
+  const int max_y = work_size.height - 1;
   // Per window: -1 unlabelled, 0 traversable, 1 obstacle; occluded flag.
   std::vector<std::int8_t> label(p.windows.size(), -1);
   std::vector<std::uint8_t> occluded(p.windows.size(), 0);
@@ -332,19 +367,19 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
       const double hw = 0.5 * config_.window_stride_px / band.scale;
       const double dv_far = g.footlineLevelledRow(band.distance_m * half_step) - band.footline_v_levelled;
       const double dv_near = g.footlineLevelledRow(band.distance_m / half_step) - band.footline_v_levelled;
-      const int x0 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.x() - hw))), 0, max_x);
-      const int x1 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.x() + hw))), x0, max_x);
-      const int y0 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.y() + dv_far))), 0, max_y);
-      const int y1 = std::clamp(static_cast<int>(std::lround(toInput(w.pixel.y() + dv_near))), y0, max_y);
+      const int x0 = std::clamp(static_cast<int>(std::lround(w.pixel.x() - hw)), 0, max_x);
+      const int x1 = std::clamp(static_cast<int>(std::lround(w.pixel.x() + hw)), x0, max_x);
+      const int y0 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_far)), 0, max_y);
+      const int y1 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_near)), y0, max_y);
       const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
-      const double n_lab = rectSum<int>(labelled_int, x0, y0, x1, y1);
-      if (n_lab < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
-      const double n_obs = rectSum<int>(obstacle_int, x0, y0, x1, y1);
+      const double n_lab = rectSum<double>(labelled_int, x0, y0, x1, y1);
+      if (n_lab * pixel_area < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
+      const double n_obs = rectSum<double>(obstacle_int, x0, y0, x1, y1);
       label[i] = n_obs >= config_.obstacle_fraction * n_lab ? 1 : 0;
       ++labelled_count;
       if (!depth_int.empty()) {
-        const double n_z = rectSum<int>(depth_count_int, x0, y0, x1, y1);
-        if (n_z > 0.0) {
+        const double n_z = rectSum<double>(depth_count_int, x0, y0, x1, y1);
+        if (n_z > 1e-9) {
           const double mean_z = rectSum<double>(depth_int, x0, y0, x1, y1) / n_z;
           occluded[i] = mean_z < config_.occlusion_depth_ratio * band.depth_m ? 1 : 0;
         }
@@ -405,8 +440,8 @@ void PyramidLearner::train() {
     return;
   }
   std::vector<BalancedRingBuffers::Ref> order;
-  const auto lr = static_cast<float>(config_.learning_rate);
-  const auto decay = static_cast<float>(config_.weight_decay);
+  const auto lr = static_cast<float>(defaults_trained_ ? config_.learning_rate : config_.untrained_learning_rate);
+  const auto decay = static_cast<float>(defaults_trained_ ? config_.weight_decay : config_.untrained_weight_decay);
   double loss = 0.0;
   std::size_t steps = 0;
   for (int e = 0; e < config_.epochs_per_frame; ++e) {
@@ -486,16 +521,20 @@ cv::Mat PyramidLearner::predict(const AppearanceFrame& frame) {
       row[col] = cost[static_cast<std::size_t>(begin + j)];
     }
   }
-  if (config_.extend_obstacles_upward) {
+  if (config_.extend_upward != PyramidLearnerConfig::ExtendUpward::kNone) {
     // Above the farthest ground in a column stand the objects whose feet are
-    // there (and sky): an obstacle there extends to the top of the image.
+    // there, or the terrain rises beyond the plane: both continue upwards
+    // for at most an object's height.
     for (int col = 0; col < cam.width; ++col) {
       int top = 0;
       while (top < cam.height && work.at<std::uint8_t>(top, col) == kNoPrediction) ++top;
       if (top == cam.height) continue;
       const std::uint8_t v = work.at<std::uint8_t>(top, col);
-      if (v < kTraversableBelow) continue;
-      for (int r = 0; r < top; ++r) work.at<std::uint8_t>(r, col) = v;
+      if (v < kTraversableBelow && config_.extend_upward == PyramidLearnerConfig::ExtendUpward::kObstacles) continue;
+      double d = 0.0;
+      if (!g.distanceAtLevelledRow(g.toLevelled(Eigen::Vector2d(col, top)).y(), d)) continue;
+      const int rows = static_cast<int>(std::ceil(config_.max_object_height_m * cam.fy / g.depthOfDistance(d)));
+      for (int r = std::max(0, top - rows); r < top; ++r) work.at<std::uint8_t>(r, col) = v;
     }
   }
   if (work.size() == input_size) {
@@ -505,6 +544,19 @@ cv::Mat PyramidLearner::predict(const AppearanceFrame& frame) {
   }
   stats_.ms_paint = msSince(t_paint);
   return out;
+}
+
+Result<std::unique_ptr<AppearanceLearner>> makePyramidLearner(std::string_view name, PyramidLearnerConfig config) {
+  if (name == "n-rbf") {
+    config.features = PyramidFeatureKind::kRbf;
+  } else if (name == "n-cnn") {
+    config.features = PyramidFeatureKind::kCnn;
+  } else {
+    return makeError("learner: '" + std::string(name) + "' is not an N learner (n-rbf, n-cnn)");
+  }
+  auto learner = PyramidLearner::create(config);
+  if (!learner) return learner.error();
+  return std::unique_ptr<AppearanceLearner>(std::move(*learner));
 }
 
 }  // namespace farsight::appearance::pyramid

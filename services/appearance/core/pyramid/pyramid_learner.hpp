@@ -20,7 +20,8 @@
 // with p = P(not traversable) (so >= 128 iff p >= 0.5), on the image pixels
 // whose ground distance is nearest its band's footline.
 //
-// learn() and predict() on the same frame share one pyramid and feature pass.
+// learn() and predict() on the same frame share one pyramid and feature pass
+// (a frame is recognised by its image buffer, size, stamp, pose and plane).
 // Frames wider than max_image_width are area-downscaled first (the costs are
 // painted back at full size). Bad input (no or implausible ground plane,
 // wrong image type or size, a frame of one colour) is a counted skip: learn()
@@ -82,14 +83,25 @@ struct PyramidLearnerConfig {
   // Ring buffers and SGD (N §IV-C, §IV-D).
   int buffer_capacity = 3000;    // per class
   int min_samples_per_class = 20;
-  double learning_rate = 0.02;
-  double weight_decay = 1e-4;    // towards the default weights
+  // Chosen on simulator drives (README): with offline-trained defaults, near
+  // labels alone pull far predictions off unless the decay keeps them close.
+  double learning_rate = 0.005;
+  double weight_decay = 0.05;    // towards the default weights (trained ones, from the model)
+  // Without trained defaults (n-rbf without a model) learning starts from
+  // zero: faster, and the decay towards zero is plain, weak L2.
+  double untrained_learning_rate = 0.02;
+  double untrained_weight_decay = 1e-4;
   int epochs_per_frame = 1;
   int max_sgd_steps_per_frame = 6000;
 
-  // Output: pixels above a column's farthest painted ground (objects and sky
-  // above the horizon) take that ground's cost when it is an obstacle.
-  bool extend_obstacles_upward = true;
+  // Output: pixels above a column's farthest painted ground (objects standing
+  // there reaching above the horizon, terrain rising beyond the fitted plane)
+  // take that ground's cost, up to the image rows of an object
+  // max_object_height_m tall standing at its distance (open sky stays
+  // unpredicted). kObstacles extends only obstacle costs.
+  enum class ExtendUpward { kNone, kObstacles, kAll };
+  ExtendUpward extend_upward = ExtendUpward::kObstacles;
+  double max_object_height_m = 6.0;
   double min_image_stddev = 2.0;  // 8-bit counts; flatter frames count as one colour
   std::uint32_t seed = 1;
 
@@ -134,8 +146,8 @@ class PyramidLearner final : public AppearanceLearner {
   cv::Mat predict(const AppearanceFrame& frame) override;
   void reset() override;
 
-  // P(not traversable) of every window of the frame's pyramid (after the
-  // same preparation as predict()); empty when the frame is skipped.
+  // The pyramid (bands, windows) of the last prepared frame; null when that
+  // frame was skipped.
   const Pyramid* lastPyramid() const { return state_.valid ? &state_.pyramid : nullptr; }
   const PyramidLearnerStats& stats() const { return stats_; }
   const OnlineLogistic& classifier() const { return *classifier_; }
@@ -195,6 +207,11 @@ class PyramidLearner final : public AppearanceLearner {
   bool ready_ = false;
   PyramidLearnerStats stats_;
   std::vector<float> scratch_;
+  std::array<cv::Mat, 8> scratch_mats_;  // supervision masks and integral images, reused
 };
+
+// The learner for a config-key name: "n-rbf" or "n-cnn" (sets
+// config.features). Errors: another name, or PyramidLearner::create's.
+Result<std::unique_ptr<AppearanceLearner>> makePyramidLearner(std::string_view name, PyramidLearnerConfig config);
 
 }  // namespace farsight::appearance::pyramid
