@@ -3,6 +3,7 @@
 //   farsight train geometry --data ...   the MLP, by scaled conjugate gradient
 //   farsight cv geometry --data ...      4-fold comparison with the baselines (H Fig. 4)
 //   farsight saliency geometry ...       Optimal Cell Damage per input (H Table I)
+//   farsight eval geometry ...           the MLP vs height variation alone on simulator truth
 // Every command ends with key=value lines.
 
 #include <cstdio>
@@ -14,9 +15,11 @@
 #include "common/learn/model_io.hpp"
 #include "common/learn/saliency.hpp"
 #include "common/learn/train.hpp"
+#include "services/geometry/core/lethal_threshold.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/progress_bar.hpp"
 #include "tools/offline/sim_cell_labeler.hpp"
+#include "tools/offline/sim_geometry_eval.hpp"
 
 namespace farsight::cli {
 namespace {
@@ -192,6 +195,54 @@ void addSaliency(CLI::App& saliency) {
   });
 }
 
+void addEvalGeometry(CLI::App& eval) {
+  struct Args {
+    std::vector<std::string> scenarios{"tall_grass"};
+    std::string model;
+    double seconds = 40.0;
+    double period = 0.5;
+    double lethal_threshold = geometry::LethalThresholdConfig{}.initial_threshold;
+    double step_height = 0.3;
+    std::uint32_t seed = 1;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = eval.add_subcommand("geometry", "The geometry MLP vs height variation alone on simulator truth (tall grass)");
+  cmd->add_option("--scenario", args->scenarios, "Scenario(s) to drive through")->capture_default_str();
+  cmd->add_option("--model", args->model, "Model file (default: the shipped model)")->check(CLI::ExistingFile);
+  cmd->add_option("--seconds", args->seconds, "Simulated seconds per scenario")->capture_default_str();
+  cmd->add_option("--period", args->period, "Seconds between evaluated frames")->capture_default_str();
+  cmd->add_option("--lethal-threshold", args->lethal_threshold, "H cost from which a cell is lethal")->capture_default_str();
+  cmd->add_option("--step-height", args->step_height, "Height variation [m] the fixed height baseline calls lethal")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Wandering seed")->capture_default_str();
+  cmd->callback([args] {
+    auto classifier = geometry::CellClassifier::load(args->model.empty() ? geometry::defaultGeometryModelPath() : args->model);
+    if (!classifier) fail("eval geometry", classifier.error().message);
+    offline::SimLabelConfig config;
+    config.scenarios = args->scenarios;
+    config.seconds_per_scenario = args->seconds;
+    config.frame_period_s = args->period;
+    config.seed = args->seed;
+    auto e = offline::evaluateGeometryOnSim(config, *classifier, args->lethal_threshold, args->step_height);
+    if (!e) fail("eval geometry", e.error().message);
+    std::printf("lethal_threshold=%.1f\n", e->lethal_threshold);
+    std::printf("step_height_m=%.3f\n", e->step_height_m);
+    std::printf("equal_recall_height_m=%.3f\n", e->equal_recall_height_m);
+    const auto print = [](const char* name, const offline::CellTally& t) {
+      using T = offline::CellTally;
+      std::printf("%s_cells=%d\n", name, t.cells);
+      std::printf("%s_lethal_pct_mlp=%.2f\n", name, T::pct(t.lethal_by_mlp, t.cells));
+      std::printf("%s_lethal_pct_step_height=%.2f\n", name, T::pct(t.lethal_by_step, t.cells));
+      std::printf("%s_lethal_pct_equal_recall_height=%.2f\n", name, T::pct(t.lethal_by_equal_recall, t.cells));
+    };
+    print("tall_grass", e->tall_grass);
+    print("obstacle", e->lethal);
+    print("other", e->traversable);
+    std::printf("tall_grass_mean_height_variation_m=%.3f\n", e->mean_tall_grass_height_variation_m);
+    std::printf("tall_grass_mean_cost=%.1f\n", e->mean_tall_grass_cost);
+  });
+}
+
 }  // namespace
 
 void addGeometryCommands(CLI::App& app, const CommandGroups& groups) {
@@ -199,6 +250,7 @@ void addGeometryCommands(CLI::App& app, const CommandGroups& groups) {
   addTrain(*groups.train);
   addCrossValidate(*groups.cv);
   addSaliency(*groups.saliency);
+  addEvalGeometry(*groups.eval);
 }
 
 }  // namespace farsight::cli

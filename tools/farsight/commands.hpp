@@ -23,7 +23,7 @@ void addSimSnapshotCommand(CLI::App& app);  // farsight sim-snapshot
 void addSimTestCommand(CLI::App& app);      // farsight sim-test
 void addMapCommands(CLI::App& app);         // farsight map export
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
-// farsight label, train geometry, cv geometry, saliency geometry
+// farsight label, train geometry, cv geometry, saliency geometry, eval geometry
 void addGeometryCommands(CLI::App& app, const CommandGroups& groups);
 void addAppearanceCommands(CLI::App& predict, CLI::App& eval);  // farsight predict/eval appearance
 

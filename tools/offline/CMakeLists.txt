@@ -11,3 +11,9 @@ farsight_add_library(offline_labelling
   SOURCES sim_cell_labeler.cpp
   PUBLIC_DEPS farsight::offline_pipeline farsight::geometry_core farsight::learn
   PRIVATE_DEPS farsight::grid)
+
+# farsight::offline_geometry_eval - the geometry classifier against simulator
+# truth and the height-variation-only baseline (farsight eval geometry).
+farsight_add_library(offline_geometry_eval
+  SOURCES sim_geometry_eval.cpp
+  PUBLIC_DEPS farsight::offline_labelling)

@@ -10,6 +10,7 @@
 
 #include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
+#include "services/geometry/core/cell_classifier.hpp"
 #include "services/geometry/core/cell_record.hpp"
 #include "services/geometry/core/geometry_frame_processor.hpp"
 
@@ -102,25 +103,14 @@ Status SimLabelConfig::validate() const {
   return okStatus();
 }
 
-std::vector<std::string> cellFeatureNames() {
-  std::vector<std::string> names;
-  for (std::string_view n : geometry::kCellFeatureNames) names.emplace_back(n);
-  for (std::string_view n : geometry::kVoxelFeatureNames) names.emplace_back(n);
-  return names;
-}
-
-Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const SimLabelCallback& progress) {
-  if (Status s = config.validate(); !s) return s.error();
-  learn::LabelledSet set;
-  set.name = "sim-cells";
-  set.feature_names = cellFeatureNames();
-  for (std::string_view n : learn::kCostClassNames) set.class_names.emplace_back(n);
-
+Status forEachSimCell(const SimLabelConfig& config, const SimCellVisitor& visit, const SimLabelCallback& progress) {
+  if (Status s = config.validate(); !s) return s;
   auto processor = geometry::GeometryFrameProcessor::create(config.geometry);
   if (!processor) return processor.error();
   geometry::GeometryFrameOutput cells;
   std::vector<Eigen::Vector3f> points_odom;
   constexpr double kDt = 0.02;
+  int visited = 0;
 
   for (std::size_t si = 0; si < config.scenarios.size(); ++si) {
     const std::string& name = config.scenarios[si];
@@ -129,7 +119,6 @@ Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const 
     auto run = SimStereoRun::create(*scenario, config.sim_stereo);
     if (!run) return makeError("scenario " + name + ": " + run.error().message);
     Wanderer driver(*scenario, config.seed + static_cast<std::uint32_t>(si));
-    std::array<std::vector<learn::LabelledSample>, 4> by_class;
     double next_frame_s = 0.0;
     for (double t = 0.0; t < config.seconds_per_scenario; t += kDt) {
       if (t >= next_frame_s) {
@@ -153,27 +142,48 @@ Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const 
           if (Status s = processor->process(input, cells); !s) return makeError("scenario " + name + ": " + s.error().message);
           for (const auto& c : cells.cells) {
             if (static_cast<int>(c.point_count) < config.min_points_per_cell) continue;
-            learn::LabelledSample sample;
-            sample.features.assign(c.features.begin(), c.features.end());
-            sample.features.insert(sample.features.end(), c.voxel_features.begin(), c.voxel_features.end());
-            sample.label = cellLabel(run->simulator().world(), c.cell, config.geometry.resolution_m);
-            sample.source = name;
-            by_class[static_cast<std::size_t>(sample.label)].push_back(std::move(sample));
+            const int label = cellLabel(run->simulator().world(), c.cell, config.geometry.resolution_m);
+            visit(SimCell{si, c, label, run->simulator().world()});
+            ++visited;
           }
         }
-        if (progress) {
-          int total = set.size();
-          for (const auto& v : by_class) total += static_cast<int>(v.size());
-          progress({name, t, config.seconds_per_scenario, total});
-        }
+        if (progress) progress({name, t, config.seconds_per_scenario, visited});
       }
       const bool bumped = !run->simulator().takeBumperEvents().empty();
       const sim::VelocityCommand cmd = driver.command(run->simulator().world(), run->simulator().robotState(), bumped);
       run->simulator().step(kDt, cmd);
       driver.advance(kDt);
     }
+  }
+  return okStatus();
+}
+
+Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const SimLabelCallback& progress) {
+  learn::LabelledSet set;
+  set.name = "sim-cells";
+  set.feature_names = geometry::cellFeatureNames();
+  for (std::string_view n : learn::kCostClassNames) set.class_names.emplace_back(n);
+
+  // Per scenario and class, subsampled once all are in.
+  std::vector<std::array<std::vector<learn::LabelledSample>, 4>> by_class(config.scenarios.size());
+  const Status visited = forEachSimCell(
+      config,
+      [&](const SimCell& c) {
+        learn::LabelledSample sample;
+        sample.features.reserve(geometry::kCellFeatureCount + geometry::kVoxelFeatureCount);
+        for (int k = 0; k < geometry::kCellFeatureCount + geometry::kVoxelFeatureCount; ++k) {
+          sample.features.push_back(geometry::cellFeatureColumn(c.record, k));
+        }
+        sample.label = c.label;
+        sample.source = config.scenarios[c.scenario_index];
+        by_class[c.scenario_index][static_cast<std::size_t>(c.label)].push_back(std::move(sample));
+      },
+      progress);
+  if (!visited) return visited.error();
+
+  for (std::size_t si = 0; si < by_class.size(); ++si) {
     std::mt19937 rng(config.seed * 7919u + static_cast<std::uint32_t>(si));
-    for (auto& samples : by_class) {
+    for (auto& samples : by_class[si]) {
       if (config.max_per_class_per_scenario > 0 &&
           static_cast<int>(samples.size()) > config.max_per_class_per_scenario) {
         std::shuffle(samples.begin(), samples.end(), rng);

@@ -18,6 +18,7 @@
 
 #include "common/core/result.hpp"
 #include "common/learn/labelled_set.hpp"
+#include "services/geometry/core/cell_record.hpp"
 #include "services/geometry/core/geometry_config.hpp"
 #include "tools/offline/sim_stereo_run.hpp"
 
@@ -41,14 +42,27 @@ struct SimLabelProgress {
   std::string scenario;
   double sim_time_s = 0.0;
   double scenario_seconds = 0.0;
-  int cells = 0;  // labelled so far, all scenarios
+  int cells = 0;  // described so far, all scenarios (before subsampling)
 };
 using SimLabelCallback = std::function<void(const SimLabelProgress&)>;
 
-// Feature names of the collected sets: H's eight, then J's five.
-std::vector<std::string> cellFeatureNames();
+// One cell the geometry core described (with >= min_points_per_cell points)
+// and its truth label; valid during the visit only.
+struct SimCell {
+  std::size_t scenario_index = 0;  // into SimLabelConfig::scenarios
+  const geometry::CellRecord& record;
+  int label = 0;                   // class index 0..3 (low, intermediate, high, lethal)
+  const sim::World& world;         // for further truth about the cell
+};
+using SimCellVisitor = std::function<void(const SimCell&)>;
 
-// Errors: a bad config, an unknown scenario, a stereo or geometry failure.
+// Drives through the scenarios and visits every described cell of every
+// labelled frame, in a deterministic order. Errors: a bad config, an unknown
+// scenario, a stereo or geometry failure.
+Status forEachSimCell(const SimLabelConfig& config, const SimCellVisitor& visit, const SimLabelCallback& progress = {});
+
+// The labelled set of those cells (features in geometry::cellFeatureNames()
+// order), subsampled per scenario and class. Errors: as forEachSimCell.
 Result<learn::LabelledSet> collectSimLabels(const SimLabelConfig& config, const SimLabelCallback& progress = {});
 
 }  // namespace farsight::offline

@@ -13,28 +13,10 @@
 #include "common/convert/point_cloud.hpp"
 #include "common/convert/pose.hpp"
 #include "common/files/atomic_file.hpp"
-#include "common/learn/model_io.hpp"
 #include "common/runtime/clock.hpp"
 
 namespace farsight::geometry {
-namespace {
 
-// Feature columns of a cell, in the order a data set from `farsight label` has them.
-std::vector<std::string> allFeatureNames() {
-  std::vector<std::string> names;
-  for (auto n : kCellFeatureNames) names.emplace_back(n);
-  for (auto n : kVoxelFeatureNames) names.emplace_back(n);
-  return names;
-}
-
-float featureColumn(const CellRecord& r, int column) {
-  return column < kCellFeatureCount ? r.features[static_cast<std::size_t>(column)]
-                                    : r.voxel_features[static_cast<std::size_t>(column - kCellFeatureCount)];
-}
-
-}  // namespace
-
-std::string defaultModelPath() { return FARSIGHT_DEFAULT_GEOMETRY_MODEL; }
 
 void GeometryServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("heads", heads);
@@ -65,17 +47,10 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
   if (!processor) return processor.error();
   processor_.emplace(std::move(*processor));
 
-  const std::string model_path = config_.model_path.empty() ? defaultModelPath() : config_.model_path;
-  auto model = learn::loadMlpModel(model_path);
-  if (!model) return makeError("model_path: " + model.error().message);
-  const auto names = allFeatureNames();
-  for (const auto& input : model->input_names) {
-    const auto it = std::find(names.begin(), names.end(), input);
-    if (it == names.end()) return makeError("model " + model_path + ": unknown input feature '" + input + "'");
-    model_columns_.push_back(static_cast<int>(it - names.begin()));
-  }
-  if (model->class_costs.size() != 4) return makeError("model " + model_path + ": expected 4 classes");
-  model_.emplace(std::move(*model));
+  const std::string model_path = config_.model_path.empty() ? defaultGeometryModelPath() : config_.model_path;
+  auto classifier = CellClassifier::load(model_path);
+  if (!classifier) return makeError("model_path: " + classifier.error().message);
+  classifier_.emplace(std::move(*classifier));
 
   std::optional<LethalThresholdState> restored;
   if (!config_.state_path.empty() && std::filesystem::exists(config_.state_path)) {
@@ -132,7 +107,8 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
   d.subscribe(*bumper_reader_, [this](const msg::BumperEvent& m) { onBumper(m); });
   publishThreshold(0.0);
   spdlog::info("classifying cells of {} head(s) with {} ({} inputs, {} hidden); lethal threshold {:.1f} (floor {:.1f})",
-               config_.heads.size(), model_path, model_->input_names.size(), model_->mlp.hiddenCount(),
+               config_.heads.size(), model_path, classifier_->model().input_names.size(),
+               classifier_->model().mlp.hiddenCount(),
                lethal_->threshold(), config_.lethal.floor);
   return okStatus();
 }
@@ -161,27 +137,15 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
   if (head.plane) input.ground_plane_odom = planeInOdom(*head.plane, *T_odom_base);
   if (Status s = processor_->process(input, frame_); !s) throw std::runtime_error(s.error().message);
 
-  // H §II.A: standardised features -> MLP activations -> cost = sum a_i s_i / sum a_i.
-  const auto n = static_cast<Eigen::Index>(frame_.cells.size());
-  Eigen::MatrixXf features(n, static_cast<Eigen::Index>(model_columns_.size()));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < model_columns_.size(); ++j) {
-      features(i, static_cast<Eigen::Index>(j)) = featureColumn(frame_.cells[static_cast<std::size_t>(i)], model_columns_[j]);
-    }
-  }
+  if (Status s = classifier_->classify(frame_.cells, classes_); !s) throw std::runtime_error("classifier: " + s.error().message);
   classified_.resize(frame_.cells.size());
-  if (n > 0) {
-    auto activations = model_->activations(features);
-    if (!activations) throw std::runtime_error("classifier: " + activations.error().message);
-    const Eigen::VectorXf costs = learn::costsFromActivations(*activations, model_->class_costs);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      ClassifiedCell& c = classified_[static_cast<std::size_t>(i)];
-      c.record = frame_.cells[static_cast<std::size_t>(i)];
-      for (int k = 0; k < 4; ++k) c.activations[static_cast<std::size_t>(k)] = (*activations)(i, k);
-      c.cost = static_cast<std::uint8_t>(std::lround(std::clamp(costs(i), 0.0f, 255.0f)));
-      lethal_->observe(stamp_s, c.record.cell, c.cost, c.record.confidence);
-      c.lethal = lethal_->isLethal(c.cost);
-    }
+  for (std::size_t i = 0; i < frame_.cells.size(); ++i) {
+    ClassifiedCell& c = classified_[i];
+    c.record = frame_.cells[i];
+    c.activations = classes_[i].activations;
+    c.cost = classes_[i].cost;
+    lethal_->observe(stamp_s, c.record.cell, c.cost, c.record.confidence);
+    c.lethal = lethal_->isLethal(c.cost);
   }
   // One message per head frame, even with no cells: the map counts frames.
   const std::string source = instance_ + ":" + head.name;

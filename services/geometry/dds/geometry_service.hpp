@@ -20,9 +20,9 @@
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
 #include "common/convert/transforms.hpp"
-#include "common/learn/mlp_model.hpp"
 #include "common/runtime/service.hpp"
 #include "common/spatial/pose_history.hpp"
+#include "services/geometry/core/cell_classifier.hpp"
 #include "services/geometry/core/geometry_frame_processor.hpp"
 #include "services/geometry/core/lethal_threshold.hpp"
 #include "services/geometry/dds/geometry_messages.hpp"
@@ -31,7 +31,7 @@ namespace farsight::geometry {
 
 struct GeometryServiceConfig {
   std::vector<std::string> heads{"left", "right"};
-  std::string model_path;  // empty: defaultModelPath()
+  std::string model_path;  // empty: defaultGeometryModelPath()
   std::string state_path;
   GeometryConfig core;
   LethalThresholdConfig lethal;
@@ -39,9 +39,6 @@ struct GeometryServiceConfig {
 
   void read(const runtime::ConfigReader& reader);
 };
-
-// The model shipped with the sources (models/geometry_mlp.pb, built by `make models`).
-std::string defaultModelPath();
 
 class GeometryService final : public runtime::Service {
  public:
@@ -63,8 +60,7 @@ class GeometryService final : public runtime::Service {
 
   GeometryServiceConfig config_;
   std::optional<GeometryFrameProcessor> processor_;
-  std::optional<learn::MlpModel> model_;
-  std::vector<int> model_columns_;  // model input i = feature column model_columns_[i] of the 13
+  std::optional<CellClassifier> classifier_;
   std::optional<LethalThreshold> lethal_;
   convert::StaticTransforms tf_;
   spatial::PoseHistory poses_;  // the robot's pose estimate (map)
@@ -80,6 +76,7 @@ class GeometryService final : public runtime::Service {
   // Per-frame buffers, reused.
   std::vector<Eigen::Vector3f> points_odom_;
   GeometryFrameOutput frame_;
+  std::vector<CellClass> classes_;
   std::vector<ClassifiedCell> classified_;
   CellFeaturesStorage cells_storage_;
   convert::CostGridStorage grid_storage_;

@@ -7,6 +7,7 @@ farsight_add_test(geometry_core_test
     frame_processor_test.cpp
     voxel_classifier_test.cpp
     lethal_threshold_test.cpp
+    cell_classifier_test.cpp
   DEPS farsight::geometry_core
   LABELS unit
   TIMEOUT 120)

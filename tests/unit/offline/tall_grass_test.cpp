@@ -1,0 +1,51 @@
+// H §II.A's reason for eight features rather than a height test: tall grass
+// is tall, but a classifier that also sees density and the spread of the
+// points does not call it lethal as height variation alone does. Run on the
+// simulator's tall_grass scenario (grass fields beside stiff bushes and rocks)
+// and the hay-bale cul-de-sac (for enough solid obstacles), with the shipped
+// model, against the simulator's truth.
+#include <gtest/gtest.h>
+
+#include "tools/offline/sim_geometry_eval.hpp"
+
+namespace farsight::offline {
+namespace {
+
+TEST(TallGrass, TrainedClassifierMarksFarLessGrassLethalThanHeightAlone) {
+  auto classifier = geometry::CellClassifier::load(geometry::defaultGeometryModelPath());
+  ASSERT_TRUE(classifier) << classifier.error().message;
+  SimLabelConfig config;
+  config.scenarios = {"tall_grass", "culdesac"};
+  config.seconds_per_scenario = 20.0;
+  config.seed = 4;  // not the training data's seed (1): another path, one that crosses the grass field
+  constexpr double kLethalThreshold = 200.0;  // the service's initial threshold
+  constexpr double kStepHeightM = 0.3;        // what a height test would use for this robot
+  auto e = evaluateGeometryOnSim(config, *classifier, kLethalThreshold, kStepHeightM);
+  ASSERT_TRUE(e) << e.error().message;
+
+  using T = CellTally;
+  const double grass_mlp = T::pct(e->tall_grass.lethal_by_mlp, e->tall_grass.cells);
+  const double grass_step = T::pct(e->tall_grass.lethal_by_step, e->tall_grass.cells);
+  const double obstacles_mlp = T::pct(e->lethal.lethal_by_mlp, e->lethal.cells);
+  const double obstacles_step = T::pct(e->lethal.lethal_by_step, e->lethal.cells);
+  RecordProperty("tall_grass_cells", e->tall_grass.cells);
+  RecordProperty("tall_grass_lethal_pct_mlp", std::to_string(grass_mlp));
+  RecordProperty("tall_grass_lethal_pct_step_height", std::to_string(grass_step));
+  RecordProperty("obstacle_lethal_pct_mlp", std::to_string(obstacles_mlp));
+
+  ASSERT_GT(e->tall_grass.cells, 2000);
+  ASSERT_GT(e->lethal.cells, 100);
+  // Height alone calls a third of the grass an obstacle ...
+  EXPECT_GT(grass_step, 25.0);
+  // ... while the MLP catches as many of the real obstacles and passes most of the grass.
+  EXPECT_GT(obstacles_mlp, 70.0);
+  EXPECT_GE(obstacles_mlp, obstacles_step - 5.0);
+  EXPECT_LT(grass_mlp, 0.5 * grass_step);
+  EXPECT_LT(grass_mlp, 15.0);
+  // And it scores the grass as what it is, intermediate on average (H: 100).
+  EXPECT_GT(e->mean_tall_grass_cost, 60.0);
+  EXPECT_LT(e->mean_tall_grass_cost, 150.0);
+}
+
+}  // namespace
+}  // namespace farsight::offline
