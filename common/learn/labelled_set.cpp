@@ -41,6 +41,15 @@ Status LabelledSet::validate() const {
   return okStatus();
 }
 
+Status LabelledSet::append(const LabelledSet& other) {
+  if (other.feature_names != feature_names) {
+    return makeError("data set '" + other.name + "' has other features than '" + name + "'");
+  }
+  if (other.class_names != class_names) return makeError("data set '" + other.name + "' has other classes than '" + name + "'");
+  samples.insert(samples.end(), other.samples.begin(), other.samples.end());
+  return okStatus();
+}
+
 Eigen::MatrixXd LabelledSet::featureMatrix() const {
   Eigen::MatrixXd x(size(), featureCount());
   for (int r = 0; r < size(); ++r) {

@@ -4,6 +4,7 @@
 // cross-validation and saliency. Plain value type; see model_io.hpp for the
 // versioned Protobuf file.
 #include <array>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,11 +18,19 @@ namespace farsight::learn {
 // H's four cost classes, in output order (costs in common/grid/cost.hpp).
 inline constexpr std::array<std::string_view, 4> kCostClassNames{"low", "intermediate", "high", "lethal"};
 
+// Where and when a sample was seen (a geometry cell captured from the bus).
+struct SampleOrigin {
+  double stamp_s = 0.0;  // the frame's stamp [s]
+  double x_m = 0.0;      // the cell's centre in map [m]
+  double y_m = 0.0;
+};
+
 struct LabelledSample {
   std::vector<double> features;  // one per LabelledSet::feature_names
   int label = 0;                 // index into LabelledSet::class_names
   double weight = 1.0;           // training weight, >= 0
   std::string source;            // origin tag, free form
+  std::optional<SampleOrigin> origin;
 };
 
 struct LabelledSet {
@@ -45,6 +54,9 @@ struct LabelledSet {
   std::vector<int> classCounts() const;   // samples per class
   // The samples at `indices` (same names); indices must be in range.
   LabelledSet subset(const std::vector<int>& indices) const;
+  // Appends `other`'s samples. Errors: different feature or class names
+  // (named), so sets from different tools cannot be mixed by mistake.
+  Status append(const LabelledSet& other);
 };
 
 // 1-of-K target matrix (rows = samples) for labels in [0, class_count).

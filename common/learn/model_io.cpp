@@ -117,6 +117,12 @@ proto::LabelledSet toProto(const LabelledSet& set) {
     out->set_label(s.label);
     if (s.weight != 1.0) out->set_weight(s.weight);
     out->set_source(s.source);
+    if (s.origin) {
+      auto* o = out->mutable_origin();
+      o->set_stamp_s(s.origin->stamp_s);
+      o->set_x_m(s.origin->x_m);
+      o->set_y_m(s.origin->y_m);
+    }
   }
   return m;
 }
@@ -137,6 +143,7 @@ Result<LabelledSet> fromProto(const proto::LabelledSet& m) {
     sample.label = s.label();
     sample.weight = s.has_weight() ? s.weight() : 1.0;
     sample.source = s.source();
+    if (s.has_origin()) sample.origin = SampleOrigin{s.origin().stamp_s(), s.origin().x_m(), s.origin().y_m()};
     set.samples.push_back(std::move(sample));
   }
   if (auto st = set.validate(); !st) return st.error();

@@ -33,3 +33,10 @@ farsight_add_test(planner_process_tests
   LABELS integration
   TIMEOUT 180)
 add_dependencies(planner_process_tests farsight-planner)
+
+farsight_add_test(geometry_process_tests
+  SOURCES geometry_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::convert farsight::geometry_dds farsight::learn farsight::test_support
+  LABELS integration
+  TIMEOUT 180)
+add_dependencies(geometry_process_tests farsight-geometry farsight)

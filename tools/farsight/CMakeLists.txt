@@ -12,7 +12,7 @@ farsight_add_executable(farsight
     cmd_appearance.cpp
     appearance_sim_frames.cpp
     local_system.cpp
-  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval
+  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
     farsight::map_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.

@@ -1,16 +1,25 @@
 // The geometry classifier's offline tools (H §II.A, §III.B):
 //   farsight label --sim ...             labelled cells from simulator runs
+//   farsight label --capture/--list/--relabel   hand labelling (tools/offline/hand_labels.hpp)
 //   farsight train geometry --data ...   the MLP, by scaled conjugate gradient
 //   farsight cv geometry --data ...      4-fold comparison with the baselines (H Fig. 4)
 //   farsight saliency geometry ...       Optimal Cell Damage per input (H Table I)
 //   farsight eval geometry ...           the MLP vs height variation alone on simulator truth
 // Every command ends with key=value lines.
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
+#include "common/bus/participant.hpp"
+#include "common/bus/reader.hpp"
+#include "common/bus/sequence.hpp"
+#include "common/bus/topics.hpp"
+#include "common/grid/cell_index.hpp"
+#include "common/runtime/clock.hpp"
 #include "common/learn/cross_validation.hpp"
 #include "common/learn/model_io.hpp"
 #include "common/learn/saliency.hpp"
@@ -18,6 +27,8 @@
 #include "services/geometry/core/lethal_threshold.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/progress_bar.hpp"
+#include "services/geometry/dds/geometry_messages.hpp"
+#include "tools/offline/hand_labels.hpp"
 #include "tools/offline/sim_cell_labeler.hpp"
 #include "tools/offline/sim_geometry_eval.hpp"
 
@@ -60,9 +71,16 @@ Result<learn::LabelledSet> withFeatures(const learn::LabelledSet& set, const std
   return out;
 }
 
-learn::LabelledSet loadSet(const std::string& command, const std::string& path, const std::string& features) {
-  auto set = learn::loadLabelledSet(path);
+// One or more data sets (e.g. simulator cells and hand-labelled ones), joined.
+learn::LabelledSet loadSet(const std::string& command, const std::vector<std::string>& paths, const std::string& features) {
+  auto set = learn::loadLabelledSet(paths.front());
   if (!set) fail(command, set.error().message);
+  for (std::size_t i = 1; i < paths.size(); ++i) {
+    auto more = learn::loadLabelledSet(paths[i]);
+    if (!more) fail(command, more.error().message);
+    if (Status s = set->append(*more); !s) fail(command, paths[i] + ": " + s.error().message);
+    set->name += "+" + more->name;
+  }
   auto selected = withFeatures(*set, features);
   if (!selected) fail(command, selected.error().message);
   return std::move(*selected);
@@ -76,6 +94,50 @@ void printClassCounts(const learn::LabelledSet& set) {
   }
 }
 
+// The cells farsight-geometry publishes, each with the class it gave, its
+// place and stamp, until `seconds` pass or `frames` messages arrived.
+learn::LabelledSet captureCells(double seconds, int frames, std::optional<int> domain) {
+  bus::ParticipantOptions options;
+  if (domain) options.domain_id = static_cast<dds_domainid_t>(*domain);
+  options.name = "farsight/label";
+  bus::Participant participant(options);
+  bus::Reader<msg::CellFeatures> reader(participant, topics::kGeometryCells,
+                                        bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
+  learn::LabelledSet set;
+  set.name = "capture";
+  set.feature_names = geometry::cellFeatureNames();
+  for (std::string_view n : learn::kCostClassNames) set.class_names.emplace_back(n);
+  int received = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline && (frames <= 0 || received < frames)) {
+    reader.take([&](const msg::CellFeatures& m) {
+      ++received;
+      const double stamp_s = runtime::toSeconds(m.header.stamp);
+      const std::string source(bus::view(m.source));
+      for (const auto& c : geometry::fromMsg(m)) {
+        learn::LabelledSample sample;
+        for (int k = 0; k < static_cast<int>(set.feature_names.size()); ++k) {
+          sample.features.push_back(geometry::cellFeatureColumn(c.record, k));
+        }
+        sample.label = static_cast<int>(std::max_element(c.activations.begin(), c.activations.end()) - c.activations.begin());
+        sample.source = source;
+        const Eigen::Vector2d centre_map = grid::cellCenter(c.record.cell, m.resolution_m);
+        sample.origin = learn::SampleOrigin{stamp_s, centre_map.x(), centre_map.y()};
+        set.samples.push_back(std::move(sample));
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // A cell with a non-finite feature (rejected by the service's readers too) is dropped here, counted.
+  const auto before = set.samples.size();
+  std::erase_if(set.samples, [](const learn::LabelledSample& s) {
+    return std::any_of(s.features.begin(), s.features.end(), [](double f) { return !std::isfinite(f); });
+  });
+  std::printf("captured_frames=%d\ncaptured_cells=%zu\nnon_finite_cells=%zu\n", received, set.samples.size(),
+              before - set.samples.size());
+  return set;
+}
+
 void addLabel(CLI::App& app) {
   struct Args {
     bool sim = false;
@@ -86,20 +148,69 @@ void addLabel(CLI::App& app) {
     int width = 320, height = 240;
     std::uint32_t seed = 1;
     std::string out;
+    bool capture = false;
+    int frames = 0;
+    std::optional<int> domain;
+    std::string list, relabel, labels;
   };
   auto args = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("label", "Collect labelled geometry cells (from simulator ground truth)");
-  cmd->add_flag("--sim", args->sim, "Label cells of simulator runs from the world's ground truth")->required();
-  cmd->add_option("--scenario", args->scenarios, "Scenario(s) to drive through (default: all bundled)");
-  cmd->add_option("--seconds", args->seconds, "Simulated seconds per scenario")->capture_default_str();
-  cmd->add_option("--period", args->period, "Seconds between labelled frames")->capture_default_str();
-  cmd->add_option("--max-per-class", args->max_per_class, "Keep at most this many cells per class per scenario (0 = all)")
+  auto* cmd = app.add_subcommand("label", "Collect labelled geometry cells: from simulator truth, or by hand from the bus");
+  auto* sim = cmd->add_flag("--sim", args->sim, "Label cells of simulator runs from the world's ground truth");
+  auto* capture = cmd->add_flag("--capture", args->capture,
+                                "Record the cells farsight-geometry publishes (with its class, place, stamp) to --out");
+  auto* list = cmd->add_option("--list", args->list, "Print a capture as CSV (stamp, place, class, features)")
+                   ->check(CLI::ExistingFile);
+  auto* relabel = cmd->add_option("--relabel", args->relabel, "Capture to label by the regions of --labels")
+                      ->check(CLI::ExistingFile);
+  cmd->add_option("--labels", args->labels, "Labels file (YAML regions in map; tools/offline/hand_labels.hpp)")
+      ->check(CLI::ExistingFile)
+      ->needs(relabel);
+  sim->excludes(capture, list, relabel);
+  capture->excludes(list, relabel);
+  list->excludes(relabel);
+  cmd->add_option("--scenario", args->scenarios, "--sim: scenario(s) to drive through (default: all bundled)");
+  cmd->add_option("--seconds", args->seconds, "--sim: simulated seconds per scenario; --capture: seconds to listen")
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Image width [px]")->capture_default_str();
-  cmd->add_option("--height", args->height, "Image height [px]")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Wandering and subsampling seed")->capture_default_str();
-  cmd->add_option("--out", args->out, "Labelled-cell data set to write (Protobuf)")->required();
+  cmd->add_option("--period", args->period, "--sim: seconds between labelled frames")->capture_default_str();
+  cmd->add_option("--max-per-class", args->max_per_class, "--sim: keep at most this many cells per class per scenario (0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--width", args->width, "--sim: image width [px]")->capture_default_str();
+  cmd->add_option("--height", args->height, "--sim: image height [px]")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "--sim: wandering and subsampling seed")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "--capture: stop after this many cell messages (0 = --seconds only)");
+  cmd->add_option("-d,--domain", args->domain, "--capture: DDS domain id (default: FARSIGHT_DOMAIN_ID, ROS_DOMAIN_ID, 0)")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--out", args->out, "Data set to write (Protobuf)");
   cmd->callback([args] {
+    const auto save = [&](const learn::LabelledSet& set) {
+      if (args->out.empty()) fail("label", "--out is required");
+      if (Status s = learn::saveLabelledSet(set, args->out); !s) fail("label", s.error().message);
+      std::printf("out=%s\n", args->out.c_str());
+      printClassCounts(set);
+    };
+    if (!args->list.empty()) {
+      auto capture = learn::loadLabelledSet(args->list);
+      if (!capture) fail("label", capture.error().message);
+      std::fputs(offline::captureCsv(*capture).c_str(), stdout);
+      return;
+    }
+    if (!args->relabel.empty()) {
+      if (args->labels.empty()) fail("label", "--relabel needs --labels");
+      auto capture = learn::loadLabelledSet(args->relabel);
+      if (!capture) fail("label", capture.error().message);
+      auto regions = offline::readLabelRegions(args->labels, capture->class_names);
+      if (!regions) fail("label", regions.error().message);
+      auto labelled = offline::applyHandLabels(*capture, *regions, args->labels);
+      if (!labelled) fail("label", labelled.error().message);
+      save(*labelled);
+      return;
+    }
+    if (args->capture) {
+      if (args->out.empty()) fail("label", "--out is required");
+      save(captureCells(args->seconds, args->frames, args->domain));
+      return;
+    }
+    if (!args->sim) fail("label", "one of --sim, --capture, --list, --relabel is required");
     offline::SimLabelConfig config;
     if (!args->scenarios.empty()) config.scenarios = args->scenarios;
     config.seconds_per_scenario = args->seconds;
@@ -108,26 +219,26 @@ void addLabel(CLI::App& app) {
     config.seed = args->seed;
     config.sim_stereo.sim.cameras.width = args->width;
     config.sim_stereo.sim.cameras.height = args->height;
+    if (args->out.empty()) fail("label", "--out is required");
     ProgressBar bar("label");
     auto set = offline::collectSimLabels(config, [&](const offline::SimLabelProgress& p) {
       bar.update(p.sim_time_s / p.scenario_seconds, p.scenario + " cells=" + std::to_string(p.cells));
     });
     bar.finish();
     if (!set) fail("label", set.error().message);
-    if (Status s = learn::saveLabelledSet(*set, args->out); !s) fail("label", s.error().message);
-    std::printf("out=%s\n", args->out.c_str());
-    printClassCounts(*set);
+    save(*set);
   });
 }
 
 void addTrain(CLI::App& train) {
   struct Args {
-    std::string data, out, features = "h";
+    std::vector<std::string> data;
+    std::string out, features = "h";
     learn::TrainConfig config;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = train.add_subcommand("geometry", "Train the geometry MLP (H §II.A) by scaled conjugate gradient");
-  cmd->add_option("--data", args->data, "Labelled-cell data set (farsight label)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--data", args->data, "Labelled-cell data set(s) (farsight label), joined")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Model file to write (Protobuf)")->required();
   cmd->add_option("--features", args->features, "Inputs: h (H's eight), j (J's five), all")->capture_default_str();
   cmd->add_option("--hidden", args->config.hidden_units, "Hidden tanh units")->capture_default_str();
@@ -153,12 +264,13 @@ void addTrain(CLI::App& train) {
 
 void addCrossValidate(CLI::App& cv) {
   struct Args {
-    std::string data, features = "h";
+    std::vector<std::string> data;
+    std::string features = "h";
     learn::CrossValidationConfig config;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = cv.add_subcommand("geometry", "4-fold cross-validation of the MLP against the baselines (H Fig. 4)");
-  cmd->add_option("--data", args->data, "Labelled-cell data set (farsight label)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--data", args->data, "Labelled-cell data set(s) (farsight label), joined")->required()->check(CLI::ExistingFile);
   cmd->add_option("--features", args->features, "Inputs: h (H's eight), j (J's five), all")->capture_default_str();
   cmd->add_option("--folds", args->config.folds, "Folds")->capture_default_str();
   cmd->add_option("--seed", args->config.seed, "Fold assignment seed")->capture_default_str();
@@ -178,12 +290,13 @@ void addCrossValidate(CLI::App& cv) {
 
 void addSaliency(CLI::App& saliency) {
   struct Args {
-    std::string data, model, features = "h";
+    std::vector<std::string> data;
+    std::string model, features = "h";
   };
   auto args = std::make_shared<Args>();
   auto* cmd = saliency.add_subcommand("geometry", "Optimal Cell Damage saliency of each input (H Table I)");
   cmd->add_option("--model", args->model, "Model file (farsight train geometry)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--data", args->data, "Labelled-cell data set")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--data", args->data, "Labelled-cell data set(s), joined")->required()->check(CLI::ExistingFile);
   cmd->add_option("--features", args->features, "Inputs the model was trained on")->capture_default_str();
   cmd->callback([args] {
     auto model = learn::loadMlpModel(args->model);

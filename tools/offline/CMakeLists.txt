@@ -17,3 +17,10 @@ farsight_add_library(offline_labelling
 farsight_add_library(offline_geometry_eval
   SOURCES sim_geometry_eval.cpp
   PUBLIC_DEPS farsight::offline_labelling)
+
+# farsight::offline_hand_labels - labels files applied to captured cells
+# (farsight label --relabel), H's expert adding misclassified cells.
+farsight_add_library(offline_hand_labels
+  SOURCES hand_labels.cpp
+  PUBLIC_DEPS farsight::learn
+  PRIVATE_DEPS farsight::config)
