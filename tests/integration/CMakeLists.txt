@@ -40,3 +40,10 @@ farsight_add_test(geometry_process_tests
   LABELS integration
   TIMEOUT 180)
 add_dependencies(geometry_process_tests farsight-geometry farsight)
+
+farsight_add_test(map_process_tests
+  SOURCES map_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::convert farsight::geometry_dds farsight::test_support
+  LABELS integration
+  TIMEOUT 180)
+add_dependencies(map_process_tests farsight-map)
