@@ -91,6 +91,13 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     if (!config.model_path.empty()) g << "model_path: " << config.model_path << "\n";
     g << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
   }
+  const std::string appearance_yaml = path(config.out_dir, "appearance.yaml");
+  {
+    std::ofstream a(appearance_yaml);
+    a << "# farsight-appearance: its defaults";
+    if (!config.appearance_learner.empty()) a << ", except\nlearner: " << config.appearance_learner;
+    a << "\n";
+  }
   const std::string map_yaml = path(config.out_dir, "map.yaml");
   std::ofstream(map_yaml) << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
                           << "frame_sources: "
@@ -108,7 +115,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   system.start("stereo-left", "farsight-stereo", {"--head", "left"});
   system.start("stereo-right", "farsight-stereo", {"--head", "right"});
   system.start("geometry", "farsight-geometry", {"--config", geometry_yaml});
-  if (all) system.start("appearance", "farsight-appearance", {});
+  if (all) system.start("appearance", "farsight-appearance", {"--config", appearance_yaml});
   system.start("map", "farsight-map", {"--config", map_yaml});
   system.start("planner", "farsight-planner", {"--config", planner_yaml});
 

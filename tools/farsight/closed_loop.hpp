@@ -34,6 +34,7 @@ struct ClosedLoopConfig {
   std::string out_dir = "sim-test"; // configs and logs/<name>.log of every service
   int domain = 0;
   std::string model_path;           // geometry model; empty = the service's default
+  std::string appearance_learner;   // farsight-appearance's `learner`; empty = its default
 };
 
 struct ClosedLoopResult {

@@ -955,6 +955,111 @@ void World::traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
   });
 }
 
+namespace {
+// Tall grass as blades: a grid of kBladeSpacingM cells, a share kBladeCover
+// of which holds a vertical blade reaching 75-100 % of the canopy height
+// there. Stereo then sees a mix of blade faces at many depths and, nearby,
+// the ground between them: the penetrable vegetation H's density feature
+// (points / (points + pass-throughs)) is for. Blades are a pure function of
+// world position, so both cameras of a head see the same ones.
+constexpr double kBladeSpacingM = 0.04;
+constexpr double kBladeCover = 0.08;
+constexpr double kMinCanopyM = 0.05;   // thinner canopy (the tapered edge) is surface, not blades
+constexpr int kMaxBladeSteps = 600;    // 24 m of canopy at most; then the ray stops where it is
+}  // namespace
+
+bool World::inCanopy(const Eigen::Vector3d& p_map) const {
+  if (terrainAt(p_map.x(), p_map.y()) != TerrainType::TallGrass) return false;
+  return surfaceHeight(p_map.x(), p_map.y()) - groundHeight(p_map.x(), p_map.y()) > kMinCanopyM;
+}
+
+std::optional<double> World::bladeTop(std::int64_t i, std::int64_t j) const {
+  const std::uint64_t h = hashCombine(hashCombine(scenario_.seed ^ 0xb1ade5ULL, static_cast<std::uint64_t>(i)),
+                                      static_cast<std::uint64_t>(j));
+  if (hashToUnit(h) >= kBladeCover) return std::nullopt;
+  const double x = (static_cast<double>(i) + 0.5) * kBladeSpacingM;
+  const double y = (static_cast<double>(j) + 0.5) * kBladeSpacingM;
+  if (terrainAt(x, y) != TerrainType::TallGrass) return std::nullopt;
+  const double ground = groundHeight(x, y);
+  const double canopy = surfaceHeight(x, y) - ground;
+  if (canopy <= kMinCanopyM) return std::nullopt;
+  return ground + canopy * (0.75 + 0.25 * hashToUnit(mix64(h)));
+}
+
+bool World::terrainHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit,
+                       Eigen::Vector3d& n_map) const {
+  double t_start = 0.0;
+  for (int entries = 0; entries < 8; ++entries) {
+    double t_rel = 0.0;
+    const Eigen::Vector3d o_seg = o + t_start * d;
+    if (!marchTerrain(o_seg, d, t_max - t_start, t_rel)) return false;
+    double t = t_start + t_rel;
+    Eigen::Vector3d p = o + t * d;
+    if (!inCanopy(p)) {
+      t_hit = t;
+      const Eigen::Vector2d gr = surfaceGradient(p.x(), p.y());
+      n_map = Eigen::Vector3d(-gr.x(), -gr.y(), 1.0).normalized();
+      return true;
+    }
+    // Inside the canopy envelope: walk the blade cells (2-D DDA) until the
+    // ray meets a blade below its top, the ground, or leaves the envelope.
+    std::int64_t i = static_cast<std::int64_t>(std::floor(p.x() / kBladeSpacingM));
+    std::int64_t j = static_cast<std::int64_t>(std::floor(p.y() / kBladeSpacingM));
+    const int si = d.x() >= 0.0 ? 1 : -1, sj = d.y() >= 0.0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double dti = std::abs(d.x()) > 1e-12 ? kBladeSpacingM / std::abs(d.x()) : inf;
+    const double dtj = std::abs(d.y()) > 1e-12 ? kBladeSpacingM / std::abs(d.y()) : inf;
+    double ti = std::abs(d.x()) > 1e-12 ? t + ((static_cast<double>(i + (si > 0 ? 1 : 0)) * kBladeSpacingM) - p.x()) / d.x() : inf;
+    double tj = std::abs(d.y()) > 1e-12 ? t + ((static_cast<double>(j + (sj > 0 ? 1 : 0)) * kBladeSpacingM) - p.y()) / d.y() : inf;
+    const Eigen::Vector3d horizontal(d.x(), d.y(), 0.0);
+    Eigen::Vector3d face = horizontal.norm() > 1e-9 ? Eigen::Vector3d(-horizontal.normalized()) : Eigen::Vector3d::UnitZ();
+    bool left_envelope = false;
+    for (int step = 0; step < kMaxBladeSteps; ++step) {
+      if (const auto top = bladeTop(i, j); top && o.z() + t * d.z() <= *top) {
+        t_hit = t;
+        n_map = face;
+        return true;
+      }
+      const double t_next = std::min({ti, tj, t_max});
+      const Eigen::Vector3d q = o + t_next * d;
+      const double g = groundHeight(q.x(), q.y());
+      if (q.z() <= g) {
+        // The ground between the blades; the crossing by linear interpolation.
+        const Eigen::Vector3d a = o + t * d;
+        const double ga = a.z() - groundHeight(a.x(), a.y());
+        const double gb = q.z() - g;
+        t_hit = t + (t_next - t) * std::clamp(ga / std::max(ga - gb, 1e-12), 0.0, 1.0);
+        const Eigen::Vector3d h = o + t_hit * d;
+        const Eigen::Vector2d gr = groundGradient(h.x(), h.y());
+        n_map = Eigen::Vector3d(-gr.x(), -gr.y(), 1.0).normalized();
+        return true;
+      }
+      if (t_next >= t_max) return false;
+      if (q.z() > surfaceHeight(q.x(), q.y()) || !inCanopy(q)) {
+        left_envelope = true;  // over a lower clump or out of the field: march on from here
+        t_start = t_next + 1e-4;
+        break;
+      }
+      t = t_next;
+      if (ti < tj) {
+        i += si;
+        ti += dti;
+        face = Eigen::Vector3d(-si, 0.0, 0.0);
+      } else {
+        j += sj;
+        tj += dtj;
+        face = Eigen::Vector3d(0.0, -sj, 0.0);
+      }
+    }
+    if (!left_envelope) {
+      t_hit = t;  // a very long path through grass: it stops here
+      n_map = face;
+      return true;
+    }
+  }
+  return false;
+}
+
 RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max) const {
   // Objects first (the hash walk stops once a descending ray is below all
   // ground), then the terrain march only up to the nearest object hit: in a
@@ -966,10 +1071,11 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
   // Steeply descending rays meet the ground soon: march first and walk the
   // objects only up to that hit.
   double t_terrain = 0.0;
+  Eigen::Vector3d n_terrain = Eigen::Vector3d::UnitZ();
   const bool terrain_first = d.z() < -0.08;
   bool terrain = false;
   if (terrain_first) {
-    terrain = marchTerrain(o, d, t_max, t_terrain);
+    terrain = terrainHit(o, d, t_max, t_terrain, n_terrain);
     if (terrain) best = t_terrain;
   }
   if (!primitives_.empty()) {
@@ -997,11 +1103,12 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
   if (terrain_first) {
     terrain = terrain && best_prim < 0;
   } else {
-    terrain = marchTerrain(o, d, best, t_terrain) && t_terrain < best;
+    terrain = terrainHit(o, d, best, t_terrain, n_terrain) && t_terrain < best;
   }
   if (terrain) {
     hit.kind = RayHit::Kind::Terrain;
     best = t_terrain;
+    hit.normal_map = n_terrain;
   } else if (best_prim >= 0) {
     hit.kind = RayHit::Kind::Object;
     hit.primitive = best_prim;
@@ -1013,10 +1120,6 @@ RayHit World::castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double
   }
   hit.t = best;
   hit.point_map = o + best * d;
-  if (hit.kind == RayHit::Kind::Terrain) {
-    const Eigen::Vector2d gr = surfaceGradient(hit.point_map.x(), hit.point_map.y());
-    hit.normal_map = Eigen::Vector3d(-gr.x(), -gr.y(), 1.0).normalized();
-  }
   return hit;
 }
 

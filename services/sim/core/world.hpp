@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -183,6 +184,15 @@ class World {
     return a + (b - a) * ty;
   }
   bool marchTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit) const;
+  // The terrain hit of the ray: the march against the visible surface, and
+  // through tall grass, whose canopy is a field of blades the ray may pass
+  // between (H: vegetation stereo partly sees through). n_map: the normal.
+  bool terrainHit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit,
+                  Eigen::Vector3d& n_map) const;
+  // Top of the blade in blade cell (i, j) of a tall-grass region, or nullopt
+  // where that cell holds none.
+  std::optional<double> bladeTop(std::int64_t i, std::int64_t j) const;
+  bool inCanopy(const Eigen::Vector3d& p_map) const;
   template <typename Fn>
   void traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, Fn&& visit) const;
   std::uint8_t slopeCost(double slope_deg) const;

@@ -92,6 +92,56 @@ TEST(sim_world, PrimitiveIntersectionsAreAnalytic) {
   EXPECT_FALSE(sphere.contains(Eigen::Vector3d(5.4, 0.4, 1.4)));
 }
 
+// Tall grass is a field of blades: rays end on blades at many depths inside
+// the canopy and, looking down steeply, on the ground between them; never
+// above the canopy, and the same ray always ends in the same place.
+TEST(sim_world, TallGrassIsPenetrable) {
+  Scenario s = test::flatWorld(TerrainType::Grass);
+  Region grass;
+  grass.terrain = TerrainType::TallGrass;
+  grass.grass_height_m = 0.9;
+  grass.shape.kind = Shape::Kind::Rect;
+  grass.shape.center_map = {20.0, 0.0};
+  grass.shape.size_m = {12.0, 12.0};
+  s.regions = {grass};
+  const auto w = build(s);
+  int hits = 0, deep = 0, on_ground = 0;
+  double sum_depth = 0.0, sum_depth2 = 0.0;
+  for (int k = 0; k < 800; ++k) {
+    // From 1.2 m up at x = 10 towards grass 2-6 m into the field; then,
+    // steeply, from 1.5 m up just outside it to 0.5-1.3 m into it. 1 cm apart sideways.
+    const bool steep = k >= 400;
+    const int m = k % 400;
+    const Eigen::Vector3d o(steep ? 13.8 : 10.0, -2.0 + 0.01 * m, steep ? 1.5 : 1.2);
+    const Eigen::Vector3d target(steep ? 14.5 + 0.002 * m : 16.0 + 0.01 * m, -2.0 + 0.01 * m, 0.0);
+    const Eigen::Vector3d d = (target - o).normalized();
+    const RayHit hit = w->castRay(o, d, 100.0);
+    ASSERT_EQ(hit.kind, RayHit::Kind::Terrain);
+    const RayHit again = w->castRay(o, d, 100.0);
+    ASSERT_EQ(hit.t, again.t);
+    const Eigen::Vector3d& p = hit.point_map;
+    const double ground = w->groundHeight(p.x(), p.y());
+    ASSERT_LE(p.z(), w->surfaceHeight(p.x(), p.y()) + 1e-6) << "ray " << k;
+    ASSERT_GE(p.z(), ground - 1e-6) << "ray " << k;
+    ++hits;
+    const double canopy = w->surfaceHeight(p.x(), p.y()) - ground;
+    if (canopy > 0.3 && p.z() - ground < 0.5 * canopy) ++deep;
+    if (p.z() - ground < 0.01) ++on_ground;
+    // How far past the canopy's first surface the ray went, along the ray.
+    const double depth = hit.t - (o.z() - w->surfaceHeight(p.x(), p.y())) / -d.z();
+    sum_depth += depth;
+    sum_depth2 += depth * depth;
+  }
+  const double mean = sum_depth / hits;
+  const double spread = std::sqrt(std::max(0.0, sum_depth2 / hits - mean * mean));
+  EXPECT_GT(deep, hits / 20) << "some rays reach the lower half of the canopy";
+  EXPECT_GT(on_ground, 0) << "some reach the ground between the blades";
+  EXPECT_GT(spread, 0.1) << "hits spread in depth [m]";
+  // The ground truth is unchanged: tall grass is intermediate, not lethal.
+  EXPECT_EQ(w->groundTruth(20.0, 0.0).cls, SemanticClass::TallGrass);
+  EXPECT_LT(w->groundTruth(20.0, 0.0).geometric_cost, kCostLethal);
+}
+
 TEST(sim_world, GroundTruthClassesAndCosts) {
   Scenario s = test::flatWorld(TerrainType::Grass);
   Region mud;
