@@ -63,6 +63,14 @@ bool inBox(const grid::CellIndex& c, double resolution_m) {
   return p.x() + h >= kBoxX0 && p.x() - h <= kBoxX1 && p.y() + h >= kBoxY0 && p.y() - h <= kBoxY1;
 }
 
+// Runs `farsight ARGS...` to its end; its exit code, its stderr in `log`.
+int runFarsight(const std::vector<std::string>& args, std::string& log) {
+  test::ChildProcess p(test::binaryPath("farsight"), args);
+  const auto code = p.wait(seconds(60));
+  log = p.log();
+  return code.value_or(-1);
+}
+
 class GeometryProcessTest : public ::testing::Test {
  protected:
   void TearDown() override {
@@ -245,11 +253,8 @@ TEST_F(GeometryProcessTest, CellsOnTheBusAreCapturedAndLabelledByHand) {
   // The expert says: the box is lethal (whatever the classifier thought).
   std::ofstream(labels) << "labels:\n  - {class: lethal, x: [" << kBoxX0 << ", " << kBoxX1 << "], y: [" << kBoxY0
                         << ", " << kBoxY1 << "]}\n";
-  test::ChildProcess relabel(test::binaryPath("farsight"),
-                             {"label", "--relabel", capture, "--labels", labels, "--out", hand});
-  const auto relabel_code = relabel.wait(seconds(30));
-  ASSERT_TRUE(relabel_code.has_value());
-  ASSERT_EQ(*relabel_code, 0) << relabel.log();
+  std::string log;
+  ASSERT_EQ(runFarsight({"label", "--relabel", capture, "--labels", labels, "--out", hand}, log), 0) << log;
   auto labelled = learn::loadLabelledSet(hand);
   ASSERT_TRUE(labelled) << labelled.error().message;
   ASSERT_GT(labelled->size(), 0);
@@ -262,12 +267,8 @@ TEST_F(GeometryProcessTest, CellsOnTheBusAreCapturedAndLabelledByHand) {
 
   // A typo in the labels file is named, and nothing is written.
   std::ofstream(labels) << "labels:\n  - {class: lethl, x: [0, 1], y: [0, 1]}\n";
-  test::ChildProcess bad(test::binaryPath("farsight"),
-                         {"label", "--relabel", capture, "--labels", labels, "--out", dir + "/bad.pb"});
-  const auto bad_code = bad.wait(seconds(30));
-  ASSERT_TRUE(bad_code.has_value());
-  EXPECT_NE(*bad_code, 0);
-  EXPECT_NE(bad.log().find("unknown class 'lethl'"), std::string::npos) << bad.log();
+  EXPECT_NE(runFarsight({"label", "--relabel", capture, "--labels", labels, "--out", dir + "/bad.pb"}, log), 0);
+  EXPECT_NE(log.find("unknown class 'lethl'"), std::string::npos) << log;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad.pb"));
 }
 

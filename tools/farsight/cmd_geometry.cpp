@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "common/bus/participant.hpp"
 #include "common/bus/reader.hpp"
 #include "common/bus/sequence.hpp"
 #include "common/bus/topics.hpp"
@@ -25,6 +24,7 @@
 #include "common/learn/saliency.hpp"
 #include "common/learn/train.hpp"
 #include "services/geometry/core/lethal_threshold.hpp"
+#include "tools/farsight/cli_participant.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/progress_bar.hpp"
 #include "services/geometry/dds/geometry_messages.hpp"
@@ -97,10 +97,7 @@ void printClassCounts(const learn::LabelledSet& set) {
 // The cells farsight-geometry publishes, each with the class it gave, its
 // place and stamp, until `seconds` pass or `frames` messages arrived.
 learn::LabelledSet captureCells(double seconds, int frames, std::optional<int> domain) {
-  bus::ParticipantOptions options;
-  if (domain) options.domain_id = static_cast<dds_domainid_t>(*domain);
-  options.name = "farsight/label";
-  bus::Participant participant(options);
+  bus::Participant participant(cliParticipantOptions("farsight/label", domain));
   bus::Reader<msg::CellFeatures> reader(participant, topics::kGeometryCells,
                                         bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
   learn::LabelledSet set;

@@ -10,11 +10,11 @@
 #include <thread>
 #include <vector>
 
-#include "common/bus/participant.hpp"
 #include "common/bus/reader.hpp"
 #include "common/bus/sequence.hpp"
 #include "common/runtime/health.hpp"
 #include "common/runtime/lifecycle.hpp"
+#include "tools/farsight/cli_participant.hpp"
 #include "tools/farsight/commands.hpp"
 
 namespace farsight::cli {
@@ -33,10 +33,7 @@ struct Report {
 };
 
 int runHealth(double duration_s, std::optional<int> domain) {
-  bus::ParticipantOptions options;
-  if (domain) options.domain_id = static_cast<dds_domainid_t>(*domain);
-  options.name = "farsight/health";
-  bus::Participant participant(options);
+  bus::Participant participant(cliParticipantOptions("farsight/health", domain));
   bus::Reader<msg::Health> reader(participant, runtime::kHealthTopic,
                                   bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 64}});
   std::map<std::string, Report> reports;
