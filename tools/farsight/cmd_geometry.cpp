@@ -346,6 +346,7 @@ void addEvalGeometry(CLI::App& eval) {
       std::printf("%s_lethal_pct_equal_recall_height=%.2f\n", name, T::pct(t.lethal_by_equal_recall, t.cells));
     };
     print("tall_grass", e->tall_grass);
+    print("tall_grass_interior", e->tall_grass_interior);
     print("obstacle", e->lethal);
     print("other", e->traversable);
     std::printf("tall_grass_mean_height_variation_m=%.3f\n", e->mean_tall_grass_height_variation_m);

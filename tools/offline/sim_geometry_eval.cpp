@@ -1,6 +1,8 @@
 #include "tools/offline/sim_geometry_eval.hpp"
 
 #include <algorithm>
+
+#include "common/grid/cell_index.hpp"
 #include <vector>
 
 namespace farsight::offline {
@@ -21,8 +23,20 @@ bool isAllTallGrass(const sim::World& world, grid::CellIndex cell, double resolu
   return true;
 }
 
+// Tall grass at least `margin_m` from the field's edge in x and y: cells a
+// camera sees from above, not the field's front face.
+bool isGrassInterior(const sim::World& world, grid::CellIndex cell, double resolution_m, double margin_m) {
+  const Eigen::Vector2d c = grid::cellCenter(cell, resolution_m);
+  for (const auto& o : {Eigen::Vector2d(margin_m, 0), Eigen::Vector2d(-margin_m, 0), Eigen::Vector2d(0, margin_m),
+                        Eigen::Vector2d(0, -margin_m)}) {
+    if (world.groundTruth(c.x() + o.x(), c.y() + o.y()).cls != sim::SemanticClass::TallGrass) return false;
+  }
+  return true;
+}
+
 struct Observed {
   enum class Kind { kTallGrass, kLethal, kOther } kind;
+  bool grass_interior;
   float height_variation_m;
   std::uint8_t cost;
 };
@@ -41,12 +55,14 @@ Result<SimGeometryEvaluation> evaluateGeometryOnSim(const SimLabelConfig& config
       return;
     }
     Observed::Kind kind = Observed::Kind::kOther;
+    bool interior = false;
     if (c.label == kLethalClass) {
       kind = Observed::Kind::kLethal;
     } else if (isAllTallGrass(c.world, c.record.cell, config.geometry.resolution_m)) {
       kind = Observed::Kind::kTallGrass;
+      interior = isGrassInterior(c.world, c.record.cell, config.geometry.resolution_m, 1.0);
     }
-    observed.push_back({kind, c.record.features[geometry::kHeightVariation], classes[0].cost});
+    observed.push_back({kind, interior, c.record.features[geometry::kHeightVariation], classes[0].cost});
   });
   if (!visited) return visited.error();
   if (!failure) return failure.error();
@@ -75,10 +91,13 @@ Result<SimGeometryEvaluation> evaluateGeometryOnSim(const SimLabelConfig& config
     CellTally& t = o.kind == Observed::Kind::kTallGrass ? e.tall_grass
                    : o.kind == Observed::Kind::kLethal  ? e.lethal
                                                         : e.traversable;
-    ++t.cells;
-    if (o.cost >= lethal_threshold) ++t.lethal_by_mlp;
-    if (o.height_variation_m >= e.equal_recall_height_m) ++t.lethal_by_equal_recall;
-    if (o.height_variation_m >= step_height_m) ++t.lethal_by_step;
+    for (CellTally* tally : {&t, o.grass_interior ? &e.tall_grass_interior : nullptr}) {
+      if (tally == nullptr) continue;
+      ++tally->cells;
+      if (o.cost >= lethal_threshold) ++tally->lethal_by_mlp;
+      if (o.height_variation_m >= e.equal_recall_height_m) ++tally->lethal_by_equal_recall;
+      if (o.height_variation_m >= step_height_m) ++tally->lethal_by_step;
+    }
     if (o.kind == Observed::Kind::kTallGrass) {
       hv_sum += o.height_variation_m;
       cost_sum += o.cost;

@@ -30,6 +30,7 @@ struct SimGeometryEvaluation {
   double step_height_m = 0.0;              // the fixed height variation threshold
   double equal_recall_height_m = 0.0;      // the equal-recall height variation threshold
   CellTally tall_grass;                    // cells whose every truth sample is tall grass
+  CellTally tall_grass_interior;           // of those, >= 1 m inside the field (seen from above, not its front face)
   CellTally lethal;                        // cells labelled lethal (solid obstacles)
   CellTally traversable;                   // every other cell (low, intermediate, high)
   double mean_tall_grass_height_variation_m = 0.0;

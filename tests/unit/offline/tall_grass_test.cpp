@@ -42,6 +42,14 @@ TEST(TallGrass, TrainedClassifierMarksFarLessGrassLethalThanHeightAlone) {
   EXPECT_GE(obstacles_mlp, obstacles_step - 5.0);
   EXPECT_LT(grass_mlp, 0.5 * grass_step);
   EXPECT_LT(grass_mlp, 15.0);
+  // Inside the field, seen from above rather than at its front face, the
+  // blades let rays through and the MLP calls almost none of it lethal.
+  const double interior_mlp = T::pct(e->tall_grass_interior.lethal_by_mlp, e->tall_grass_interior.cells);
+  const double interior_step = T::pct(e->tall_grass_interior.lethal_by_step, e->tall_grass_interior.cells);
+  RecordProperty("tall_grass_interior_lethal_pct_mlp", std::to_string(interior_mlp));
+  ASSERT_GT(e->tall_grass_interior.cells, 1000);
+  EXPECT_LT(interior_mlp, 8.0);
+  EXPECT_LT(interior_mlp, 0.25 * interior_step);
   // And it scores the grass as what it is, intermediate on average (H: 100).
   EXPECT_GT(e->mean_tall_grass_cost, 60.0);
   EXPECT_LT(e->mean_tall_grass_cost, 150.0);
