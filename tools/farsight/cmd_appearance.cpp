@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,7 +27,9 @@
 #include "services/appearance/core/evaluation.hpp"
 #include "services/appearance/core/frame_io.hpp"
 #include "services/appearance/core/ground_fit.hpp"
+#include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/learner_factory.hpp"
+#include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "tools/farsight/appearance_sim_frames.hpp"
@@ -116,6 +119,32 @@ std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, c
   return learners;
 }
 
+// The H learners learn from the near range's cells (features and geometric
+// cost), the others from the near-range height labels unless --labels geometry.
+bool learnsFromCells(const AppearanceLearner& learner) {
+  return dynamic_cast<const appearance::HistogramLearner*>(&learner) != nullptr;
+}
+
+// The `near-geometry:` section (NearRangeGeometryConfig: near_range_m,
+// min_points_per_cell, model_path, geometry: {GeometryConfig keys}); read
+// before makeLearners, whose ConfigReader::finish() reports unknown keys.
+appearance::NearRangeGeometryConfig readNearGeometryConfig(const config::ConfigReader& config, double near_range_m) {
+  appearance::NearRangeGeometryConfig c;
+  c.near_range_m = near_range_m;
+  const config::ConfigReader s = config.section("near-geometry");
+  s.read("near_range_m", c.near_range_m);
+  s.read("min_points_per_cell", c.min_points_per_cell);
+  s.read("model_path", c.model_path);
+  c.geometry.read(s.section("geometry"));
+  return c;
+}
+
+appearance::NearRangeGeometry makeNearGeometry(const appearance::NearRangeGeometryConfig& config) {
+  auto made = appearance::NearRangeGeometry::create(config);
+  if (!made) fail("near-geometry." + made.error().message);
+  return std::move(*made);
+}
+
 // ORFD names frames by their millisecond timestamp.
 double stampOf(const std::string& stem) {
   try {
@@ -170,8 +199,11 @@ struct LearnerScore {
   std::string label;
   std::unique_ptr<AppearanceLearner> learner;
   appearance::BandedScore score;
+  bool from_cells = false;  // learns from the near range's cells (see learnsFromCells)
   double learn_ms = 0.0, predict_ms = 0.0;
   int frames = 0;
+  // --timeline: the target band of each frame, by stamp.
+  std::vector<std::pair<double, appearance::BandStats>> timeline;
 };
 
 // Frame images for inspection: <dir>/<index>_{image,labels,truth}.png and
@@ -184,8 +216,8 @@ void dumpFrame(const std::string& dir, int index, const AppearanceFrame& frame, 
   cv::imwrite(base + "_truth.png", truth * 100);
 }
 
-void learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth,
-                   const std::string& dump_dir, int index) {
+cv::Mat learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth,
+                      const std::string& dump_dir, int index) {
   const auto t0 = Clock::now();
   s.learner->learn(frame);
   const auto t1 = Clock::now();
@@ -198,7 +230,95 @@ void learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat&
     cv::imwrite((fs::path(dump_dir) / (std::to_string(index) + "_" + s.label + ".png")).string(),
                 predicted);
   }
+  return predicted;
 }
+
+// "h-direct" -> "h_direct" (key=value keys).
+std::string keyOf(const std::string& label) {
+  std::string k = label;
+  std::replace_if(k.begin(), k.end(), [](char c) { return c == '-' || c == '@' || c == '.'; }, '_');
+  return k;
+}
+
+// H Table II: every H learner's cost for the frame, predicted before it
+// learns the frame, against the geometric cost of the pixel's cell (the
+// geometry MLP on the cell's measured features), over the pixels that have
+// one and that every H learner predicts: all of them, and (as H: "we look
+// strictly at points lying above the ground plane") those whose point is at
+// least above_ground_m above the frame's plane.
+class HComparison {
+ public:
+  HComparison(std::vector<LearnerScore*> learners, double above_ground_m)
+      : learners_(std::move(learners)), above_ground_m_(above_ground_m), all_(learners_.size()), above_(learners_.size()) {}
+
+  // cells_frame: label_cost = geometric cost (NearRangeGeometry::apply).
+  void add(const AppearanceFrame& cells_frame) {
+    const cv::Mat& reference = cells_frame.label_cost;
+    if (reference.empty()) return;
+    cv::Mat common = reference > 0;
+    reference_all_ += cv::countNonZero(common);
+    std::vector<cv::Mat> predicted;
+    for (LearnerScore* s : learners_) {
+      predicted.push_back(s->learner->predict(cells_frame));  // before learn(): predict-then-learn
+      common &= predicted.back() != appearance::kNoPrediction;
+    }
+    cv::Mat above = cv::Mat::zeros(reference.size(), CV_8U);
+    if (cells_frame.ground.valid && cells_frame.points_camera.type() == CV_32FC3) {
+      for (int r = 0; r < reference.rows; ++r) {
+        const auto* p = cells_frame.points_camera.ptr<cv::Vec3f>(r);
+        const auto* ref = reference.ptr<std::uint8_t>(r);
+        auto* a = above.ptr<std::uint8_t>(r);
+        for (int c = 0; c < reference.cols; ++c) {
+          if (ref[c] == 0) continue;
+          a[c] = cells_frame.ground.heightOf(Eigen::Vector3d(p[c][0], p[c][1], p[c][2])) >= above_ground_m_ ? 1 : 0;
+        }
+      }
+    }
+    reference_above_ += cv::countNonZero(above);
+    const cv::Mat common_above = common & above;
+    for (std::size_t i = 0; i < learners_.size(); ++i) {
+      if (Status st = appearance::addCostDifference(reference, predicted[i], common, all_[i]); !st) fail(st.error().message);
+      if (Status st = appearance::addCostDifference(reference, predicted[i], common_above, above_[i]); !st) {
+        fail(st.error().message);
+      }
+    }
+    ++frames_;
+  }
+
+  void print(const std::string& source) const {
+    const auto line = [&](const char* points, std::int64_t reference, const std::vector<appearance::CostDifference>& d) {
+      std::cout << "source=" << source << " compare=h-table-ii points=" << points << " frames=" << frames_
+                << " reference_px=" << reference << " compared_px=" << (d.empty() ? 0 : d.front().samples);
+      for (std::size_t i = 0; i < learners_.size(); ++i) std::cout << " " << keyOf(learners_[i]->label) << "_mad=" << d[i].mean();
+      std::cout << "\n";
+    };
+    line("above_ground", reference_above_, above_);
+    line("all", reference_all_, all_);
+    // The issue's check: colour-predicted geometry ("h") beats the direct colour -> cost baseline ("h-direct").
+    const auto find = [&](const std::string& label) -> int {
+      for (std::size_t i = 0; i < learners_.size(); ++i) {
+        if (learners_[i]->label == label) return static_cast<int>(i);
+      }
+      return -1;
+    };
+    const int h = find("h"), direct = find("h-direct");
+    if (h >= 0 && direct >= 0) {
+      const auto beats = [](const appearance::CostDifference& a, const appearance::CostDifference& b) {
+        return a.samples > 0 && a.mean() < b.mean();
+      };
+      std::cout << "source=" << source << " compare=h-table-ii h_beats_direct_above_ground="
+                << (beats(above_[h], above_[direct]) ? "true" : "false")
+                << " h_beats_direct_all=" << (beats(all_[h], all_[direct]) ? "true" : "false") << "\n";
+    }
+  }
+
+ private:
+  std::vector<LearnerScore*> learners_;
+  double above_ground_m_;
+  std::vector<appearance::CostDifference> all_, above_;
+  std::int64_t reference_all_ = 0, reference_above_ = 0;
+  int frames_ = 0;
+};
 
 void printScores(std::vector<LearnerScore>& scores, const std::string& source, double target_min_m, double target_max_m) {
   const LearnerScore* best = nullptr;
@@ -222,6 +342,77 @@ void printScores(std::vector<LearnerScore>& scores, const std::string& source, d
               << " balanced_error=" << best_error << " target_met=" << (best_error <= 0.15 ? "true" : "false") << "\n";
   } else {
     std::cout << "source=" << source << " best=none band=" << band << " target_met=false (no learner with coverage >= 0.8)\n";
+  }
+}
+
+struct TimelineOptions {
+  double change_at_s = -1.0;   // < 0: no change to recover from
+  double useful_error = 0.25;  // a frame's predictions are useful at or below this balanced error ...
+  double useful_coverage = 0.5;  // ... with at least this coverage
+  double before_s = 5.0;       // "before": the pooled error of this long before the change
+  double window_s = 1.0;       // recovery is judged on the pooled error of this long from each frame
+  double tolerance = 0.02;     // "within 2 points of before" (issue #7)
+};
+
+appearance::BandStats pooled(const std::vector<std::pair<double, appearance::BandStats>>& timeline, double from_s,
+                             double to_s) {
+  appearance::BandStats out;
+  for (const auto& [t, b] : timeline) {
+    if (t >= from_s && t < to_s) {
+      out.band = b.band;
+      out.add(b);
+    }
+  }
+  return out;
+}
+
+// --timeline: per second of the run, each learner's target-band balanced
+// error and coverage (the frames of [k, k + 1) s pooled), then
+//   time_to_useful_s: the first frame's time whose own error <= useful_error
+//     at coverage >= useful_coverage (H: "a couple of seconds");
+//   with a change at T: before_error (pooled over [T - before_s, T)),
+//     peak_error (the worst second in [T, T + 5)), recovery_s: the first
+//     frame time t >= T, minus T, from which the pooled error of [t, t +
+//     window_s) is within `tolerance` of before_error (issue #7: within 5 s).
+void printTimeline(const std::vector<LearnerScore>& scores, const std::string& source, const TimelineOptions& o) {
+  for (const LearnerScore& s : scores) {
+    if (s.timeline.empty()) continue;
+    const std::string prefix = "source=" + source + " learner=" + s.label;
+    const double t0 = s.timeline.front().first;
+    const double t_end = s.timeline.back().first;
+    for (int k = 0; t0 + k <= t_end; ++k) {
+      const appearance::BandStats b = pooled(s.timeline, t0 + k, t0 + k + 1);
+      std::cout << prefix << " timeline_s=" << k << " balanced_error=" << b.balancedError()
+                << " coverage=" << b.coverage() << " labelled=" << b.traversable + b.obstacle << "\n";
+    }
+    double useful = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& [t, b] : s.timeline) {
+      if (b.balancedError() <= o.useful_error && b.coverage() >= o.useful_coverage) {
+        useful = t - t0;
+        break;
+      }
+    }
+    std::cout << prefix << " time_to_useful_s=" << useful << " useful_error=" << o.useful_error
+              << " useful_coverage=" << o.useful_coverage << "\n";
+    if (o.change_at_s < 0.0) continue;
+    const double change = t0 + o.change_at_s;
+    const double before = pooled(s.timeline, change - o.before_s, change).balancedError();
+    double peak = std::numeric_limits<double>::quiet_NaN();
+    for (int k = 0; k < 5; ++k) {
+      const double e = pooled(s.timeline, change + k, change + k + 1).balancedError();
+      if (std::isfinite(e) && !(e <= peak)) peak = e;
+    }
+    double recovery = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& [t, b] : s.timeline) {
+      if (t < change || t + o.window_s > t_end + 1e-9) continue;
+      if (pooled(s.timeline, t, t + o.window_s).balancedError() <= before + o.tolerance) {
+        recovery = t - change;
+        break;
+      }
+    }
+    std::cout << prefix << " change_at_s=" << o.change_at_s << " before_error=" << before << " peak_error=" << peak
+              << " recovery_s=" << recovery
+              << " recovered_within_5s=" << (std::isfinite(recovery) && recovery <= 5.0 ? "true" : "false") << "\n";
   }
 }
 
@@ -255,8 +446,17 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
-    auto learners = makeLearners({p->learner}, loadConfig(p->config));
+    const config::ConfigReader config = loadConfig(p->config);
+    const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, p->near_range_m);
+    auto learners = makeLearners({p->learner}, config);
     AppearanceLearner& learner = *learners.front().learner;
+    // The H learners learn from the near range's cells (label_cost = their geometric cost).
+    std::optional<appearance::NearRangeGeometry> geometry;
+    if (learnsFromCells(learner)) geometry.emplace(makeNearGeometry(geometry_config));
+    const auto supervised = [&](AppearanceFrame frame) {
+      if (geometry) geometry->apply(frame);
+      return frame;
+    };
     int frames = 0;
     if (!p->sequence.empty()) {
       auto entries = appearance::listSequence(p->sequence);
@@ -264,12 +464,13 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       std::error_code ec;
       for (const auto& e : *entries) {
         if (fs::equivalent(e.image_path, p->image, ec)) continue;  // the last frame comes below
-        learner.learn(loadLabelledFrame(e.image_path, e.depth_path, e.calib_path.empty() ? p->calib : e.calib_path,
-                                        stampOf(e.stem), p->near_range_m));
+        learner.learn(supervised(loadLabelledFrame(e.image_path, e.depth_path,
+                                                   e.calib_path.empty() ? p->calib : e.calib_path, stampOf(e.stem),
+                                                   p->near_range_m)));
         ++frames;
       }
     }
-    const AppearanceFrame frame = loadLabelledFrame(p->image, p->depth, p->calib, 0.0, p->near_range_m);
+    const AppearanceFrame frame = supervised(loadLabelledFrame(p->image, p->depth, p->calib, 0.0, p->near_range_m));
     learner.learn(frame);
     const cv::Mat cost = learner.predict(frame);
     ++frames;
@@ -291,6 +492,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     std::string bands;
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
     int width = 640, height = 480;
+    std::string labels = "height";
+    bool compare_h = false, timeline = false;
+    TimelineOptions timeline_options;
     ConfigOptions config;
   };
   auto a = std::make_shared<EvalArgs>();
@@ -307,6 +511,21 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--width", a->width, "simulator image width")->capture_default_str();
   ec->add_option("--height", a->height, "simulator image height")->capture_default_str();
   ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
+  ec->add_option("--labels", a->labels,
+                 "supervision of the learners other than h / h-direct (which always learn from the near range's "
+                 "cells): height (the near-range height rule) or geometry (the geometry MLP's cost of each point's "
+                 "cell, as in the live service)")
+      ->check(CLI::IsMember({"height", "geometry"}))
+      ->capture_default_str();
+  ec->add_flag("--compare-h", a->compare_h,
+               "H Table II: mean absolute difference of h's and h-direct's cost (predicted before learning each "
+               "frame) from the geometric cost of the near range's cells (default learners: h h-direct)");
+  ec->add_flag("--timeline", a->timeline, "per second: each learner's target-band balanced error, time to useful predictions");
+  ec->add_option("--change-at", a->timeline_options.change_at_s,
+                 "with --timeline: time [s from the run's start] of a change (e.g. the scenario's lighting) to measure recovery from");
+  ec->add_option("--useful-error", a->timeline_options.useful_error,
+                 "with --timeline: a frame is useful at or below this balanced error")
+      ->capture_default_str();
   addConfigOptions(*ec, a->config);
   ec->callback([a] {
     if (!a->dump_dir.empty()) {
@@ -323,13 +542,59 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const double target_min = sim ? 12.0 : 20.0, target_max = sim ? 40.0 : 45.0;
 
     const config::ConfigReader config = loadConfig(a->config);
+    const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
     std::vector<LearnerScore> scores;
-    // The near-range supervision itself against the truth (inside the near range only).
+    // The near-range supervision itself against the truth (inside the near range only): the
+    // height rule's labels and the cells' geometric costs (>= 128: not traversable).
     appearance::BandedScore supervision({appearance::RangeBand{0.0, near}});
-    const bool all = a->learners.empty();
-    for (auto& [label, learner] : makeLearners(all ? appearance::appearanceLearnerNames() : a->learners, config, all)) {
-      scores.push_back({label, std::move(learner), appearance::BandedScore(*bands)});
+    appearance::BandedScore cell_supervision({appearance::RangeBand{0.0, near}});
+    const bool all = a->learners.empty() && !a->compare_h;
+    std::vector<std::string> labels = a->learners;
+    if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
+    for (auto& [label, learner] : makeLearners(labels, config, all)) {
+      const bool from_cells = learnsFromCells(*learner) || a->labels == "geometry";
+      scores.push_back({label, std::move(learner), appearance::BandedScore(*bands), from_cells});
     }
+    std::optional<appearance::NearRangeGeometry> geometry;
+    if (std::any_of(scores.begin(), scores.end(), [](const LearnerScore& s) { return s.from_cells; })) {
+      geometry.emplace(makeNearGeometry(geometry_config));
+    }
+    std::optional<HComparison> comparison;
+    if (a->compare_h) {
+      std::vector<LearnerScore*> h_learners;
+      for (LearnerScore& s : scores) {
+        if (learnsFromCells(*s.learner)) h_learners.push_back(&s);
+      }
+      if (h_learners.empty()) fail("--compare-h: no h learner among --learner");
+      comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m);
+    }
+    const appearance::RangeBand target_band{target_min, target_max};
+    double cells_ms = 0.0;
+    int cell_pixels = 0, frames_seen = 0;
+    // One frame through every learner: the cells' supervision for those that
+    // learn from it, H Table II's predict-then-learn comparison, the scores.
+    const auto process = [&](const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth, int index) {
+      dumpFrame(a->dump_dir, index, frame, truth);
+      if (Status st = supervision.add(truth, truth_depth, frame.label_cost); !st) fail(st.error().message);
+      AppearanceFrame cells_frame;
+      if (geometry) {
+        const auto t0 = Clock::now();
+        cells_frame = frame;  // shares the image and points; apply() replaces label_cost and cell_features
+        cell_pixels += geometry->apply(cells_frame).pixels;
+        cells_ms += msSince(t0);
+        if (Status st = cell_supervision.add(truth, truth_depth, cells_frame.label_cost); !st) fail(st.error().message);
+      }
+      ++frames_seen;
+      if (comparison) comparison->add(cells_frame);
+      for (LearnerScore& s : scores) {
+        const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : frame, truth, truth_depth, a->dump_dir, index);
+        if (a->timeline) {
+          appearance::BandedScore one({target_band});
+          if (Status st = one.add(truth, truth_depth, predicted); !st) fail(st.error().message);
+          s.timeline.emplace_back(frame.stamp_s, one.bands().front());
+        }
+      }
+    };
 
     std::string source;
     if (sim) {
@@ -348,9 +613,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       for (int i = 0; i < count; ++i) {
         auto f = (*frames)->next();
         if (!f) fail(f.error().message);
-        dumpFrame(a->dump_dir, i, f->frame, f->truth);
-        if (Status st = supervision.add(f->truth, f->truth_depth_m, f->frame.label_cost); !st) fail(st.error().message);
-        for (LearnerScore& s : scores) learnAndScore(s, f->frame, f->truth, f->truth_depth_m, a->dump_dir, i);
+        process(f->frame, f->truth, f->truth_depth_m, i);
       }
     } else {
       source = "dataset:" + fs::path(a->dataset).lexically_normal().filename().string();
@@ -367,16 +630,23 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
                                                             0.0, std::numeric_limits<double>::infinity());
           cv::Mat depth;
           cv::extractChannel(frame.points_camera, depth, 2);
-          dumpFrame(a->dump_dir, index, frame, truth);
-          if (Status st = supervision.add(truth, depth, frame.label_cost); !st) fail(st.error().message);
-          for (LearnerScore& s : scores) learnAndScore(s, frame, truth, depth, a->dump_dir, index);
+          process(frame, truth, depth, index);
           ++index;
         }
       }
     }
     std::cout << "source=" << source << " near_range_m=" << near << " learners=" << scores.size() << "\n";
     appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-labels", supervision.bands().front());
+    if (geometry) {
+      appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-cells",
+                                 cell_supervision.bands().front());
+      std::cout << "source=" << source << " near_geometry_range_m=" << geometry_config.near_range_m
+                << " cell_px_per_frame=" << cell_pixels / std::max(frames_seen, 1)
+                << " cells_ms_per_frame=" << cells_ms / std::max(frames_seen, 1) << "\n";
+    }
     printScores(scores, source, target_min, target_max);
+    if (comparison) comparison->print(source);
+    if (a->timeline) printTimeline(scores, source, a->timeline_options);
   });
 }
 

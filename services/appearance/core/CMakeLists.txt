@@ -1,5 +1,5 @@
 # farsight::appearance_core: near-to-far appearance learning (issue #7) -
-# frames from files, near-range labels, ground fit, evaluation, placement
+# frames from files, near-range labels and geometry, ground fit, evaluation, placement
 # into the cost grid, the J learners and the learner factory. Pure
 # algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -22,9 +22,10 @@ farsight_add_library(appearance_core
     kmeans_learner.cpp
     mog_learner.cpp
     histogram_learner.cpp
+    near_range_geometry.cpp
     learner_factory.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid farsight::learn Eigen3::Eigen opencv_core
+    farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})

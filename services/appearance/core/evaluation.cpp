@@ -1,6 +1,7 @@
 #include "services/appearance/core/evaluation.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 #include <ostream>
@@ -117,6 +118,29 @@ BandStats BandedScore::combined(double min_m, double max_m) const {
     if (s.band.min_m >= min_m && s.band.max_m <= max_m) out.add(s);
   }
   return out;
+}
+
+double CostDifference::mean() const { return samples > 0 ? sum_abs / static_cast<double>(samples) : kNaN; }
+
+Status addCostDifference(const cv::Mat& reference, const cv::Mat& predicted, const cv::Mat& mask, CostDifference& out) {
+  if (reference.type() != CV_8UC1) return makeError("cost difference: reference must be CV_8U");
+  if (predicted.type() != CV_8UC1 || predicted.size() != reference.size()) {
+    return makeError("cost difference: prediction must be CV_8U of the reference's size");
+  }
+  if (!mask.empty() && (mask.type() != CV_8UC1 || mask.size() != reference.size())) {
+    return makeError("cost difference: mask must be CV_8U of the reference's size");
+  }
+  for (int r = 0; r < reference.rows; ++r) {
+    const auto* ref = reference.ptr<std::uint8_t>(r);
+    const auto* p = predicted.ptr<std::uint8_t>(r);
+    const auto* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(r);
+    for (int c = 0; c < reference.cols; ++c) {
+      if (ref[c] == 0 || p[c] == kNoPrediction || (m && m[c] == 0)) continue;
+      ++out.samples;
+      out.sum_abs += std::abs(static_cast<int>(p[c]) - static_cast<int>(ref[c]));
+    }
+  }
+  return okStatus();
 }
 
 void printBandStats(std::ostream& out, const std::string& prefix, const BandStats& s) {

@@ -66,6 +66,20 @@ class BandedScore {
   std::vector<BandStats> stats_;
 };
 
+// Mean absolute difference of predicted costs from reference costs (H
+// Table II: "mean absolute difference from baseline cost", the baseline
+// being the geometry MLP's cost of the pixel's cell).
+struct CostDifference {
+  std::int64_t samples = 0;  // pixels compared
+  double sum_abs = 0.0;      // sum of |predicted - reference| (H cost units)
+  double mean() const;       // NaN without samples
+};
+
+// Adds |predicted - reference| over the pixels where mask != 0 (an empty
+// mask: every pixel), reference != 0 and predicted != kNoPrediction. All
+// CV_8U of one size; errors say which is not.
+Status addCostDifference(const cv::Mat& reference, const cv::Mat& predicted, const cv::Mat& mask, CostDifference& out);
+
 // One key=value line per band:
 // "<prefix> band=20-30 balanced_error=0.1234 coverage=0.9876 traversable_error=..
 //  obstacle_error=.. labelled=.. obstacle_share=.."

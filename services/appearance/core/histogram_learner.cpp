@@ -161,3 +161,20 @@ std::size_t HistogramLearner::populatedBins() const {
 }
 
 }  // namespace farsight::appearance
+
+namespace farsight::appearance {
+
+HistogramLearner::BinMoments HistogramLearner::binMoments(int bin) const {
+  BinMoments m;
+  if (bin < 0 || bin >= bins_) return m;
+  const auto k = static_cast<std::size_t>(bin);
+  m.count = static_cast<int>(count_[k]);
+  for (std::size_t i = 0; i < 8; ++i) {
+    m.mean[i] = mean_[8 * k + i];
+    m.stddev[i] = std::sqrt(std::max(0.0f, var_[8 * k + i]));
+  }
+  m.cost_mean = cost_mean_[k];
+  return m;
+}
+
+}  // namespace farsight::appearance

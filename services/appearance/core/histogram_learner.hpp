@@ -15,6 +15,7 @@
 // follow a change of light within seconds instead of averaging over the
 // whole run (H eq. 1-3 are the min_rate = 0 case).
 // Deterministic; not thread safe.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -53,7 +54,15 @@ class HistogramLearner final : public AppearanceLearner {
   // its cell's 8 features and cost. Returns false when the sample is unusable.
   bool update(std::uint8_t b, std::uint8_t g, std::uint8_t r, const float* features, std::uint8_t cost);
   std::size_t populatedBins() const;
+  // The bin of colour (b, g, r), -1 for black (no chromaticity).
   int binOf(std::uint8_t b, std::uint8_t g, std::uint8_t r) const;
+  // One bin's statistics (H eq. 1-3), for tests and inspection; `bin` from binOf().
+  struct BinMoments {
+    int count = 0;
+    std::array<float, 8> mean{}, stddev{};
+    float cost_mean = 0.0f;  // h-direct
+  };
+  BinMoments binMoments(int bin) const;
 
  private:
   HistogramLearner(const HistogramLearnerConfig& config, Mode mode, std::shared_ptr<const learn::MlpModel> model);

@@ -7,6 +7,7 @@ farsight_add_test(appearance_core_test
     placement_test.cpp
     evaluation_test.cpp
     j_learners_test.cpp
+    h_learner_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)
