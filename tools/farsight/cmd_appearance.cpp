@@ -246,10 +246,23 @@ std::string keyOf(const std::string& label) {
 // one and that every H learner predicts: all of them, and (as H: "we look
 // strictly at points lying above the ground plane") those whose point is at
 // least above_ground_m above the frame's plane.
+//
+// Why one wins: the same over pixels whose reference is < 128 and >= 128,
+// with each learner's mean signed difference (bias), and the "mixture
+// response": the MLP's cost of the mean feature vector of a colour whose
+// pixels are a share w of clearly lethal cells (reference >= 200) and 1 - w
+// of clearly low-cost ones (<= 40) - which is what "h" predicts for such a
+// colour - beside what "h-direct" predicts for it (the mean of the costs).
 class HComparison {
  public:
-  HComparison(std::vector<LearnerScore*> learners, double above_ground_m)
-      : learners_(std::move(learners)), above_ground_m_(above_ground_m), all_(learners_.size()), above_(learners_.size()) {}
+  HComparison(std::vector<LearnerScore*> learners, double above_ground_m, const learn::MlpModel& model)
+      : learners_(std::move(learners)),
+        model_(model),
+        above_ground_m_(above_ground_m),
+        all_(learners_.size()),
+        above_(learners_.size()),
+        above_low_(learners_.size()),
+        above_high_(learners_.size()) {}
 
   // cells_frame: label_cost = geometric cost (NearRangeGeometry::apply).
   void add(const AppearanceFrame& cells_frame) {
@@ -275,12 +288,31 @@ class HComparison {
       }
     }
     reference_above_ += cv::countNonZero(above);
-    const cv::Mat common_above = common & above;
-    for (std::size_t i = 0; i < learners_.size(); ++i) {
-      if (Status st = appearance::addCostDifference(reference, predicted[i], common, all_[i]); !st) fail(st.error().message);
-      if (Status st = appearance::addCostDifference(reference, predicted[i], common_above, above_[i]); !st) {
-        fail(st.error().message);
+    if (cells_frame.cell_features.type() == CV_32FC(8) && cells_frame.cell_features.size() == reference.size()) {
+      for (int r = 0; r < reference.rows; ++r) {
+        const auto* ref = reference.ptr<std::uint8_t>(r);
+        const auto* f = cells_frame.cell_features.ptr<float>(r);
+        for (int c = 0; c < reference.cols; ++c) {
+          if (ref[c] == 0 || (ref[c] > kLowCost && ref[c] < kLethalCost)) continue;
+          Pure& pure = ref[c] <= kLowCost ? low_ : lethal_;
+          for (int j = 0; j < 8; ++j) pure.features(j) += f[8 * c + j];
+          pure.cost += ref[c];
+          ++pure.count;
+        }
       }
+    }
+    const cv::Mat common_above = common & above;
+    // Where the learners differ: pixels whose reference says traversable, and the others.
+    const cv::Mat high = reference >= appearance::kTraversableBelow;
+    const cv::Mat above_high = common_above & high, above_low = common_above & ~high;
+    const auto add = [&](const cv::Mat& p, const cv::Mat& mask, appearance::CostDifference& d) {
+      if (Status st = appearance::addCostDifference(reference, p, mask, d); !st) fail(st.error().message);
+    };
+    for (std::size_t i = 0; i < learners_.size(); ++i) {
+      add(predicted[i], common, all_[i]);
+      add(predicted[i], common_above, above_[i]);
+      add(predicted[i], above_low, above_low_[i]);
+      add(predicted[i], above_high, above_high_[i]);
     }
     ++frames_;
   }
@@ -289,11 +321,16 @@ class HComparison {
     const auto line = [&](const char* points, std::int64_t reference, const std::vector<appearance::CostDifference>& d) {
       std::cout << "source=" << source << " compare=h-table-ii points=" << points << " frames=" << frames_
                 << " reference_px=" << reference << " compared_px=" << (d.empty() ? 0 : d.front().samples);
-      for (std::size_t i = 0; i < learners_.size(); ++i) std::cout << " " << keyOf(learners_[i]->label) << "_mad=" << d[i].mean();
+      for (std::size_t i = 0; i < learners_.size(); ++i) {
+        std::cout << " " << keyOf(learners_[i]->label) << "_mad=" << d[i].mean() << " " << keyOf(learners_[i]->label)
+                  << "_bias=" << d[i].bias();
+      }
       std::cout << "\n";
     };
     line("above_ground", reference_above_, above_);
     line("all", reference_all_, all_);
+    line("above_ground_reference_below_128", reference_above_, above_low_);
+    line("above_ground_reference_from_128", reference_above_, above_high_);
     // The issue's check: colour-predicted geometry ("h") beats the direct colour -> cost baseline ("h-direct").
     const auto find = [&](const std::string& label) -> int {
       for (std::size_t i = 0; i < learners_.size(); ++i) {
@@ -310,12 +347,39 @@ class HComparison {
                 << (beats(above_[h], above_[direct]) ? "true" : "false")
                 << " h_beats_direct_all=" << (beats(all_[h], all_[direct]) ? "true" : "false") << "\n";
     }
+    if (low_.count == 0 || lethal_.count == 0) return;
+    const Eigen::VectorXd low = low_.features / static_cast<double>(low_.count);
+    const Eigen::VectorXd lethal = lethal_.features / static_cast<double>(lethal_.count);
+    const auto csv = [](const Eigen::VectorXd& v) {
+      std::ostringstream out;
+      for (Eigen::Index j = 0; j < v.size(); ++j) out << (j ? "," : "") << v(j);
+      return out.str();
+    };
+    std::cout << "source=" << source << " compare=h-mixture low_px=" << low_.count << " lethal_px=" << lethal_.count
+              << " low_mean_features=" << csv(low) << " lethal_mean_features=" << csv(lethal) << "\n";
+    for (double w : {0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0}) {
+      const Eigen::VectorXd mixed = (1.0 - w) * low + w * lethal;
+      const auto cost = model_.cost(mixed);
+      const double direct_cost = (1.0 - w) * low_.cost / static_cast<double>(low_.count) +
+                                 w * lethal_.cost / static_cast<double>(lethal_.count);
+      std::cout << "source=" << source << " compare=h-mixture lethal_share=" << w
+                << " h_cost=" << (cost ? *cost : std::numeric_limits<double>::quiet_NaN())
+                << " h_direct_cost=" << direct_cost << "\n";
+    }
   }
 
  private:
+  static constexpr std::uint8_t kLowCost = 40, kLethalCost = 200;
+  struct Pure {
+    Eigen::VectorXd features = Eigen::VectorXd::Zero(8);
+    double cost = 0.0;
+    std::int64_t count = 0;
+  };
   std::vector<LearnerScore*> learners_;
+  const learn::MlpModel& model_;
   double above_ground_m_;
-  std::vector<appearance::CostDifference> all_, above_;
+  Pure low_, lethal_;
+  std::vector<appearance::CostDifference> all_, above_, above_low_, above_high_;
   std::int64_t reference_all_ = 0, reference_above_ = 0;
   int frames_ = 0;
 };
@@ -566,7 +630,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
         if (learnsFromCells(*s.learner)) h_learners.push_back(&s);
       }
       if (h_learners.empty()) fail("--compare-h: no h learner among --learner");
-      comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m);
+      comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m, geometry->model());
     }
     const appearance::RangeBand target_band{target_min, target_max};
     double cells_ms = 0.0;

@@ -121,6 +121,7 @@ BandStats BandedScore::combined(double min_m, double max_m) const {
 }
 
 double CostDifference::mean() const { return samples > 0 ? sum_abs / static_cast<double>(samples) : kNaN; }
+double CostDifference::bias() const { return samples > 0 ? sum_signed / static_cast<double>(samples) : kNaN; }
 
 Status addCostDifference(const cv::Mat& reference, const cv::Mat& predicted, const cv::Mat& mask, CostDifference& out) {
   if (reference.type() != CV_8UC1) return makeError("cost difference: reference must be CV_8U");
@@ -136,8 +137,10 @@ Status addCostDifference(const cv::Mat& reference, const cv::Mat& predicted, con
     const auto* m = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(r);
     for (int c = 0; c < reference.cols; ++c) {
       if (ref[c] == 0 || p[c] == kNoPrediction || (m && m[c] == 0)) continue;
+      const int d = static_cast<int>(p[c]) - static_cast<int>(ref[c]);
       ++out.samples;
-      out.sum_abs += std::abs(static_cast<int>(p[c]) - static_cast<int>(ref[c]));
+      out.sum_abs += std::abs(d);
+      out.sum_signed += d;
     }
   }
   return okStatus();

@@ -72,7 +72,9 @@ class BandedScore {
 struct CostDifference {
   std::int64_t samples = 0;  // pixels compared
   double sum_abs = 0.0;      // sum of |predicted - reference| (H cost units)
+  double sum_signed = 0.0;   // sum of predicted - reference
   double mean() const;       // NaN without samples
+  double bias() const;       // mean signed difference; NaN without samples
 };
 
 // Adds |predicted - reference| over the pixels where mask != 0 (an empty
