@@ -37,3 +37,13 @@ if(TARGET farsight_appearance_pyramid)
   target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)
   target_compile_definitions(farsight_appearance_core PRIVATE FARSIGHT_HAVE_APPEARANCE_PYRAMID=1)
 endif()
+
+# The H learner's speed on simulator frames (key=value): histogram update
+# throughput, per-frame prediction; frames from the pyramid's simulator source.
+if(TARGET farsight_appearance_pyramid_sim)
+  farsight_add_executable(farsight-bench-histogram
+    SOURCES bench/bench_histogram.cpp
+    DEPS farsight::appearance_core farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
+  target_compile_definitions(farsight-bench-histogram PRIVATE
+    FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
+endif()
