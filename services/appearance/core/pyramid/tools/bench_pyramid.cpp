@@ -5,7 +5,11 @@
 // error rates; coverage = predicted share of pixels with ground truth).
 //   farsight-bench-pyramid [--scenario forest_path] [--frames 60] [--model FILE]
 //       [--learners n-rbf,n-cnn] [--near-range 12] [--width 320] [--set key=value]...
-// Times are single-threaded (cv::setNumThreads(0)); key=value lines.
+// Times are single-threaded (cv::setNumThreads(0)); key=value lines. The
+// cycle is the learner's whole per-frame work: learn() (pyramid, window
+// features, labels from label_cost, propagation, ring buffers, SGD) then
+// predict() (classify every window, paint the cost image); issue #7 asks
+// >= 15 Hz at 320x240 on one core (n_target_hz, <learner>.target_met).
 #include <time.h>
 
 #include <algorithm>
@@ -295,7 +299,7 @@ int main(int argc, char** argv) {
               << "\nrender_ms_per_frame="
               << std::chrono::duration<double, std::milli>(Clock::now() - t_render).count() / seq.size() << "\n";
   }
-  std::cout << "n_paper_hz=3-4\n";
+  std::cout << "n_paper_hz=3-4\nn_target_hz=15\n";  // issue #7: the full cycle at 320x240 on one core
 
   const std::size_t dump_index =
       dump_frame >= 0 ? std::min(seq.size() - 1, static_cast<std::size_t>(dump_frame)) : seq.size() - 1;
@@ -386,6 +390,8 @@ int main(int argc, char** argv) {
     std::cout << name << ".cycle_ms_p90=" << percentile(stage["cycle_ms"], 0.9) << "\n";
     std::cout << name << ".hz=" << 1000.0 / std::max(1e-9, median(stage["cycle_ms"])) << "\n";
     std::cout << name << ".hz_cpu=" << 1000.0 / std::max(1e-9, median(stage["cycle_cpu_ms"])) << "\n";
+    std::cout << name << ".target_met="
+              << (width == 320 && 1000.0 / std::max(1e-9, median(stage["cycle_ms"])) >= 15.0 ? "true" : "false") << "\n";
     const PyramidLearnerStats& st = (*learner)->stats();
     std::cout << name << ".labelled_windows=" << st.labelled_windows << "\n"
               << name << ".propagated_samples=" << st.propagated_samples << "\n"
