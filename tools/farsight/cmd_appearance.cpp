@@ -196,6 +196,8 @@ std::vector<std::string> sequenceDirs(const std::string& dataset) {
 }
 
 struct LearnerScore {
+  LearnerScore(std::string label_, std::unique_ptr<AppearanceLearner> learner_, appearance::BandedScore score_)
+      : label(std::move(label_)), learner(std::move(learner_)), score(std::move(score_)) {}
   std::string label;
   std::unique_ptr<AppearanceLearner> learner;
   appearance::BandedScore score;
@@ -616,8 +618,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     std::vector<std::string> labels = a->learners;
     if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
     for (auto& [label, learner] : makeLearners(labels, config, all)) {
-      const bool from_cells = learnsFromCells(*learner) || a->labels == "geometry";
-      scores.push_back({label, std::move(learner), appearance::BandedScore(*bands), from_cells});
+      LearnerScore& s = scores.emplace_back(label, std::move(learner), appearance::BandedScore(*bands));
+      s.from_cells = learnsFromCells(*s.learner) || a->labels == "geometry";
     }
     std::optional<appearance::NearRangeGeometry> geometry;
     if (std::any_of(scores.begin(), scores.end(), [](const LearnerScore& s) { return s.from_cells; })) {
