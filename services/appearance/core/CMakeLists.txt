@@ -1,5 +1,5 @@
 # farsight::appearance_core: near-to-far appearance learning (issue #7) -
-# frames from files, near-range labels, ground fit, evaluation, placement
+# frames from files, near-range labels and geometry, ground fit, evaluation, placement
 # into the cost grid, the J learners and the learner factory. Pure
 # algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -22,9 +22,10 @@ farsight_add_library(appearance_core
     kmeans_learner.cpp
     mog_learner.cpp
     histogram_learner.cpp
+    near_range_geometry.cpp
     learner_factory.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid farsight::learn Eigen3::Eigen opencv_core
+    farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -35,4 +36,14 @@ target_compile_definitions(farsight_appearance_core PRIVATE
 if(TARGET farsight_appearance_pyramid)
   target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)
   target_compile_definitions(farsight_appearance_core PRIVATE FARSIGHT_HAVE_APPEARANCE_PYRAMID=1)
+endif()
+
+# The H learner's speed on simulator frames (key=value): histogram update
+# throughput, per-frame prediction; frames from the pyramid's simulator source.
+if(TARGET farsight_appearance_pyramid_sim)
+  farsight_add_executable(farsight-bench-histogram
+    SOURCES bench/bench_histogram.cpp
+    DEPS farsight::appearance_core farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
+  target_compile_definitions(farsight-bench-histogram PRIVATE
+    FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
 endif()
