@@ -29,9 +29,6 @@ farsight_add_library(appearance_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-# The H learner feeds colour-predicted features through the shipped geometry model by default.
-target_compile_definitions(farsight_appearance_core PRIVATE
-  FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
 
 if(TARGET farsight_appearance_pyramid)
   target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)
@@ -44,6 +41,4 @@ if(TARGET farsight_appearance_pyramid_sim)
   farsight_add_executable(farsight-bench-histogram
     SOURCES bench/bench_histogram.cpp
     DEPS farsight::appearance_core farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
-  target_compile_definitions(farsight-bench-histogram PRIVATE
-    FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
 endif()

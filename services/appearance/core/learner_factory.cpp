@@ -5,6 +5,7 @@
 
 #include "common/learn/model_io.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
+#include "services/geometry/core/cell_classifier.hpp"
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 #include "services/appearance/core/pyramid/pyramid_learner.hpp"
@@ -52,7 +53,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
   const HistogramLearnerConfig c = readHistogramConfig(section);
   std::shared_ptr<const learn::MlpModel> model;
   if (kMode == HistogramLearner::Mode::kPredictedGeometry) {
-    auto loaded = learn::loadMlpModel(c.model_path.empty() ? FARSIGHT_DEFAULT_GEOMETRY_MODEL : c.model_path);
+    auto loaded = learn::loadMlpModel(c.model_path.empty() ? geometry::defaultGeometryModelPath() : c.model_path);
     if (!loaded) return makeError("h.model_path: " + loaded.error().message);
     model = std::make_shared<const learn::MlpModel>(std::move(*loaded));
   }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/learn/model_io.hpp"
+#include "services/geometry/core/cell_classifier.hpp"
 
 namespace farsight::appearance {
 
@@ -63,7 +64,7 @@ Status NearRangeGeometryConfig::validate() const {
 
 Result<NearRangeGeometry> NearRangeGeometry::create(const NearRangeGeometryConfig& config) {
   if (Status s = config.validate(); !s) return s.error();
-  const std::string path = config.model_path.empty() ? FARSIGHT_DEFAULT_GEOMETRY_MODEL : config.model_path;
+  const std::string path = config.model_path.empty() ? geometry::defaultGeometryModelPath() : config.model_path;
   auto loaded = learn::loadMlpModel(path);
   if (!loaded) return makeError("model_path: " + loaded.error().message);
   return create(config, std::make_shared<const learn::MlpModel>(std::move(*loaded)));

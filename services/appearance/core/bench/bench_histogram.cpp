@@ -32,6 +32,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "common/learn/model_io.hpp"
+#include "services/geometry/core/cell_classifier.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/pyramid/sim/sim_frames.hpp"
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
             << "\nheight=" << fc.height << "\nlabelled_px_per_frame=" << samples.size() / seq.size()
             << "\nh_paper_samples_per_s=600000\nh_update_target_samples_per_s=20000000\n";
 
-  auto model = learn::loadMlpModel(FARSIGHT_DEFAULT_GEOMETRY_MODEL);
+  auto model = learn::loadMlpModel(geometry::defaultGeometryModelPath());
   if (!model) {
     std::cerr << model.error().message << "\n";
     return 2;
