@@ -96,7 +96,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     std::ofstream a(appearance_yaml);
     a << "# farsight-appearance: its defaults";
     if (!config.appearance_learner.empty()) a << ", except\nlearner: " << config.appearance_learner;
-    a << "\n";
+    a << "\n" << config.appearance_yaml << "\n";
   }
   const std::string map_yaml = path(config.out_dir, "map.yaml");
   std::ofstream(map_yaml) << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"

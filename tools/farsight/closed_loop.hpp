@@ -35,6 +35,7 @@ struct ClosedLoopConfig {
   int domain = 0;
   std::string model_path;           // geometry model; empty = the service's default
   std::string appearance_learner;   // farsight-appearance's `learner`; empty = its default
+  std::string appearance_yaml;      // more farsight-appearance config (YAML text), appended
 };
 
 struct ClosedLoopResult {

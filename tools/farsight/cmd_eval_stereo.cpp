@@ -8,22 +8,17 @@
 #include <string>
 #include <vector>
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp); it is not this file's code.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
 
-#include "services/stereo/core/middlebury_eval.hpp"
 #include "common/config/config_reader.hpp"
+#include "services/stereo/core/middlebury_eval.hpp"
 #include "services/stereo/core/pfm_io.hpp"
 #include "services/stereo/core/stereo_config.hpp"
 #include "services/stereo/core/stereo_pipeline.hpp"
+#include "tools/farsight/commands.hpp"
 
 namespace farsight::cli {
-
-void addEvalStereoCommands(CLI::App& eval);
 
 namespace {
 

@@ -186,18 +186,18 @@ void addLabel(CLI::App& app) {
       printClassCounts(set);
     };
     if (!args->list.empty()) {
-      auto capture = learn::loadLabelledSet(args->list);
-      if (!capture) fail("label", capture.error().message);
-      std::fputs(offline::captureCsv(*capture).c_str(), stdout);
+      auto captured = learn::loadLabelledSet(args->list);
+      if (!captured) fail("label", captured.error().message);
+      std::fputs(offline::captureCsv(*captured).c_str(), stdout);
       return;
     }
     if (!args->relabel.empty()) {
       if (args->labels.empty()) fail("label", "--relabel needs --labels");
-      auto capture = learn::loadLabelledSet(args->relabel);
-      if (!capture) fail("label", capture.error().message);
-      auto regions = offline::readLabelRegions(args->labels, capture->class_names);
+      auto captured = learn::loadLabelledSet(args->relabel);
+      if (!captured) fail("label", captured.error().message);
+      auto regions = offline::readLabelRegions(args->labels, captured->class_names);
       if (!regions) fail("label", regions.error().message);
-      auto labelled = offline::applyHandLabels(*capture, *regions, args->labels);
+      auto labelled = offline::applyHandLabels(*captured, *regions, args->labels);
       if (!labelled) fail("label", labelled.error().message);
       save(*labelled);
       return;

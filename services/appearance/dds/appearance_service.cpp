@@ -38,6 +38,8 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   p.readInRange("cell_size_m", placement.cell_size_m, 0.01, 10.0);
   p.read("trim_shadows", placement.trim_shadows);
   p.readInRange("max_gap_px", placement.max_gap_px, 0, 100);
+  p.readChoice("aggregate", placement.aggregate,
+               {{"max", PlacementConfig::Aggregate::kMax}, {"mean", PlacementConfig::Aggregate::kMean}});
   if (heads.empty()) c.fail("heads", "at least one head is needed");
   if (Status s = placement.validate(); !s) c.fail("placement", s.error().message);
 }

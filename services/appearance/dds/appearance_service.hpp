@@ -11,7 +11,7 @@
 //   learner: h                    h | j-kmeans | j-mog | n-rbf | n-cnn
 //   <learner name>: {...}         that learner's own keys
 //   near_range_m: 12              stereo labels only this close
-//   placement: {max_range_m: 40, ...}
+//   placement: {max_range_m: 40, aggregate: max, ...}   aggregate: max | mean of the pixels in a cell
 //   max_pending_frames: 8
 #include <map>
 #include <memory>
