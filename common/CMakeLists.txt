@@ -7,6 +7,7 @@
 #   files    - durable atomic file writes (snapshots, persisted state)
 #   spatial  - pose history (pose at a sensor stamp) and frame helpers; Eigen only
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
+#   robot_frames - the pose estimate and tf_static from the bus (services placing data in map)
 #   learn    - MLP + SCG, baseline classifiers, cross-validation, saliency, model/data-set files (no DDS)
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
@@ -18,4 +19,5 @@ add_subdirectory(grid)
 add_subdirectory(spatial)
 add_subdirectory(files)
 add_subdirectory(convert)
+add_subdirectory(robot_frames)
 add_subdirectory(learn)

@@ -59,23 +59,12 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
   auto& p = context.participant();
   const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor, 8}};
   const bus::QosOptions state{bus::QosProfile::kState};
-  tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
-                                                             bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
-  pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kPose,
-                                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
   cells_reader_ = std::make_unique<bus::Reader<msg::CellFeatures>>(p, topics::kGeometryCells,
                                                                    bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 16}});
   grid_writer_ = std::make_unique<bus::Writer<msg::CostGrid>>(p, topics::kAppearanceGrid, bus::QosOptions{bus::QosProfile::kSensor, 8});
 
   auto& d = context.dispatcher();
-  d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
-    if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
-  });
-  d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) {
-    auto T = convert::fromMsg(m.pose);
-    if (!T) throw std::runtime_error("pose: " + T.error().message);
-    poses_.add(runtime::toSeconds(m.header.stamp), *T);
-  });
+  frames_ = std::make_unique<frames::RobotFrames>(p, d, spatial::PoseHistory{});
   for (const auto& name : config_.heads) {
     auto head = std::make_unique<Head>();
     head->name = name;
@@ -155,9 +144,9 @@ void AppearanceService::tryProcess() {
 
 void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   if (!head.camera) throw std::runtime_error("no camera_info for head " + head.name + " yet");
-  const auto T_odom_base = poses_.at(stamp_s);
+  const auto T_odom_base = frames_->poses().at(stamp_s);
   if (!T_odom_base) throw std::runtime_error("no pose at t=" + std::to_string(stamp_s) + " s");
-  const auto T_base_camera = tf_.lookup("base_link", topics::opticalFrame(head.name, "left"));
+  const auto T_base_camera = frames_->transforms().lookup("base_link", topics::opticalFrame(head.name, "left"));
   if (!T_base_camera) throw std::runtime_error("no tf_static for head " + head.name + " yet");
   const cv::Mat& bgr = *in.bgr;
   const cv::Mat& disparity = *in.disparity;

@@ -22,9 +22,8 @@
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
 #include "common/convert/cost_grid.hpp"
-#include "common/convert/transforms.hpp"
+#include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
-#include "common/spatial/pose_history.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
 #include "services/appearance/core/placement.hpp"
 
@@ -70,13 +69,10 @@ class AppearanceService final : public runtime::Service {
 
   AppearanceServiceConfig config_;
   std::unique_ptr<AppearanceLearner> learner_;
-  convert::StaticTransforms tf_;
-  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
   std::vector<std::unique_ptr<Head>> heads_;
   std::map<double, std::map<std::string, HeadInput>> pending_;  // stamp -> head -> input
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
-  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
-  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
   convert::CostGridStorage grid_storage_;  // reused per frame
   std::string instance_;

@@ -67,15 +67,10 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
   auto lethal = LethalThreshold::create(config_.lethal, restored);
   if (!lethal) return lethal.error();
   lethal_.emplace(std::move(*lethal));
-  poses_ = spatial::PoseHistory(10.0, config_.max_pose_gap_s);
 
   auto& p = context.participant();
   const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor, 4}};
   const bus::QosOptions state{bus::QosProfile::kState};
-  tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
-                                                             bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
-  pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kPose,
-                                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
   bumper_reader_ = std::make_unique<bus::Reader<msg::BumperEvent>>(p, topics::kBumper,
                                                                    bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent}});
   cells_writer_ = std::make_unique<bus::Writer<msg::CellFeatures>>(p, topics::kGeometryCells, bus::QosOptions{bus::QosProfile::kSensor, 8});
@@ -84,14 +79,7 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
 
   auto& d = context.dispatcher();
   // Poses and transforms before clouds within one wake-up (subscription order is drain order).
-  d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
-    if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
-  });
-  d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) {
-    auto T = convert::fromMsg(m.pose);
-    if (!T) throw std::runtime_error("pose: " + T.error().message);
-    if (!poses_.add(runtime::toSeconds(m.header.stamp), *T)) throw std::runtime_error("pose: out of order or non-finite");
-  });
+  frames_ = std::make_unique<frames::RobotFrames>(p, d, spatial::PoseHistory(10.0, config_.max_pose_gap_s));
   for (const auto& name : config_.heads) {
     auto head = std::make_unique<Head>();
     head->name = name;
@@ -117,9 +105,9 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
   const double stamp_s = runtime::toSeconds(cloud.header.stamp);
   const std::string_view frame = bus::view(cloud.header.frame_id);
   if (frame != "base_link") throw std::runtime_error("points in '" + std::string(frame) + "', expected base_link");
-  const auto T_odom_base = poses_.at(stamp_s);
+  const auto T_odom_base = frames_->poses().at(stamp_s);
   if (!T_odom_base) throw std::runtime_error("no pose at the cloud's stamp " + std::to_string(stamp_s) + " s");
-  const auto T_base_camera = tf_.lookup("base_link", head.optical_frame);
+  const auto T_base_camera = frames_->transforms().lookup("base_link", head.optical_frame);
   if (!T_base_camera) throw std::runtime_error("no transform base_link -> " + head.optical_frame + " on tf_static yet");
 
   std::size_t skipped = 0;

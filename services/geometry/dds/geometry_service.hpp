@@ -19,9 +19,8 @@
 
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
-#include "common/convert/transforms.hpp"
+#include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
-#include "common/spatial/pose_history.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 #include "services/geometry/core/geometry_frame_processor.hpp"
 #include "services/geometry/core/lethal_threshold.hpp"
@@ -62,11 +61,8 @@ class GeometryService final : public runtime::Service {
   std::optional<GeometryFrameProcessor> processor_;
   std::optional<CellClassifier> classifier_;
   std::optional<LethalThreshold> lethal_;
-  convert::StaticTransforms tf_;
-  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
   std::vector<std::unique_ptr<Head>> heads_;
-  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
-  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
+  std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::unique_ptr<bus::Reader<msg::BumperEvent>> bumper_reader_;
   std::unique_ptr<bus::Writer<msg::CellFeatures>> cells_writer_;
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;

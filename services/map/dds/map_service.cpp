@@ -96,25 +96,15 @@ Status MapService::activate(runtime::ServiceContext& context) {
   const bus::ReaderOptions inputs{bus::QosOptions{bus::QosProfile::kSensor, 16}};
   cells_reader_ = std::make_unique<bus::Reader<msg::CellFeatures>>(p, topics::kGeometryCells, inputs);
   appearance_reader_ = std::make_unique<bus::Reader<msg::CostGrid>>(p, topics::kAppearanceGrid, inputs);
-  pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kPose,
-                                                              bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 64}});
-  tf_reader_ = std::make_unique<bus::Reader<msg::TFMessage>>(p, topics::kTfStatic,
-                                                             bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState, 16}});
   map_writer_ = std::make_unique<bus::Writer<msg::OccupancyGrid>>(p, topics::kMap, state);
   costmap_writer_ = std::make_unique<bus::Writer<msg::Costmap>>(p, topics::kGlobalCostmap, state);
   octomap_writer_ = std::make_unique<bus::Writer<msg::Octomap>>(p, topics::kOctomap, state);
   tiles_writer_ = std::make_unique<bus::Writer<msg::CostGrid>>(p, topics::kMapTiles, bus::QosOptions{bus::QosProfile::kSensor, 64});
 
   auto& d = context.dispatcher();
-  d.subscribe(*tf_reader_, [this](const msg::TFMessage& m) {
-    if (Status s = tf_.update(m); !s) throw std::runtime_error(s.error().message);
-  });
-  d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) {
-    auto T = convert::fromMsg(m.pose);
-    if (!T) throw std::runtime_error("pose: " + T.error().message);
-    poses_.add(runtime::toSeconds(m.header.stamp), *T);
-    robot_xy_ = T->translation().head<2>();
-  });
+  frames_ = std::make_unique<frames::RobotFrames>(
+      p, d, spatial::PoseHistory{},
+      [this](double, const Eigen::Isometry3d& T_map_base) { robot_xy_ = T_map_base.translation().head<2>(); });
   for (const auto& head : config_.heads) {
     points_readers_.push_back(std::make_unique<bus::Reader<msg::PointCloud2>>(p, topics::stereoPoints(head), inputs));
     d.subscribe(*points_readers_.back(), [this, head](const msg::PointCloud2& m) { onPoints(head, m); });
@@ -176,9 +166,9 @@ void MapService::onAppearance(const msg::CostGrid& m) {
 
 void MapService::onPoints(const std::string& head, const msg::PointCloud2& m) {
   const double stamp_s = runtime::toSeconds(m.header.stamp);
-  const auto T_odom_base = poses_.at(stamp_s);
+  const auto T_odom_base = frames_->poses().at(stamp_s);
   if (!T_odom_base) throw std::runtime_error("no pose at the stamp of stereo/" + head + "/points");
-  const auto T_base_camera = tf_.lookup("base_link", topics::opticalFrame(head, "left"));
+  const auto T_base_camera = frames_->transforms().lookup("base_link", topics::opticalFrame(head, "left"));
   if (!T_base_camera) throw std::runtime_error("no tf_static for head " + head + " yet");
   auto points = convert::readCloud(m);
   if (!points) throw std::runtime_error(points.error().message);

@@ -29,9 +29,8 @@
 
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
-#include "common/convert/transforms.hpp"
+#include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
-#include "common/spatial/pose_history.hpp"
 #include "services/map/core/global_map.hpp"
 #include "services/map/core/layered_map.hpp"
 #include "services/map/core/map_config.hpp"
@@ -71,16 +70,13 @@ class MapService final : public runtime::Service {
   std::optional<LayeredMap> layers_;
   std::optional<GlobalMap> octree_;
   std::optional<SnapshotStore> snapshots_;
-  convert::StaticTransforms tf_;
-  spatial::PoseHistory poses_;  // the robot's pose estimate (map)
   double latest_stamp_s_ = 0.0;
   Eigen::Vector2d robot_xy_ = Eigen::Vector2d::Zero();
   std::map<double, std::set<std::string>> pending_frames_;  // stamp -> sources delivered
 
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::CostGrid>> appearance_reader_;
-  std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_;
-  std::unique_ptr<bus::Reader<msg::TFMessage>> tf_reader_;
+  std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::vector<std::unique_ptr<bus::Reader<msg::PointCloud2>>> points_readers_;
   std::unique_ptr<bus::Writer<msg::OccupancyGrid>> map_writer_;
   std::unique_ptr<bus::Writer<msg::Costmap>> costmap_writer_;
