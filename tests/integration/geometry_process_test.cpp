@@ -76,11 +76,14 @@ class GeometryProcessTest : public ::testing::Test {
   void TearDown() override {
     if (HasFailure() && geometry_) std::cerr << "farsight-geometry log:\n" << geometry_->log();
   }
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/geometry_" + std::to_string(domain_.id());
+    std::filesystem::remove_all(dir_);  // no lethal state or captures of an earlier run on this domain
+    std::filesystem::create_directories(dir_);
+  }
   void start() {
-    const std::string dir = ::testing::TempDir() + "/geometry_" + std::to_string(domain_.id());
-    std::filesystem::create_directories(dir);
-    state_path_ = dir + "/lethal_state.yaml";
-    const std::string config = dir + "/geometry.yaml";
+    state_path_ = dir_ + "/lethal_state.yaml";
+    const std::string config = dir_ + "/geometry.yaml";
     // Threshold 250 at first: the box, which the shipped model scores below that, is under-rated.
     std::ofstream(config) << "heads: [left]\nstate_path: " << state_path_
                           << "\nlethal: {initial_threshold: 250, floor: 140}\nruntime: {health_period_ms: 200}\n";
@@ -139,6 +142,7 @@ class GeometryProcessTest : public ::testing::Test {
   }
 
   test::DomainLease domain_;
+  std::string dir_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "geometry_process_test"}};
   const bus::QosOptions state_{bus::QosProfile::kState};
   bus::Writer<msg::TFMessage> tf_{participant_, topics::kTfStatic, state_};
@@ -231,9 +235,7 @@ TEST_F(GeometryProcessTest, ClassifiesTheBoxAndLearnsFromABumperHit) {
 
 TEST_F(GeometryProcessTest, CellsOnTheBusAreCapturedAndLabelledByHand) {
   start();
-  const std::string dir = ::testing::TempDir() + "/geometry_label_" + std::to_string(domain_.id());
-  std::filesystem::create_directories(dir);
-  const std::string capture = dir + "/capture.pb", hand = dir + "/hand.pb", labels = dir + "/labels.yaml";
+  const std::string capture = dir_ + "/capture.pb", hand = dir_ + "/hand.pb", labels = dir_ + "/labels.yaml";
   test::ChildProcess capturer(test::binaryPath("farsight"),
                               {"label", "--capture", "--frames", "2", "--seconds", "60", "--domain",
                                std::to_string(domain_.id()), "--out", capture});
@@ -267,9 +269,9 @@ TEST_F(GeometryProcessTest, CellsOnTheBusAreCapturedAndLabelledByHand) {
 
   // A typo in the labels file is named, and nothing is written.
   std::ofstream(labels) << "labels:\n  - {class: lethl, x: [0, 1], y: [0, 1]}\n";
-  EXPECT_NE(runFarsight({"label", "--relabel", capture, "--labels", labels, "--out", dir + "/bad.pb"}, log), 0);
+  EXPECT_NE(runFarsight({"label", "--relabel", capture, "--labels", labels, "--out", dir_ + "/bad.pb"}, log), 0);
   EXPECT_NE(log.find("unknown class 'lethl'"), std::string::npos) << log;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.pb"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/bad.pb"));
 }
 
 }  // namespace
