@@ -9,6 +9,7 @@ farsight_add_executable(farsight
     cmd_sim_snapshot.cpp
     cmd_sim_test.cpp
     closed_loop.cpp
+    layer_score.cpp
     cmd_appearance.cpp
     appearance_sim_frames.cpp
     local_system.cpp

@@ -130,12 +130,17 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   bus::Reader<msg::Twist> cmd_vel(participant, topics::kCmdVel, deep);
   bus::Reader<msg::Costmap> costmap(participant, topics::kGlobalCostmap,
                                     bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState}});
+  // Deep enough for every grid of a frame (two heads) between the harness's polls.
+  const bus::ReaderOptions grids{bus::QosOptions{bus::QosProfile::kSensor, 16}};
+  bus::Reader<msg::CostGrid> stereo_grid(participant, topics::kGeometryLocalCostmap, grids);
+  bus::Reader<msg::CostGrid> appearance_grid(participant, topics::kAppearanceGrid, grids);
   if (!step.waitForReaders(1, std::chrono::seconds(60)) || !plan.waitForWriters(1, std::chrono::seconds(60))) {
     return makeError("the services did not come up within 60 s; see " + system.logDir());
   }
 
   ClosedLoopResult result;
   const TrapWatch trap(*scenario, world_sim->world(), 0.2);
+  LayerScore stereo_score(world_sim->world(), kScoreBandsM), appearance_score(world_sim->world(), kScoreBandsM);
   Eigen::Vector2d xy = scenario->start_map;
   msg::Twist last_cmd{};
   const auto wall_start = Clock::now();
@@ -165,6 +170,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
       }
     });
     bumper.take([&](const msg::BumperEvent&) { ++result.bumper_hits; });
+    stereo_grid.take([&](const msg::CostGrid& g) { stereo_score.add(g, xy); });
+    appearance_grid.take([&](const msg::CostGrid& g) { appearance_score.add(g, xy); });
     result.path_map.push_back(xy);
     ++result.frames;
     if (trap.contains(xy)) result.entered_trap = true;
@@ -208,6 +215,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     result.time_to_goal_s = t;
   }
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  result.stereo_score = stereo_score.bands();
+  result.appearance_score = appearance_score.bands();
   system.stopAll();
   return result;
 }

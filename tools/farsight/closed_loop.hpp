@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "common/core/result.hpp"
+#include "tools/farsight/layer_score.hpp"
 
 namespace farsight::cli {
 
@@ -50,7 +51,12 @@ struct ClosedLoopResult {
   std::optional<double> trap_marked_range_m;  // robot-to-trap distance when its walls were first fully marked
   double wall_s = 0.0;
   std::vector<Eigen::Vector2d> path_map;      // true positions, one per frame
+  // The stereo (geometry local costmap) and appearance layers against the
+  // world's truth, bands kScoreBandsM from the robot (LayerScore).
+  std::vector<LayerScore::Band> stereo_score, appearance_score;
 };
+
+inline const std::vector<double> kScoreBandsM{0.0, 12.0, 25.0, 40.0};
 
 // Errors: the scenario cannot be loaded or the services do not come up
 // (the message points at the logs).

@@ -44,6 +44,11 @@ void addSimTestCommand(CLI::App& app) {
     int reached = 0, bumps = 0, entered = 0, late = 0;
     double time_sum = 0, length_sum = 0, wall_sum = 0;
     std::optional<double> first_marked;
+    std::vector<LayerScore::Band> stereo_score, appearance_score;
+    const auto accumulate = [](std::vector<LayerScore::Band>& total, const std::vector<LayerScore::Band>& run) {
+      if (total.empty()) total = run;
+      else for (std::size_t i = 0; i < total.size() && i < run.size(); ++i) total[i] += run[i];
+    };
     const std::string base_out = config.out_dir;
     for (int run = 0; run < args->runs; ++run) {
       config.run_seed = static_cast<std::uint64_t>(run);
@@ -65,6 +70,8 @@ void addSimTestCommand(CLI::App& app) {
       time_sum += r->time_to_goal_s;
       length_sum += r->path_length_m;
       wall_sum += r->wall_s;
+      accumulate(stereo_score, r->stereo_score);
+      accumulate(appearance_score, r->appearance_score);
       if (r->trap_marked_range_m && (!first_marked || *r->trap_marked_range_m < *first_marked)) {
         first_marked = r->trap_marked_range_m;  // the worst (shortest) range over the runs
       }
@@ -74,6 +81,8 @@ void addSimTestCommand(CLI::App& app) {
                 "bumper_hits=%d\nbumper_hits_per_run=%.2f\nlate_frames=%d\nwall_s=%.1f\n",
                 config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,
                 bumps, bumps / n, late, wall_sum / n);
+    std::printf("%s", bandKeyValues("stereo", stereo_score).c_str());
+    if (config.layers == LayerSet::kAll) std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
     if (config.scenario == "culdesac") {
       std::printf("entered_culdesac=%d\nculdesac_detected_m=%.1f\n", entered, first_marked.value_or(-1.0));
     }

@@ -18,6 +18,7 @@ bool finite(const cv::Vec3f& p) { return std::isfinite(p[0]) && std::isfinite(p[
 Status PlacementConfig::validate() const {
   if (!(max_range_m > 0.0 && max_range_m <= 100.0)) return makeError("placement.max_range_m: must be within (0, 100]");
   if (!(cell_size_m > 0.0 && cell_size_m <= 10.0)) return makeError("placement.cell_size_m: must be within (0, 10]");
+  if (!(max_point_range_m >= 0.0)) return makeError("placement.max_point_range_m: must be >= 0");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
   }
@@ -69,14 +70,15 @@ cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint
   return out;
 }
 
-cv::Mat rangeMask(const AppearanceFrame& frame) {
+cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m) {
   cv::Mat mask(frame.image_bgr.size(), CV_8UC1, cv::Scalar(0));
   const cv::Mat& pts = frame.points_camera;
   if (pts.empty() || pts.type() != CV_32FC3 || pts.size() != mask.size()) return mask;
+  const double max_sq = max_point_range_m * max_point_range_m;
   for (int r = 0; r < pts.rows; ++r) {
     const auto* p = pts.ptr<cv::Vec3f>(r);
     auto* m = mask.ptr<std::uint8_t>(r);
-    for (int c = 0; c < pts.cols; ++c) m[c] = finite(p[c]) ? 255 : 0;
+    for (int c = 0; c < pts.cols; ++c) m[c] = finite(p[c]) && p[c].dot(p[c]) <= max_sq ? 255 : 0;
   }
   return mask;
 }
@@ -85,19 +87,45 @@ cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const Pla
   cv::Mat placed(cost.size(), CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
   if (cost.type() != CV_8UC1) return placed;
   const cv::Mat& pts = frame.points_camera;
-  const bool has_points = !pts.empty() && pts.type() == CV_32FC3 && pts.size() == cost.size();
-  for (int r = 0; r < cost.rows; ++r) {
-    const auto* k = cost.ptr<std::uint8_t>(r);
-    auto* out = placed.ptr<cv::Vec3f>(r);
-    for (int c = 0; c < cost.cols; ++c) {
-      if (k[c] == kNoPrediction) continue;
-      if (has_points && finite(pts.at<cv::Vec3f>(r, c))) {
-        out[c] = pts.at<cv::Vec3f>(r, c);
+  const cv::Mat ranged = rangeMask(frame, config.max_point_range_m);
+  const bool has_points = ranged.size() == cost.size();
+  const Eigen::Vector3d& up = frame.ground.normal;
+  // Distance from the camera parallel to the ground plane.
+  const auto horizontal = [&up](const Eigen::Vector3d& p) { return (p - up.dot(p) * up).norm(); };
+  for (int c = 0; c < cost.cols; ++c) {
+    // Bottom-up, as the trimming scans: a group of high costs starts at its
+    // foot and tolerates gaps of at most max_gap_px other pixels.
+    double foot_distance = -1.0;  // >= 0 while inside a group whose foot was placed (plain double: gcc 12 misreads optional here)
+    bool in_group = false;
+    int gap = 0;
+    for (int r = cost.rows - 1; r >= 0; --r) {
+      const std::uint8_t k = cost.at<std::uint8_t>(r, c);
+      const bool high = k != kNoPrediction && k >= config.high_cost;
+      if (high) {
+        gap = 0;
+      } else if (in_group && ++gap > config.max_gap_px) {
+        in_group = false;
+        foot_distance = -1.0;
+      }
+      if (k == kNoPrediction) continue;
+      if (has_points && ranged.at<std::uint8_t>(r, c) != 0) {
+        const cv::Vec3f q = pts.at<cv::Vec3f>(r, c);
+        placed.at<cv::Vec3f>(r, c) = q;
+        if (high && foot_distance < 0.0) foot_distance = horizontal(Eigen::Vector3d(q[0], q[1], q[2]));
+        in_group = in_group || high;
         continue;
       }
-      if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) {
-        out[c] = cv::Vec3f(static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()));
+      std::optional<Eigen::Vector3d> p;
+      if (high && config.upright_obstacles && foot_distance >= 0.0) {
+        const Eigen::Vector3d ray((c - frame.camera.cx) / frame.camera.fx, (r - frame.camera.cy) / frame.camera.fy, 1.0);
+        const double h = horizontal(ray);
+        if (h > 0.0) p = ray * (foot_distance / h);
+      } else {
+        p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg);
+        if (high && foot_distance < 0.0 && p) foot_distance = horizontal(*p);
+        in_group = in_group || high;
       }
+      if (p) placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()));
     }
   }
   return placed;
@@ -110,7 +138,7 @@ Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const
     return makeError("rasteriseCosts: cost must be CV_8U of the frame's image size");
   }
   const cv::Mat trimmed =
-      config.trim_shadows ? trimCostShadows(cost, rangeMask(frame), config.high_cost, config.max_gap_px) : cost;
+      config.trim_shadows ? trimCostShadows(cost, rangeMask(frame, config.max_point_range_m), config.high_cost, config.max_gap_px) : cost;
   const cv::Mat placed = placePixels(frame, trimmed, config);
 
   struct Acc {

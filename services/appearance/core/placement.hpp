@@ -8,6 +8,12 @@
 //      bottom-up, and only the first group of high costs is kept; later high
 //      costs of ground-projected pixels are the tops of vertical objects
 //      projected far behind them, so they are dropped;
+//   3a. a group of high costs is an obstacle standing on its lowest pixel
+//      (its foot), so its ground-projected pixels are placed upright at the
+//      foot's horizontal distance, not along the ground behind it. Without
+//      this a bush taller than the camera, seen beyond stereo range, smears
+//      its face from its foot out to max_range_m (in the closed loop: 79 %
+//      of the traversable cells at 25-40 m flagged, culdesac);
 //   4. the placed costs are rasterised into cells (common/grid) within
 //      max_range_m (horizontal distance from the camera, in odom).
 // Stateless; thread safe.
@@ -36,6 +42,13 @@ struct PlacementConfig {
   std::uint8_t high_cost = kTraversableBelow;
   int max_gap_px = 1;
   bool trim_shadows = true;
+  bool upright_obstacles = true;  // step 3a; false: every unranged pixel meets the ground plane
+  // Step 1 uses a pixel's own point only this far (distance from the camera)
+  // [m]; beyond it the pixel is placed as if it had none. Stereo's range
+  // error grows with the square of range (320x240 sim heads: about +-4 m at
+  // 30 m for a quarter pixel), so far points smear obstacles over the
+  // ground around them, where the ground plane and the foot do better.
+  double max_point_range_m = 100.0;
   enum class Aggregate { kMean, kMax };
   Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
 
@@ -53,11 +66,15 @@ std::optional<Eigen::Vector3d> intersectGround(const PinholeCamera& camera, cons
 // empty (no pixel has range). Returns the trimmed copy.
 cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint8_t high_cost, int max_gap_px);
 
-// Non-zero where frame.points_camera is finite (CV_8U); zeros if there are no points.
-cv::Mat rangeMask(const AppearanceFrame& frame);
+// Non-zero where frame.points_camera is finite and within max_point_range_m
+// (CV_8U): the pixels step 1 places by their own point; zeros if there are no points.
+cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m);
 
 // Camera-frame position of every predicted pixel (CV_32FC3, NaN where none):
-// its point when it has range, else the ground intersection.
+// its point when it has range (rangeMask); else, for a pixel of a high-cost group (same
+// grouping as the trimming) when upright_obstacles, the point on its ray at
+// the horizontal distance of the group's foot (the group's lowest unranged
+// pixel that meets the ground); else the ground intersection.
 cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config);
 
 struct CostCell {

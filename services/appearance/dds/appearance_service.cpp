@@ -37,6 +37,8 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   p.readInRange("max_range_m", placement.max_range_m, 1.0, 100.0);
   p.readInRange("cell_size_m", placement.cell_size_m, 0.01, 10.0);
   p.read("trim_shadows", placement.trim_shadows);
+  p.read("upright_obstacles", placement.upright_obstacles);
+  p.readInRange("max_point_range_m", placement.max_point_range_m, 0.0, 1000.0);
   p.readInRange("max_gap_px", placement.max_gap_px, 0, 100);
   p.readChoice("aggregate", placement.aggregate,
                {{"max", PlacementConfig::Aggregate::kMax}, {"mean", PlacementConfig::Aggregate::kMean}});

@@ -76,6 +76,48 @@ TEST(ShadowTrimming, GapsUpToTheLimitStayInTheGroupAndRangedPixelsStay) {
   EXPECT_EQ(bottomUp(trimCostShadows(low, cv::Mat(), 128, 1)), (std::vector<int>{25, 25, 100}));
 }
 
+TEST(Placement, AHighGroupStandsUprightOnItsFoot) {
+  // A bush taller than the level camera (1 m up), beyond stereo: column 40
+  // is ground (25) below row 80 and high (255) from row 80 up to row 30,
+  // through the horizon at row 59.5. Its foot, row 80, is 1 * 200 / 20.5 =
+  // 9.76 m ahead.
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.ground = test::levelGround(1.0);
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  for (int r = 30; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = r <= 80 ? 255 : 25;
+  const double foot_z = 1.0 * 200.0 / (80.0 - 59.5);
+  const auto horizontal = [](const cv::Vec3f& p) { return std::hypot(p[0], p[2]); };
+  PlacementConfig config;
+  const cv::Mat upright = placePixels(f, cost, config);
+  const double foot_h = horizontal(upright.at<cv::Vec3f>(80, 40));
+  EXPECT_NEAR(upright.at<cv::Vec3f>(80, 40)[2], foot_z, 1e-4);
+  for (int r = 30; r <= 80; ++r) {
+    const cv::Vec3f p = upright.at<cv::Vec3f>(r, 40);
+    ASSERT_TRUE(std::isfinite(p[0])) << "row " << r;
+    EXPECT_NEAR(horizontal(p), foot_h, 1e-4) << "row " << r;
+    EXPECT_NEAR(p[1], (r - 59.5) / 200.0 * p[2], 1e-4) << "row " << r << " stays on its own ray";
+  }
+  // Its top stands 1 + 29.5 / 200 * 9.76 = 2.44 m above the ground, at the foot's depth.
+  EXPECT_NEAR(upright.at<cv::Vec3f>(30, 40)[2], foot_z, 1e-4);
+  // Ground pixels below the foot still meet the ground.
+  EXPECT_NEAR(upright.at<cv::Vec3f>(100, 40)[1], 1.0, 1e-5);
+  // Along the ground instead, the face smears out behind the foot, to 20 m at row 69.5, and is lost above the horizon.
+  config.upright_obstacles = false;
+  const cv::Mat flat = placePixels(f, cost, config);
+  EXPECT_NEAR(flat.at<cv::Vec3f>(70, 40)[2], 200.0 / 10.5, 1e-3);
+  EXPECT_FALSE(std::isfinite(flat.at<cv::Vec3f>(50, 40)[2]));
+  // A gap longer than max_gap_px ends the group: a second high run stands on its own foot.
+  config.upright_obstacles = true;
+  cost.at<std::uint8_t>(75, 40) = 25;
+  cost.at<std::uint8_t>(74, 40) = 25;
+  const cv::Mat two = placePixels(f, cost, config);
+  EXPECT_NEAR(two.at<cv::Vec3f>(76, 40)[2], foot_z, 1e-4);
+  EXPECT_NEAR(two.at<cv::Vec3f>(73, 40)[2], 200.0 / (73.0 - 59.5), 1e-3);
+  EXPECT_NEAR(horizontal(two.at<cv::Vec3f>(40, 40)), horizontal(two.at<cv::Vec3f>(73, 40)), 1e-4);
+}
+
 TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
   AppearanceFrame f;
   f.camera = test::smallCamera();
