@@ -215,6 +215,16 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     result.time_to_goal_s = t;
   }
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  {
+    std::ofstream csv(path(config.out_dir, "path.csv"));  // the true path, one row per frame
+    csv << "frame,x_m,y_m\n";
+    for (std::size_t i = 0; i < result.path_map.size(); ++i) {
+      csv << i << ',' << result.path_map[i].x() << ',' << result.path_map[i].y() << '\n';
+    }
+  }
+  // Where each layer was right and wrong, for the user to look at (a layer that scored nothing writes none).
+  (void)stereo_score.writeVerdictPng(path(config.out_dir, "stereo-verdicts.png"));
+  if (all) (void)appearance_score.writeVerdictPng(path(config.out_dir, "appearance-verdicts.png"));
   result.stereo_score = stereo_score.bands();
   result.appearance_score = appearance_score.bands();
   system.stopAll();

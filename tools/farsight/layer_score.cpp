@@ -1,6 +1,9 @@
 #include "tools/farsight/layer_score.hpp"
 
+#include <algorithm>
 #include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
@@ -20,6 +23,7 @@ void LayerScore::add(const msg::CostGrid& grid, const Eigen::Vector2d& robot_map
   const std::size_t n = static_cast<std::size_t>(grid.width) * grid.height;
   if (grid.cost._length != n || grid.flags._length != n || !(grid.resolution_m > 0.0f)) return;  // malformed: not scored
   const double res = grid.resolution_m;
+  resolution_m_ = res;
   for (std::uint32_t y = 0; y < grid.height; ++y) {
     for (std::uint32_t x = 0; x < grid.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * grid.width + x;
@@ -35,15 +39,43 @@ void LayerScore::add(const msg::CostGrid& grid, const Eigen::Vector2d& robot_map
       if (band == nullptr) continue;
       const std::uint8_t truth = world_.groundTruth(c.x(), c.y()).geometric_cost;
       const bool flagged = grid.cost._buffer[i] >= kNotTraversableFrom || (flags & farsight_msg_CostGrid_Constants_FLAG_LETHAL) != 0;
+      const grid::CellIndex cell{grid.origin_ix + static_cast<std::int32_t>(x), grid.origin_iy + static_cast<std::int32_t>(y)};
       if (truth >= grid::kCostLethal) {
         ++band->obstacles;
         if (!flagged) ++band->obstacles_missed;
+        verdicts_[cell] = flagged ? Verdict::kObstacleOk : Verdict::kMissed;
       } else if (truth <= grid::kCostIntermediate) {
         ++band->traversable;
         if (flagged) ++band->traversable_flagged;
+        verdicts_[cell] = flagged ? Verdict::kFalseAlarm : Verdict::kTraversableOk;
       }
     }
   }
+}
+
+Status LayerScore::writeVerdictPng(const std::string& path) const {
+  if (verdicts_.empty()) return makeError(path + ": no cell was scored");
+  int min_x = verdicts_.begin()->first.ix, max_x = min_x, min_y = verdicts_.begin()->first.iy, max_y = min_y;
+  for (const auto& [c, v] : verdicts_) {
+    min_x = std::min(min_x, c.ix);
+    max_x = std::max(max_x, c.ix);
+    min_y = std::min(min_y, c.iy);
+    max_y = std::max(max_y, c.iy);
+  }
+  cv::Mat image(max_y - min_y + 1, max_x - min_x + 1, CV_8UC3, cv::Scalar(128, 128, 128));
+  for (const auto& [c, v] : verdicts_) {
+    const cv::Vec3b colour = v == Verdict::kTraversableOk ? cv::Vec3b(60, 170, 60)   // BGR
+                             : v == Verdict::kFalseAlarm  ? cv::Vec3b(40, 40, 230)
+                             : v == Verdict::kMissed      ? cv::Vec3b(230, 80, 30)
+                                                          : cv::Vec3b(0, 0, 0);
+    image.at<cv::Vec3b>(max_y - c.iy, c.ix - min_x) = colour;  // y up
+  }
+  try {
+    if (!cv::imwrite(path, image)) return makeError(path + ": cannot write the PNG");
+  } catch (const cv::Exception& e) {
+    return makeError(path + ": " + e.what());
+  }
+  return okStatus();
 }
 
 double LayerScore::Band::missRatePct() const { return pct(obstacles_missed, obstacles); }

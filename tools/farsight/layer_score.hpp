@@ -14,11 +14,14 @@
 // calling everything lethal (or nothing) scores 50 %.
 #include <array>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "common/bus/messages.hpp"
+#include "common/core/result.hpp"
+#include "common/grid/cell_index.hpp"
 #include "services/sim/core/world.hpp"
 
 namespace farsight::cli {
@@ -42,9 +45,18 @@ class LayerScore {
   };
   const std::vector<Band>& bands() const { return bands_; }
 
+  // A picture of every scored cell's last verdict (map frame, x right, y up,
+  // 0.2 m cells): green traversable and called so, red traversable flagged
+  // (false alarm), blue obstacle missed, black obstacle flagged; grey not
+  // scored. Errors: nothing was scored, or the PNG cannot be written.
+  Status writeVerdictPng(const std::string& path) const;
+
  private:
+  enum class Verdict : std::uint8_t { kTraversableOk, kFalseAlarm, kMissed, kObstacleOk };
   const sim::World& world_;
   std::vector<Band> bands_;
+  std::unordered_map<grid::CellIndex, Verdict, grid::CellIndexHash> verdicts_;
+  double resolution_m_ = 0.2;
 };
 
 // key=value lines per band: <prefix>_balanced_error_pct_<from>_<to>=, _miss_pct_, _false_alarm_pct_, _cells_.

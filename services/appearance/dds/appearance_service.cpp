@@ -33,6 +33,8 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("learner", learner);
   c.readInRange("near_range_m", near_range_m, 1.0, 100.0);
   c.readInRange("max_pending_frames", max_pending_frames, 1, 1000);
+  c.read("lethal_from_geometry", lethal_from_geometry);
+  c.readInRange("lethal_from_cost", lethal_from_cost, 1, 255);
   const auto p = c.section("placement");
   p.readInRange("max_range_m", placement.max_range_m, 1.0, 100.0);
   p.readInRange("cell_size_m", placement.cell_size_m, 0.01, 10.0);
@@ -63,6 +65,10 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
   const bus::QosOptions state{bus::QosProfile::kState};
   cells_reader_ = std::make_unique<bus::Reader<msg::CellFeatures>>(p, topics::kGeometryCells,
                                                                    bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 16}});
+  lethal_threshold_ = config_.lethal_from_cost;
+  if (config_.lethal_from_geometry) {
+    threshold_reader_ = std::make_unique<bus::Reader<msg::LethalThreshold>>(p, topics::kLethalThreshold, bus::ReaderOptions{state});
+  }
   grid_writer_ = std::make_unique<bus::Writer<msg::CostGrid>>(p, topics::kAppearanceGrid, bus::QosOptions{bus::QosProfile::kSensor, 8});
 
   auto& d = context.dispatcher();
@@ -102,6 +108,15 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
       tryProcess();
     });
     heads_.push_back(std::move(head));
+  }
+  if (threshold_reader_) {
+    d.subscribe(*threshold_reader_, [this](const msg::LethalThreshold& m) {
+      if (!(m.threshold >= 1.0f && m.threshold <= 255.0f)) {
+        throw std::runtime_error("lethal threshold " + std::to_string(m.threshold) + " outside 1-255 ignored");
+      }
+      if (m.threshold != lethal_threshold_) spdlog::info("appearance cells lethal from cost {:.1f} (geometry's threshold)", m.threshold);
+      lethal_threshold_ = m.threshold;
+    });
   }
   d.subscribe(*cells_reader_, [this](const msg::CellFeatures& m) {
     const std::string source(bus::view(m.source));
@@ -216,7 +231,7 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   if (!placed) throw std::runtime_error(placed.error().message);
   std::vector<convert::GridCell> grid_cells;
   grid_cells.reserve(placed->size());
-  for (const auto& c : *placed) grid_cells.push_back({c.index, c.cost, 0, c.cost >= grid::kCostLethal});
+  for (const auto& c : *placed) grid_cells.push_back({c.index, c.cost, 0, c.cost >= lethal_threshold_});
   const msg::CostGrid m = convert::toCostGridMsg(grid_cells, config_.placement.cell_size_m, runtime::toTime(stamp_s), "map",
                                                  "appearance", instance_ + ":" + head.name, false, grid_storage_);
   (void)grid_writer_->write(m);

@@ -13,6 +13,8 @@
 //   near_range_m: 12              stereo labels only this close
 //   placement: {max_range_m: 40, aggregate: max, ...}   aggregate: max | mean of the pixels in a cell
 //   max_pending_frames: 8
+//   lethal_from_geometry: false   flag cells lethal at farsight-geometry's lethal threshold (H)
+//   lethal_from_cost: 255         the threshold otherwise, and until geometry publishes one
 #include <map>
 #include <memory>
 #include <optional>
@@ -22,6 +24,7 @@
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
 #include "common/convert/cost_grid.hpp"
+#include "common/grid/cost.hpp"
 #include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
@@ -35,6 +38,16 @@ struct AppearanceServiceConfig {
   double near_range_m = 12.0;
   PlacementConfig placement;
   int max_pending_frames = 8;
+  // The map and a Nav2 planner only refuse to cross lethal cells: anything
+  // cheaper is a price, and a thin wall of cost-230 cells is cheaper than a
+  // detour. lethal_from_geometry applies H's rule: a predicted cost is lethal
+  // at the geometry classifier's lethal threshold (geometry/lethal_threshold,
+  // which bumper hits lower), as for the cells stereo sees. Off by default:
+  // measured on culdesac (sim-test, learner h), the far field's false alarms
+  // then wall the robot in at the start ("no path"), while without it the
+  // robot reaches the goal.
+  bool lethal_from_geometry = false;
+  int lethal_from_cost = grid::kCostLethal;
 
   void read(const runtime::ConfigReader& reader);
 };
@@ -72,6 +85,8 @@ class AppearanceService final : public runtime::Service {
   std::vector<std::unique_ptr<Head>> heads_;
   std::map<double, std::map<std::string, HeadInput>> pending_;  // stamp -> head -> input
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
+  std::unique_ptr<bus::Reader<msg::LethalThreshold>> threshold_reader_;
+  double lethal_threshold_ = grid::kCostLethal;  // grid cells at or above it are flagged lethal
   std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
   convert::CostGridStorage grid_storage_;  // reused per frame
