@@ -1,3 +1,10 @@
+# farsight::sim_test_scoring - the closed-loop harness's layer scores against
+# the simulator's truth (LayerScore), kept apart to be unit-tested.
+farsight_add_library(sim_test_scoring
+  SOURCES layer_score.cpp
+  PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid
+  PRIVATE_DEPS opencv_imgcodecs)
+
 farsight_add_executable(farsight
   SOURCES
     main.cpp
@@ -9,11 +16,10 @@ farsight_add_executable(farsight
     cmd_sim_snapshot.cpp
     cmd_sim_test.cpp
     closed_loop.cpp
-    layer_score.cpp
     cmd_appearance.cpp
     appearance_sim_frames.cpp
     local_system.cpp
-  DEPS farsight::runtime farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
+  DEPS farsight::runtime farsight::sim_test_scoring farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
     farsight::map_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
