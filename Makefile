@@ -50,13 +50,16 @@ demo: deps build
 	$(BUILD_DIR)/bin/farsight demo
 
 # The shipped models, rebuilt reproducibly from simulator data (fixed seeds):
-# labelled cells from every bundled scenario -> the geometry MLP.
+# labelled cells from every bundled scenario -> the geometry MLP; rendered
+# frames of five scenarios -> the N pyramid learner's CNN, RBF centres and
+# default weights (n-cnn, n-rbf).
 MODEL_DATA := build/models
 models: deps build
 	mkdir -p $(MODEL_DATA) models
 	$(BUILD_DIR)/bin/farsight label --sim --seconds 40 --period 0.5 --max-per-class 1500 --seed 1 --out $(MODEL_DATA)/sim-cells.pb
 	$(BUILD_DIR)/bin/farsight train geometry --data $(MODEL_DATA)/sim-cells.pb --hidden 10 --seed 1 \
 	  --out models/geometry_mlp.pb
+	$(BUILD_DIR)/bin/farsight-train-pyramid --seed 7 --out models/pyramid_model.pb
 
 bench: deps build
 	tests/bench/bus_vs_ddsperf.sh $(BUILD_DIR)/bin

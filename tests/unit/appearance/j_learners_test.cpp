@@ -201,12 +201,7 @@ TEST(Factory, UnknownNamesAndBadValuesAreNamed) {
   ASSERT_TRUE(makeAppearanceLearner("j-kmeans", typo->section("j-kmeans")).ok());
   EXPECT_FALSE(typo->finish().ok());  // the reader reports the unknown key
   for (const std::string& name : appearanceLearnerNames()) {
-    auto made = makeAppearanceLearner(name);
-    if (name == "n-cnn" && !made.ok()) {
-      // Its offline-trained CNN weights are not shipped yet: it must say so, not crash.
-      EXPECT_NE(made.error().message.find("model"), std::string::npos) << made.error().message;
-      continue;
-    }
+    auto made = makeAppearanceLearner(name);  // n-cnn, n-rbf: the shipped pyramid model
     ASSERT_TRUE(made.ok()) << name << ": " << made.error().message;
     EXPECT_EQ((*made)->name(), name);
   }

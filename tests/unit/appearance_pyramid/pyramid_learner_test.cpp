@@ -29,6 +29,8 @@ std::unique_ptr<PyramidLearner> makeLearner(PyramidFeatureKind kind, PyramidLear
     model.cnn->output_weights.setZero();
     learner = PyramidLearner::create(config, model);
   } else {
+    // No model unless the test names one: centres from the first frames, zero defaults.
+    if (config.model_path.empty()) config.model_path = std::string(kNoPyramidModel);
     learner = PyramidLearner::create(config);
   }
   EXPECT_TRUE(learner.ok()) << (learner.ok() ? "" : learner.error().message);
@@ -238,6 +240,7 @@ TEST(PyramidLearner, BadInputGivesNoPredictionAndNoCrash) {
 TEST(PyramidLearner, CreateErrorsNameTheProblem) {
   PyramidLearnerConfig c;
   c.features = PyramidFeatureKind::kCnn;
+  c.model_path = std::string(kNoPyramidModel);
   auto no_model = PyramidLearner::create(c);
   ASSERT_FALSE(no_model.ok());
   EXPECT_NE(no_model.error().message.find("n.model_path"), std::string::npos);
@@ -256,11 +259,34 @@ TEST(PyramidLearner, CreateErrorsNameTheProblem) {
   auto by_name = makePyramidLearner("n-rbf", PyramidLearnerConfig{});
   ASSERT_TRUE(by_name.ok());
   EXPECT_EQ((*by_name)->name(), "n-rbf");
-  EXPECT_FALSE(makePyramidLearner("n-cnn", PyramidLearnerConfig{}).ok());  // no model
+  PyramidLearnerConfig none;
+  none.model_path = std::string(kNoPyramidModel);
+  EXPECT_FALSE(makePyramidLearner("n-cnn", none).ok());  // no CNN weights
   EXPECT_FALSE(makePyramidLearner("h", PyramidLearnerConfig{}).ok());
   auto mismatch = PyramidLearner::create(cnn, model);
   ASSERT_FALSE(mismatch.ok());
   EXPECT_NE(mismatch.error().message.find("band_height_m"), std::string::npos);
+}
+
+TEST(PyramidLearner, LoadsTheShippedModelWhenNoneIsNamed) {
+  auto shipped = loadPyramidModel(defaultPyramidModelPath());
+  ASSERT_TRUE(shipped.ok()) << shipped.error().message;
+  EXPECT_TRUE(shipped->cnn.has_value());
+  EXPECT_TRUE(shipped->rbf.has_value());
+  for (PyramidFeatureKind kind : {PyramidFeatureKind::kCnn, PyramidFeatureKind::kRbf}) {
+    PyramidLearnerConfig c;
+    c.features = kind;
+    auto learner = PyramidLearner::create(c);
+    ASSERT_TRUE(learner.ok()) << learner.error().message;
+    // Trained default weights: costs from the first frame on.
+    EXPECT_TRUE((*learner)->ready());
+  }
+  PyramidLearnerConfig online;
+  online.features = PyramidFeatureKind::kRbf;
+  online.model_path = std::string(kNoPyramidModel);
+  auto learner = PyramidLearner::create(online);
+  ASSERT_TRUE(learner.ok()) << learner.error().message;
+  EXPECT_FALSE((*learner)->ready()) << "without a model n-rbf first learns its centres";
 }
 
 }  // namespace

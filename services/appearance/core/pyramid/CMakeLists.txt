@@ -21,6 +21,8 @@ farsight_add_library(appearance_pyramid
   PRIVATE_DEPS
     farsight::appearance_pyramid_proto farsight::config opencv_imgproc)
 target_include_directories(farsight_appearance_pyramid PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(farsight_appearance_pyramid PRIVATE
+  FARSIGHT_DEFAULT_PYRAMID_MODEL="${PROJECT_SOURCE_DIR}/models/pyramid_model.pb")
 # The window features are the hot path (>= 15 Hz at 320x240 on one core).
 target_compile_options(farsight_appearance_pyramid PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
 

@@ -66,13 +66,14 @@ Status PyramidLearnerConfig::validate() const {
 
 Result<std::unique_ptr<PyramidLearner>> PyramidLearner::create(const PyramidLearnerConfig& config) {
   if (Status s = config.validate(); !s) return s.error();
-  if (!config.model_path.empty()) {
-    auto model = loadPyramidModel(config.model_path);
+  if (config.model_path != kNoPyramidModel) {
+    const std::string path = config.model_path.empty() ? defaultPyramidModelPath() : config.model_path;
+    auto model = loadPyramidModel(path);
     if (!model) return makeError("n.model_path: " + model.error().message);
     return create(config, *model);
   }
   if (config.features == PyramidFeatureKind::kCnn) {
-    return makeError("n.model_path: n-cnn needs a model file with CNN weights (farsight-train-pyramid)");
+    return makeError("n.model_path: n-cnn needs a model file with CNN weights (farsight-train-pyramid), not 'none'");
   }
   const int dim = config.rbf.centre_count;
   return std::unique_ptr<PyramidLearner>(new PyramidLearner(config, nullptr, Eigen::VectorXf::Zero(dim + 1), false));

@@ -34,6 +34,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/core/result.hpp"
@@ -53,14 +54,18 @@ namespace farsight::appearance::pyramid {
 
 enum class PyramidFeatureKind { kRbf, kCnn };
 
+// PyramidLearnerConfig::model_path that loads no model (n-rbf learns its centres online).
+inline constexpr std::string_view kNoPyramidModel = "none";
+
 struct PyramidLearnerConfig {
   PyramidFeatureKind features = PyramidFeatureKind::kCnn;
   PyramidConfig pyramid;
   int window_stride_px = 4;     // band columns between windows (even: the CNN's S0 grid)
   int max_image_width = 320;    // wider frames are downscaled to this first [px]
   // Model file (pyramid_model.proto): the CNN weights (required for n-cnn),
-  // RBF centres, default classifier weights. Empty: n-rbf learns its centres
-  // from the first frames and starts from zero weights.
+  // RBF centres, default classifier weights. Empty: the shipped model
+  // (defaultPyramidModelPath()). kNoPyramidModel ("none"): no model; n-rbf
+  // learns its centres from the first frames and starts from zero weights.
   std::string model_path;
   RbfConfig rbf;                 // window size and K-means of centres learned online
   int rbf_init_min_patches = 2000;  // centres are learned once this many windows were seen
@@ -136,8 +141,9 @@ struct PyramidLearnerStats {
 
 class PyramidLearner final : public AppearanceLearner {
  public:
-  // Loads config.model_path when set. Errors: bad config, unreadable model,
-  // n-cnn without CNN weights, model geometry or window size not matching.
+  // Loads config.model_path (empty: the shipped model; "none": no model).
+  // Errors: bad config, unreadable model, n-cnn without CNN weights, model
+  // geometry or window size not matching.
   static Result<std::unique_ptr<PyramidLearner>> create(const PyramidLearnerConfig& config);
   static Result<std::unique_ptr<PyramidLearner>> create(const PyramidLearnerConfig& config, const PyramidModel& model);
 

@@ -42,6 +42,8 @@ Status fromTensor(const pb::Tensor& t, std::initializer_list<std::uint32_t> shap
 
 }  // namespace
 
+std::string defaultPyramidModelPath() { return FARSIGHT_DEFAULT_PYRAMID_MODEL; }
+
 Status PyramidModel::validate() const {
   if (Status s = pyramid.validate(); !s) return s;
   if (cnn) {

@@ -37,6 +37,10 @@ struct PyramidModel {
 Status savePyramidModel(const PyramidModel& model, const std::string& path);
 Result<PyramidModel> loadPyramidModel(const std::string& path);
 
+// The shipped model, models/pyramid_model.pb of this checkout (set by CMake;
+// rebuilt by `make models`): what n-cnn and n-rbf load when model_path is empty.
+std::string defaultPyramidModelPath();
+
 // The pyramid settings a model's features depend on must match the
 // learner's (band_rows, band_height_m, footline_row, detail_distance_m,
 // ground_mean_target); error names the field.

@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
       ->expected(3, -1);
   app.add_option("--scenario", scenario_name, "bundled scenario name or YAML path");
   app.add_option("--frames", frames, "frames of the drive (at --rate Hz)")->check(CLI::PositiveNumber);
-  app.add_option("--model", model_path, "pyramid model file (needed by n-cnn)");
+  app.add_option("--model", model_path, "pyramid model file (default: the shipped one; none: n-rbf learns its centres online)");
   app.add_option("--learners", learners, "comma-separated: n-rbf, n-cnn");
   app.add_option("--near-range", near_range, "stereo range: labels only this close [m]");
   app.add_option("--width", width, "image width (height 3/4 of it)");
@@ -322,10 +322,6 @@ int main(int argc, char** argv) {
     if (Status s = tools::applyOverrides(overrides, config); !s) {
       std::cerr << s.error().message << "\n";
       return 2;
-    }
-    if (name == "n-cnn" && config.model_path.empty()) {
-      std::cout << name << ".skipped=no model (--model FILE)\n";
-      continue;
     }
     auto learner = PyramidLearner::create(config);
     if (!learner) {
