@@ -47,3 +47,11 @@ farsight_add_test(map_process_tests
   LABELS integration
   TIMEOUT 180)
 add_dependencies(map_process_tests farsight-map)
+
+farsight_add_test(appearance_process_tests
+  SOURCES appearance_process_test.cpp
+  DEPS farsight::bus farsight::runtime farsight::convert farsight::geometry_dds farsight::geometry_core farsight::learn
+       farsight::test_support opencv_core
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(appearance_process_tests farsight-appearance)
