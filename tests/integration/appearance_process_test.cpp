@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -33,6 +34,7 @@
 #include "common/convert/image.hpp"
 #include "common/convert/pose.hpp"
 #include "common/grid/cell_index.hpp"
+#include "common/grid/cost.hpp"
 #include "common/learn/model_io.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
@@ -155,6 +157,12 @@ class AppearanceProcessTest : public ::testing::Test {
  protected:
   void TearDown() override {
     if (HasFailure() && appearance_) std::cerr << "farsight-appearance log:\n" << appearance_->log();
+    // A clean stop, so the service's readers leave the bus at once: after a
+    // SIGKILL this test's reliable writers would linger on their unacknowledged samples.
+    if (appearance_ && appearance_->running()) {
+      appearance_->signal(SIGTERM);
+      (void)appearance_->wait(seconds(10));
+    }
   }
   void SetUp() override {
     dir_ = ::testing::TempDir() + "/appearance_" + std::to_string(domain_.id());
@@ -225,6 +233,7 @@ class AppearanceProcessTest : public ::testing::Test {
   // Takes what the service published; true once the cost image and the grid of stamp_s are in.
   bool collect(double stamp_s) {
     cost_image_.take([&](const msg::Image& m) {
+      EXPECT_EQ(bus::view(m.encoding), "mono8");
       auto view = convert::imageView(m);
       if (view) costs_[runtime::toSeconds(m.header.stamp)] = view->clone();
     });
@@ -242,6 +251,7 @@ class AppearanceProcessTest : public ::testing::Test {
       }
       EXPECT_FLOAT_EQ(m.resolution_m, 0.2F);
       EXPECT_EQ(bus::view(m.layer), "appearance");
+      EXPECT_EQ(bus::view(m.header.frame_id), "map");
       grids_[runtime::toSeconds(m.header.stamp)] = std::move(g);
     });
     return costs_.count(stamp_s) != 0 && grids_.count(stamp_s) != 0;
@@ -354,7 +364,10 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
     const Eigen::Vector2d p = grid::cellCenter({index.first, index.second}, kResolutionM);
     if (p.x() <= 15.0) continue;
     ++far_cells;
-    const bool at_wall = p.x() >= kWallX - 0.4 && p.x() <= foot_m + 0.4 && p.y() >= kWallY0 - 0.4 && p.y() <= kWallY1 + 0.4;
+    // Placed at the foot's distance along their rays, the wall's pixels spread
+    // out laterally by foot_m / kWallX.
+    const bool at_wall = p.x() >= kWallX - 0.4 && p.x() <= foot_m + 0.4 && p.y() >= kWallY0 - 0.4 &&
+                         p.y() <= kWallY1 * foot_m / kWallX + 0.4;
     if (at_wall) {
       wall_cells_high += c >= 128;
     } else {
@@ -387,6 +400,10 @@ TEST_F(AppearanceProcessTest, MalformedInputIsLoggedAndLaterFramesAreAnswered) {
   (void)collect(5.0);
   EXPECT_EQ(costs_.count(2.0), 0u) << "no cost image for the refused frames";
   EXPECT_EQ(costs_.count(4.0), 0u);
+  appearance_->signal(SIGTERM);
+  const auto code = appearance_->wait(seconds(10));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << "a clean stop after the bad input";
 }
 
 }  // namespace
