@@ -358,9 +358,9 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
   const double foot_m = kCameraHeightM * kFocalPx / (foot_row - kCy);
   ASSERT_GE(foot_m, kWallX);
   ASSERT_LT(foot_m, kWallX + 2.0);
-  const Grid& grid = grids_.at(3.0);
+  const Grid& published = grids_.at(3.0);
   int far_cells = 0, wall_cells_high = 0, far_ground_low = 0, far_ground_high = 0;
-  for (const auto& [index, c] : grid.cost) {
+  for (const auto& [index, c] : published.cost) {
     const Eigen::Vector2d p = grid::cellCenter({index.first, index.second}, kResolutionM);
     if (p.x() <= 15.0) continue;
     ++far_cells;
