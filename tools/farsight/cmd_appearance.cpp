@@ -122,7 +122,7 @@ bool learnsFromCells(const AppearanceLearner& learner) {
 }
 
 // The `near-geometry:` section (NearRangeGeometryConfig: near_range_m,
-// min_points_per_cell, model_path, geometry: {GeometryConfig keys}); read
+// min_points_per_cell, model_path, reference_focal_px, geometry: {GeometryConfig keys}); read
 // before makeLearners, whose ConfigReader::finish() reports unknown keys.
 appearance::NearRangeGeometryConfig readNearGeometryConfig(const config::ConfigReader& config, double near_range_m) {
   appearance::NearRangeGeometryConfig c;
@@ -131,6 +131,7 @@ appearance::NearRangeGeometryConfig readNearGeometryConfig(const config::ConfigR
   s.read("near_range_m", c.near_range_m);
   s.read("min_points_per_cell", c.min_points_per_cell);
   s.read("model_path", c.model_path);
+  s.read("reference_focal_px", c.reference_focal_px);
   c.geometry.read(s.section("geometry"));
   return c;
 }

@@ -56,6 +56,7 @@ bool groundFrame(const CameraGroundPlane& plane, GroundFrame& out) {
 Status NearRangeGeometryConfig::validate() const {
   if (!(std::isfinite(near_range_m) && near_range_m > 0.0)) return makeError("near_range_m: must be > 0");
   if (min_points_per_cell < 1) return makeError("min_points_per_cell: must be >= 1");
+  if (!(reference_focal_px >= 0.0 && std::isfinite(reference_focal_px))) return makeError("reference_focal_px: must be >= 0");
   if (Status s = coveringGrid(*this).validate(); !s) {
     return makeError("geometry." + s.error().message + " (grid_extent_m = 1.5 near_range_m)");
   }
@@ -105,6 +106,10 @@ NearRangeGeometryResult NearRangeGeometry::compute(const AppearanceFrame& frame)
 
   points_ground_.clear();
   point_pixel_.clear();
+  sampled_ground_.clear();
+  out.subsample = config_.reference_focal_px > 0.0
+                      ? std::max(1, static_cast<int>(std::lround(frame.camera.fx / config_.reference_focal_px)))
+                      : 1;
   const float near = static_cast<float>(config_.near_range_m);
   for (int v = 0; v < size.height; ++v) {
     const auto* p = frame.points_camera.ptr<cv::Vec3f>(v);
@@ -113,16 +118,17 @@ NearRangeGeometryResult NearRangeGeometry::compute(const AppearanceFrame& frame)
       if (!(q.z() > 0.0f && q.z() < near) || !q.allFinite()) continue;  // also rejects NaN
       points_ground_.push_back(g.R_ground_camera * (q - g.foot_camera));
       point_pixel_.push_back(v * size.width + u);
+      if (u % out.subsample == 0 && v % out.subsample == 0) sampled_ground_.push_back(points_ground_.back());
     }
   }
-  out.near_points = static_cast<int>(points_ground_.size());
-  if (points_ground_.empty()) {
+  out.near_points = static_cast<int>(sampled_ground_.size());
+  if (sampled_ground_.empty()) {
     out.skip_reason = "no points in the near range";
     return out;
   }
 
   geometry::GeometryFrameInput input;
-  input.points_odom = points_ground_;
+  input.points_odom = sampled_ground_;
   Eigen::Isometry3f T_ground_camera = Eigen::Isometry3f::Identity();
   T_ground_camera.linear() = g.R_ground_camera;
   T_ground_camera.translation() = -g.R_ground_camera * g.foot_camera;

@@ -50,6 +50,14 @@ struct NearRangeGeometryConfig {
   double near_range_m = 12.0;    // depth [m] below which points act as stereo range
   int min_points_per_cell = 3;   // as the geometry MLP's training cells (tools/offline sim_cell_labeler)
   std::string model_path;        // geometry MLP; empty: the shipped models/geometry_mlp.pb
+  // Focal length [px] of the cameras the geometry MLP was trained on (the
+  // simulator's heads at 320x240: 4 mm / 15.3 um). Points per cell grow with
+  // the focal length squared, and three of H's features count points, so a
+  // frame with fx well above this gives the geometry only every k-th pixel in
+  // each direction, k = round(fx / reference_focal_px): the cells see the
+  // point density the MLP knows. Every near pixel still gets its cell's
+  // features and cost. 0: all points.
+  double reference_focal_px = 261.4;
   // Cells, ray traces and features (H §II.A). grid_extent_m and
   // max_point_range_m are replaced from near_range_m (see above).
   geometry::GeometryConfig geometry;
@@ -61,7 +69,8 @@ struct NearRangeGeometryResult {
   // (NaN where none) and CV_8U geometric cost 1-255 (0 = none).
   cv::Mat cell_features;
   cv::Mat cost;
-  int near_points = 0;     // near-range points given to the geometry core
+  int near_points = 0;     // near-range points given to the geometry core (after subsampling)
+  int subsample = 1;       // k of reference_focal_px
   int cells = 0;           // cells with at least min_points_per_cell points
   int pixels = 0;          // pixels that got features and a cost
   std::string skip_reason;  // "" unless the frame had no usable points or plane
@@ -95,6 +104,7 @@ class NearRangeGeometry {
   geometry::GeometryFrameProcessor processor_;
   geometry::GeometryFrameOutput output_;  // reused between frames
   std::vector<Eigen::Vector3f> points_ground_;
+  std::vector<Eigen::Vector3f> sampled_ground_;  // the points the geometry core sees (subsampled)
   std::vector<int> point_pixel_;          // pixel index of each point
   std::unordered_map<grid::CellIndex, int, grid::CellIndexHash> cell_slot_;
 };

@@ -209,6 +209,41 @@ TEST(NearRangeGeometry, CellsOfFlatGroundAndAWall) {
   EXPECT_TRUE(std::isnan(featuresAt(r, 10, 10)[0]));
 }
 
+TEST(NearRangeGeometry, LongerFocalLengthsAreSubsampledToTheModelsPointDensity) {
+  const AppearanceFrame frame = groundAndWall();  // f = 200 px
+  NearRangeGeometryConfig c;
+  c.reference_focal_px = 0.0;  // all points
+  auto all = NearRangeGeometry::create(c);
+  ASSERT_TRUE(all.ok());
+  const NearRangeGeometryResult full = all->compute(frame);
+  c.reference_focal_px = 100.0;  // a model trained at half this focal length: every 2nd pixel each way
+  auto half = NearRangeGeometry::create(c);
+  ASSERT_TRUE(half.ok());
+  const NearRangeGeometryResult sampled = half->compute(frame);
+  EXPECT_EQ(full.subsample, 1);
+  EXPECT_EQ(sampled.subsample, 2);
+  int even = 0;
+  for (int v = 0; v < frame.points_camera.rows; v += 2) {
+    for (int u = 0; u < frame.points_camera.cols; u += 2) {
+      const cv::Vec3f p = frame.points_camera.at<cv::Vec3f>(v, u);
+      even += std::isfinite(p[2]) && p[2] < 12.0f;
+    }
+  }
+  EXPECT_EQ(sampled.near_points, even);
+  EXPECT_LT(sampled.near_points, full.near_points / 3);
+  // The wall's cell holds a quarter of the points; every near pixel still gets its cell's cost.
+  const float* w_full = featuresAt(full, 82, 80);
+  const float* w_sampled = featuresAt(sampled, 82, 80);
+  EXPECT_NEAR(w_sampled[geometry::kHeightVariation], w_full[geometry::kHeightVariation], 0.05f);
+  EXPECT_GT(sampled.cost.at<std::uint8_t>(82, 80), 0);
+  EXPECT_GT(sampled.cost.at<std::uint8_t>(83, 81), 0);  // an odd pixel: not given to the geometry, still costed
+  // Cells far off keep fewer than min_points_per_cell points now; most pixels keep a cost.
+  EXPECT_GT(sampled.pixels, 0.6 * full.pixels) << sampled.pixels << " of " << full.pixels;
+  EXPECT_GT(sampled.pixels, 2 * sampled.near_points);
+  c.reference_focal_px = -1.0;
+  EXPECT_FALSE(NearRangeGeometry::create(c).ok());
+}
+
 TEST(NearRangeGeometry, OnlyTheNearRangeAndOnlyWithAPlane) {
   NearRangeGeometry geometry = makeGeometry(5.0);
   AppearanceFrame frame = groundAndWall();
