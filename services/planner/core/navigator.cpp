@@ -28,6 +28,9 @@ Status NavigatorConfig::validate() const {
   if (Status s = inflation.validate(); !s) return s;
   if (Status s = follower.validate(); !s) return makeError("follower." + s.error().message);
   if (!(pose_timeout_s > 0.0) || !std::isfinite(pose_timeout_s)) return makeError("pose_timeout_s: must be > 0");
+  if (!(goal_search_radius_m >= 0.0) || !std::isfinite(goal_search_radius_m)) {
+    return makeError("goal_search_radius_m: must be >= 0");
+  }
   if (!(start_search_radius_m >= 0.0) || !std::isfinite(start_search_radius_m)) {
     return makeError("start_search_radius_m: must be >= 0");
   }
@@ -118,19 +121,19 @@ Status Navigator::poseStatus(double now_s) const {
   return okStatus();
 }
 
-std::optional<CellIndex> Navigator::passableStart(CellIndex robot) const {
+std::optional<CellIndex> Navigator::nearestPassable(CellIndex cell, double radius_m) const {
   const PlanningGrid& grid = planner_->grid();
   const GridGraph graph(grid, config_.planner.cost);
-  if (!graph.blocked(robot)) return robot;
+  if (!graph.blocked(cell)) return cell;
   // The nearest passable cell by centre distance; ties to the first in scan order.
-  const int reach = static_cast<int>(std::floor(config_.start_search_radius_m / grid.resolution() + 1e-9));
+  const int reach = static_cast<int>(std::floor(radius_m / grid.resolution() + 1e-9));
   std::optional<CellIndex> best;
   int best_d2 = std::numeric_limits<int>::max();
   for (int dy = -reach; dy <= reach; ++dy) {
     for (int dx = -reach; dx <= reach; ++dx) {
       const int d2 = dx * dx + dy * dy;
       if (d2 >= best_d2 || d2 > reach * reach) continue;
-      const CellIndex c{robot.ix + dx, robot.iy + dy};
+      const CellIndex c{cell.ix + dx, cell.iy + dy};
       if (!grid.contains(c) || graph.blocked(c)) continue;
       best = c;
       best_d2 = d2;
@@ -158,11 +161,18 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   if (!robot_cell) return fail("robot at " + formatPoint(robot_m) + " is outside the costmap " + describeExtent(grid));
   const auto goal_cell = grid.cellOf(*goal_);
   if (!goal_cell) return fail("goal " + formatPoint(*goal_) + " is outside the costmap " + describeExtent(grid));
-  if (!goal_cell_ || !(*goal_cell_ == *goal_cell)) {
-    planner_->setGoal(*goal_cell);
-    goal_cell_ = goal_cell;
+  const auto target = nearestPassable(*goal_cell, config_.goal_search_radius_m);
+  if (!target) {
+    return fail("goal cell " + std::to_string(goal_cell->ix) + "," + std::to_string(goal_cell->iy) +
+                " is blocked (cost " + std::to_string(grid.cost(*goal_cell)) + ") with no passable cell within " +
+                std::to_string(config_.goal_search_radius_m) + " m");
   }
-  const auto start = passableStart(*robot_cell);
+  if (!goal_cell_ || !(*goal_cell_ == *target)) {
+    planner_->setGoal(*target);
+    goal_cell_ = target;
+  }
+  goal_moved_ = !(*target == *goal_cell);
+  const auto start = nearestPassable(*robot_cell, config_.start_search_radius_m);
   if (!start) {
     return fail("robot at " + formatPoint(robot_m) + " is in a blocked cell with no passable cell within " +
                 std::to_string(config_.start_search_radius_m) + " m");
@@ -177,6 +187,7 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   summary.expansions = plan->expansions;
   summary.changed_cells = pending_changes_;
   summary.start_moved = !(*start == *robot_cell);
+  summary.goal_moved = goal_moved_;
   pending_changes_ = 0;
 
   // Robot position, the cells after its own, and the exact goal in the goal cell.
@@ -184,8 +195,10 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   for (std::size_t i = summary.start_moved ? 0 : 1; i < plan->cells.size(); ++i) {
     path.push_back(grid.cellCenter(plan->cells[i]));
   }
-  if (path.size() > 1) path.back() = *goal_;
-  else path.push_back(*goal_);
+  // The exact goal in the goal cell; a stand-in's centre otherwise.
+  const Eigen::Vector2d end = goal_moved_ ? grid.cellCenter(*target) : *goal_;
+  if (path.size() > 1) path.back() = end;
+  else path.push_back(end);
   for (std::size_t i = 1; i < path.size(); ++i) summary.length_m += (path[i] - path[i - 1]).norm();
   follower_.setPath(std::move(path));
   return summary;
@@ -221,6 +234,11 @@ NavCommand Navigator::control(double now_s) {
   }
   const FollowOutput follow = follower_.update(*pose_);
   out.follow = follow.state;
+  if (follow.state == FollowState::kReached && goal_moved_) {
+    out.status = NavStatus::kNoPath;
+    out.detail = "waiting near " + formatPoint(*goal_) + ": the goal's cell is blocked";
+    return out;
+  }
   if (follow.state == FollowState::kReached) {
     reached_ = true;
     out.status = NavStatus::kGoalReached;

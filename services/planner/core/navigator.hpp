@@ -34,6 +34,11 @@ struct NavigatorConfig {
   // A robot whose cell is blocked (it drifted into the inflation) plans from
   // the nearest passable cell within this distance [m].
   double start_search_radius_m = 1.0;
+  // A goal whose cell is blocked (an obstacle on it, or a far false alarm
+  // that nearer views will correct) is approached through the nearest
+  // passable cell within this distance [m] (Nav2 NavFn's `tolerance`); the
+  // robot waits there while the goal stays blocked. 0: a blocked goal is an error.
+  double goal_search_radius_m = 5.0;
   // A goal beyond the costmap: plan through unknown cells (CostModel's
   // unknown_cost) added around the map to reach it, goal_margin_m beyond
   // it, up to max_grid_cells in all; off: the goal must lie on the map.
@@ -68,6 +73,7 @@ struct ReplanSummary {
   std::size_t expansions = 0;
   std::size_t changed_cells = 0;  // cells handed to the planner since the last successful replan
   bool start_moved = false;       // planned from a nearby passable cell instead of the robot's blocked one
+  bool goal_moved = false;        // planned to the nearest passable cell of a blocked goal
 };
 
 class Navigator {
@@ -80,7 +86,8 @@ class Navigator {
   void setGoal(const Eigen::Vector2d& goal_m);
 
   // Plans from the latest pose to the goal. On error (no map, pose or goal,
-  // stale pose, robot or goal outside the map, goal blocked, no path) the
+  // stale pose, robot or goal outside the map, goal blocked with no passable
+  // cell within goal_search_radius_m, no path) the
   // path is dropped, so control() stops, and the error says why. Once the
   // goal is reached it does not plan again until a new goal is set (error
   // "goal reached").
@@ -99,7 +106,8 @@ class Navigator {
  private:
   explicit Navigator(const NavigatorConfig& config, std::unique_ptr<PathPlanner> planner)
       : config_(config), planner_(std::move(planner)), follower_(config.follower) {}
-  std::optional<CellIndex> passableStart(CellIndex robot) const;
+  // The nearest passable cell to `cell` within radius_m (itself if passable).
+  std::optional<CellIndex> nearestPassable(CellIndex cell, double radius_m) const;
   Status refreshPlanningGrid();
   Status poseStatus(double now_s) const;
   void dropPath(std::string why);
@@ -114,7 +122,8 @@ class Navigator {
   std::optional<Pose2D> pose_;
   double pose_time_s_ = 0.0;
   std::optional<Eigen::Vector2d> goal_;
-  std::optional<CellIndex> goal_cell_;  // set in the planner
+  std::optional<CellIndex> goal_cell_;  // set in the planner (the goal's, or its stand-in's)
+  bool goal_moved_ = false;             // the path ends at a stand-in: reaching it is not reaching the goal
   bool reached_ = false;
   std::string no_path_why_ = "not planned yet";
 };

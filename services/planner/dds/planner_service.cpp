@@ -52,6 +52,7 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("control_rate_hz", control_rate_hz, 1.0, 200.0);
   c.readInRange("pose_timeout_s", n.pose_timeout_s, 0.01, 60.0);
   c.readInRange("start_search_radius_m", n.start_search_radius_m, 0.0, 10.0);
+  c.readInRange("goal_search_radius_m", n.goal_search_radius_m, 0.0, 50.0);
   c.readInRange("goal_tolerance_m", n.follower.goal_tolerance_m, 0.01, 100.0);
   c.read("extend_to_goal", n.extend_to_goal);
   c.readInRange("goal_margin_m", n.goal_margin_m, 0.0, 100.0);
@@ -198,8 +199,9 @@ void PlannerService::replan(double now_s, msg::Time plan_stamp) {
       last_replan_error_ = summary.error().message;
     } else {
       if (!last_replan_error_.empty()) {
-        spdlog::info("planned: {} cells, {:.2f} m, cost {:.2f}, {} expansions{}", summary->cells, summary->length_m,
-                     summary->cost, summary->expansions, summary->start_moved ? " (from the nearest free cell)" : "");
+        spdlog::info("planned: {} cells, {:.2f} m, cost {:.2f}, {} expansions{}{}", summary->cells, summary->length_m,
+                     summary->cost, summary->expansions, summary->start_moved ? " (from the nearest free cell)" : "",
+                     summary->goal_moved ? " (to the nearest free cell: the goal's is blocked)" : "");
       }
       last_replan_error_.clear();
     }

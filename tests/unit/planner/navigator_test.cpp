@@ -126,19 +126,62 @@ TEST(Navigator, MapUpdatesOfTheSameGeometryReachThePlannerAsChangedCells) {
 }
 
 TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {
-  Navigator nav = makeNavigator();
+  NavigatorConfig strict;
+  strict.goal_search_radius_m = 0.0;  // a blocked goal is an error
+  Navigator nav = std::move(Navigator::create(strict).value());
   nav.setMap(wallWorld());
   nav.setPose({9.8, 3.0, 0.0}, 0.0);  // 0.2 m from the wall: an inscribed cell
   nav.setGoal({5.0, 3.0});
   auto summary = nav.replan(0.0);
   ASSERT_TRUE(summary.ok()) << summary.error().message;
   EXPECT_TRUE(summary->start_moved);
+  EXPECT_FALSE(summary->goal_moved);
   EXPECT_DOUBLE_EQ(nav.path().front().x(), 9.8);
   nav.setGoal({10.05, 3.0});  // inside the wall
   EXPECT_NE(nav.replan(0.2).error().message.find("is blocked"), std::string::npos);
   NavigatorConfig bad;
   bad.follower.max_angular_rps = 0;
   EXPECT_NE(Navigator::create(bad).error().message.find("follower.max_angular_rps"), std::string::npos);
+}
+
+// A blocked goal (a far false alarm, say) is approached through the nearest
+// passable cell within goal_search_radius_m; the robot waits there, never
+// "reaches" it, and goes on once a later map frees the goal.
+TEST(Navigator, ApproachesABlockedGoalAndGoesOnWhenItIsFreed) {
+  Navigator nav = makeNavigator();  // goal_search_radius_m = 5
+  nav.setMap(wallWorld());
+  Pose2D pose{6.0, 3.0, 0.0};
+  nav.setGoal({10.05, 3.0});  // inside the wall
+  nav.setPose(pose, 0.0);
+  auto summary = nav.replan(0.0);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_TRUE(summary->goal_moved);
+  // The stand-in: the nearest cell outside the wall's lethal and inscribed cells (0.45 m radius), on this side.
+  const Eigen::Vector2d end = nav.path().back();
+  EXPECT_LT(end.x(), 10.0 - 0.45 + 0.1);
+  EXPECT_GT(end.x(), 10.0 - 0.45 - 0.2);
+  EXPECT_NEAR(end.y(), 3.0, 0.1);
+  double t = 0.0;
+  NavCommand c;
+  for (int i = 0; i < 400; ++i, t += 0.05) {
+    nav.setPose(pose, t);
+    c = nav.control(t);
+    if (c.status != NavStatus::kDriving) break;
+    pose = test::integrate(pose, c.cmd, 0.05);
+  }
+  EXPECT_EQ(c.status, NavStatus::kNoPath) << c.detail;
+  EXPECT_NE(c.detail.find("the goal's cell is blocked"), std::string::npos) << c.detail;
+  EXPECT_FALSE(nav.goalReached());
+  EXPECT_LT((Eigen::Vector2d(pose.x_m, pose.y_m) - end).norm(), 0.5);
+  // The wall was a false alarm: the next map frees the goal and the robot drives on to it.
+  nav.setMap(freeGrid(200, 100));
+  summary = nav.replan(t);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  EXPECT_FALSE(summary->goal_moved);
+  EXPECT_DOUBLE_EQ(nav.path().back().x(), 10.05);
+  NavigatorConfig bad;
+  bad.goal_search_radius_m = -1.0;
+  EXPECT_NE(Navigator::create(bad).error().message.find("goal_search_radius_m"), std::string::npos);
 }
 
 // A goal beyond the map: the planning grid grows on the map's lattice with
