@@ -182,21 +182,34 @@ TEST_F(GeometryProcessTest, ClassifiesTheBoxAndLearnsFromABumperHit) {
   EXPECT_GT(box_max, 150.0) << "a 0.5 m box costs more than the floor";
   ASSERT_TRUE(test::waitUntil([&] { return latestThreshold().has_value(); }, seconds(10)));
 
-  // The robot drives up to the box and hits it.
+  // The robot drives up to the box and hits it. The pose estimate (map)
+  // places the contact; the event's odometry pose has drifted 3 m sideways
+  // and must not be used (at its place there is only ground).
+  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+  T_map_base.translation().x() = kBoxX0 - 0.45;
+  msg::PoseStamped pose{};
+  pose.header.stamp = runtime::toTime(2.0);
+  pose.header.frame_id = bus::borrow(map_);
+  pose.pose = convert::toMsg(T_map_base);
   msg::BumperEvent hit{};
   hit.header.stamp = runtime::toTime(2.0);
   hit.header.frame_id = bus::borrow(base_link_);
   hit.pressed = true;
   hit.contact_point.x = 0.45;
-  Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();
-  T_odom_base.translation().x() = kBoxX0 - 0.45;
+  Eigen::Isometry3d T_odom_base = T_map_base;
+  T_odom_base.translation().y() += 3.0;
   hit.robot_pose = convert::toMsg(T_odom_base);
-  ASSERT_TRUE(bumper_.write(hit).ok());
   std::optional<Threshold> lowered;
+  // Sent again only if nothing came back within 2 s (the event may have reached the service before the pose).
   ASSERT_TRUE(test::waitUntil([&] {
-    if (auto t = latestThreshold(); t && t->bumper_hits == 1) lowered = t;
-    return lowered.has_value();
+    EXPECT_TRUE(pose_.write(pose).ok());
+    EXPECT_TRUE(bumper_.write(hit).ok());
+    return test::waitUntil([&] {
+      if (auto t = latestThreshold(); t && t->bumper_hits >= 1) lowered = t;
+      return lowered.has_value();
+    }, seconds(2));
   }, seconds(10))) << "no threshold after the bumper hit";
+  ASSERT_EQ(lowered->bumper_hits, 1u);
   EXPECT_LT(lowered->threshold, 250.0F);
   EXPECT_GE(lowered->threshold, 140.0F);
   EXPECT_LT(lowered->threshold, box_max) << "the blamed cell is a box cell (the margin is 5)";

@@ -148,10 +148,14 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
 
 void GeometryService::onBumper(const msg::BumperEvent& event) {
   if (!event.pressed) return;
-  auto T_odom_base = convert::fromMsg(event.robot_pose);
-  if (!T_odom_base) throw std::runtime_error("bumper: " + T_odom_base.error().message);
+  // The cells live in map, placed with the pose estimate; the event's own
+  // robot_pose is odometry (odom), which drifts from it. So the contact is
+  // placed with the pose estimate at the event's stamp, like the cells were.
+  const double stamp_s = runtime::toSeconds(event.header.stamp);
+  const auto T_odom_base = frames_->poses().at(stamp_s);
+  if (!T_odom_base) throw std::runtime_error("bumper: no pose estimate at the event's stamp " + std::to_string(stamp_s) + " s");
   BumperContact contact;
-  contact.stamp_s = runtime::toSeconds(event.header.stamp);
+  contact.stamp_s = stamp_s;
   contact.T_odom_base = *T_odom_base;
   contact.contact_odom = *T_odom_base * Eigen::Vector3d(event.contact_point.x, event.contact_point.y, event.contact_point.z);
   const BlameResult blame = lethal_->onBumper(contact);
