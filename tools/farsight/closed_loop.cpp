@@ -108,7 +108,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   std::ofstream(planner_yaml) << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
                               // The planner aims closer than the harness's tolerance: it steers by the
                               // pose estimate, the harness judges by the truth.
-                              << "goal_tolerance_m: " << config.goal_tolerance_m / 2.0 << "\nplan_on: map_update\n";
+                              << "goal_tolerance_m: " << config.goal_tolerance_m / 2.0 << "\nplan_on: map_update\n"
+                              << config.planner_yaml << "\n";
 
   LocalSystem system(config.domain, path(config.out_dir, "logs"));
   system.start("sim", "farsight-sim", {"--config", sim_yaml});

@@ -37,6 +37,7 @@ struct ClosedLoopConfig {
   std::string model_path;           // geometry model; empty = the service's default
   std::string appearance_learner;   // farsight-appearance's `learner`; empty = its default
   std::string appearance_yaml;      // more farsight-appearance config (YAML text), appended
+  std::string planner_yaml;         // more farsight-planner config (YAML text), appended
 };
 
 struct ClosedLoopResult {

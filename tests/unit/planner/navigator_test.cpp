@@ -189,7 +189,8 @@ TEST(Navigator, ApproachesABlockedGoalAndGoesOnWhenItIsFreed) {
 TEST(Navigator, ReachesAGoalBeyondTheMapThroughUnknownCells) {
   NavigatorConfig config;
   config.inflation = {};
-  config.planner.cost.unknown_cost = 84;  // m = 2 at w = 3
+  config.planner.cost.cost_weight = 3.0;
+  config.planner.cost.unknown_cost = 84;  // m = 1 + 3 * 84 / 252 = 2
   Navigator nav = std::move(Navigator::create(config).value());
   nav.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));  // x in [-2, 8), y in [-1, 4)
   nav.setPose({0.05, 1.05, 0.0}, 0.0);
