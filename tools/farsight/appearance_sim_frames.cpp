@@ -66,8 +66,12 @@ SimFrameSource::SimFrameSource(sim::Simulator simulator, stereo::StereoHead head
 
 void SimFrameSource::drive() {
   // Proportional heading control towards the goal at constant speed.
-  constexpr double kDt = 0.02;
-  const int steps = std::max(1, static_cast<int>(std::lround(1.0 / (options_.rate_hz * kDt))));
+  // Physics steps of at most 20 ms that add up to exactly one frame interval
+  // (a fixed 20 ms would round --rate 4 to 13 steps, 3.85 Hz).
+  constexpr double kMaxDt = 0.02;
+  const double interval_s = 1.0 / options_.rate_hz;
+  const int steps = std::max(1, static_cast<int>(std::ceil(interval_s / kMaxDt - 1e-9)));
+  const double dt_s = interval_s / steps;
   for (int i = 0; i < steps; ++i) {
     const Eigen::Isometry3d& T = simulator_.truePose().T_map_base;
     const Eigen::Vector2d to_goal = simulator_.scenario().goal_map - T.translation().head<2>();
@@ -75,7 +79,7 @@ void SimFrameSource::drive() {
     double err = std::atan2(to_goal.y(), to_goal.x()) - std::atan2(heading.y(), heading.x());
     err = std::remainder(err, 2.0 * std::numbers::pi);
     const double speed = to_goal.norm() > 2.0 ? options_.speed_mps : 0.0;
-    simulator_.step(kDt, sim::VelocityCommand{speed, std::clamp(1.5 * err, -0.8, 0.8)});
+    simulator_.step(dt_s, sim::VelocityCommand{speed, std::clamp(1.5 * err, -0.8, 0.8)});
   }
 }
 

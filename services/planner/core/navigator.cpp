@@ -28,6 +28,7 @@ Status NavigatorConfig::validate() const {
   if (Status s = inflation.validate(); !s) return s;
   if (Status s = follower.validate(); !s) return makeError("follower." + s.error().message);
   if (!(pose_timeout_s > 0.0) || !std::isfinite(pose_timeout_s)) return makeError("pose_timeout_s: must be > 0");
+  if (!(unknown_margin_m >= 0.0) || !std::isfinite(unknown_margin_m)) return makeError("unknown_margin_m: must be >= 0");
   if (!(goal_search_radius_m >= 0.0) || !std::isfinite(goal_search_radius_m)) {
     return makeError("goal_search_radius_m: must be >= 0");
   }
@@ -73,6 +74,18 @@ Status Navigator::refreshPlanningGrid() {
                        extended.error().message);
     }
     grown = std::move(*extended);
+    base = &grown;
+  }
+  if (config_.unknown_margin_m > 0.0 && base->size() > 0) {
+    // The centres of the first and last cells, each covered with the margin.
+    const double res = base->resolution();
+    const Eigen::Vector2d first = base->origin() + Eigen::Vector2d::Constant(0.5 * res);
+    const Eigen::Vector2d last = base->origin() + Eigen::Vector2d((base->width() - 0.5) * res, (base->height() - 0.5) * res);
+    auto low = extendToCover(*base, first, config_.unknown_margin_m, config_.max_grid_cells);
+    if (!low) return makeError("unknown_margin_m: " + low.error().message);
+    auto both = extendToCover(*low, last, config_.unknown_margin_m, config_.max_grid_cells);
+    if (!both) return makeError("unknown_margin_m: " + both.error().message);
+    grown = std::move(*both);
     base = &grown;
   }
   PlanningGrid inflated = inflate(*base, config_.inflation);

@@ -44,6 +44,10 @@ struct NavigatorConfig {
   // it, up to max_grid_cells in all; off: the goal must lie on the map.
   bool extend_to_goal = true;
   double goal_margin_m = 2.0;
+  // Unknown cells (unknown_cost) added all round the map: a path may leave
+  // what was seen to go round an obstacle that spans it (open_field's 40 m
+  // ditch: without them, "no path" until the map had grown past its ends).
+  double unknown_margin_m = 15.0;
   std::size_t max_grid_cells = 4'000'000;  // 200 m x 200 m at 0.1 m
   Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
 };

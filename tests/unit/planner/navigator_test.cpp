@@ -94,7 +94,9 @@ TEST(Navigator, PlansAroundTheWallAndDrivesAUnicycleToTheGoal) {
 }
 
 TEST(Navigator, MapUpdatesOfTheSameGeometryReachThePlannerAsChangedCells) {
-  Navigator nav = makeNavigator();
+  NavigatorConfig config;
+  config.unknown_margin_m = 0.0;  // the map's own cells only: no way round the closed wall
+  Navigator nav = std::move(Navigator::create(config).value());
   const InflationConfig inflation = NavigatorConfig{}.inflation;
   PlanningGrid grid = wallWorld();
   nav.setMap(grid);
@@ -191,6 +193,7 @@ TEST(Navigator, ReachesAGoalBeyondTheMapThroughUnknownCells) {
   config.inflation = {};
   config.planner.cost.cost_weight = 3.0;
   config.planner.cost.unknown_cost = 84;  // m = 1 + 3 * 84 / 252 = 2
+  config.unknown_margin_m = 0.0;          // only the growth towards the goal
   Navigator nav = std::move(Navigator::create(config).value());
   nav.setMap(freeGrid(100, 50, 0.1, Eigen::Vector2d(-2.0, -1.0)));  // x in [-2, 8), y in [-1, 4)
   nav.setPose({0.05, 1.05, 0.0}, 0.0);
@@ -221,6 +224,37 @@ TEST(Navigator, ReachesAGoalBeyondTheMapThroughUnknownCells) {
   ASSERT_FALSE(off.ok());
   EXPECT_NE(off.error().message.find("goal (12.05, 1.05) is outside the costmap [-2.00, 8.00] x [-1.00, 4.00] m"),
             std::string::npos) << off.error().message;
+}
+
+// A wall across the whole map (open_field's ditch): the only way round leaves
+// the map, through the unknown margin around it.
+TEST(Navigator, GoesRoundAnObstacleThatSpansTheMapThroughTheUnknownMargin) {
+  PlanningGrid grid = freeGrid(200, 100);  // 20 x 10 m
+  fillRect(grid, 100, 0, 101, 99, grid::kNav2Lethal);
+  NavigatorConfig config;
+  config.unknown_margin_m = 0.0;
+  Navigator enclosed = std::move(Navigator::create(config).value());
+  enclosed.setMap(grid);
+  enclosed.setPose({2.0, 5.0, 0.0}, 0.0);
+  enclosed.setGoal({18.0, 5.0});
+  EXPECT_FALSE(enclosed.replan(0.0).ok());
+  config.unknown_margin_m = 3.0;
+  Navigator nav = std::move(Navigator::create(config).value());
+  nav.setMap(grid);
+  nav.setPose({2.0, 5.0, 0.0}, 0.0);
+  nav.setGoal({18.0, 5.0});
+  auto summary = nav.replan(0.0);
+  ASSERT_TRUE(summary.ok()) << summary.error().message;
+  double y_min = 5.0, y_max = 5.0;
+  for (const auto& p : nav.path()) {
+    y_min = std::min(y_min, p.y());
+    y_max = std::max(y_max, p.y());
+  }
+  EXPECT_TRUE(y_min < 0.0 || y_max > 10.0) << "the path stays on the map: " << y_min << " .. " << y_max;
+  EXPECT_EQ(nav.plannedGrid().width(), 260);  // 3 m = 30 cells each side
+  EXPECT_EQ(nav.plannedGrid().height(), 160);
+  config.unknown_margin_m = -1.0;
+  EXPECT_NE(Navigator::create(config).error().message.find("unknown_margin_m"), std::string::npos);
 }
 
 TEST(ExtendToCover, GrowsOnTheSameLatticeWithUnknownCells) {
