@@ -37,11 +37,15 @@ namespace farsight::planner {
 struct CostModel {
   // w [-], at most 1000. 20: a cost-252 cell costs 21x free ground (Nav2
   // NavFn's defaults, neutral 50 + factor 3 x cost, give 16x). Measured on
-  // culdesac (sim-test, 3 runs): with w = 3 a wall of high (not lethal)
-  // appearance costs was cheaper to cross than the detour, and the robot
-  // drove into the cul-de-sac 3 times of 3; with w = 20, once of 3.
+  // culdesac (sim-test): with w = 3 a wall of high (not lethal) appearance
+  // costs was cheaper to cross than the detour, and the robot drove into the
+  // cul-de-sac 3 times of 3; with w = 20, once of 3; with w = 20 and unknown
+  // cells as cheap as before (unknown_cost 8), 0 of 2.
   double cost_weight = 20.0;
-  std::uint8_t unknown_cost = 50;        // Nav2 cost assumed for unknown (255) cells; >= blocked_cost blocks them
+  // Nav2 cost assumed for unknown (255) cells; >= blocked_cost blocks them.
+  // 8: unknown ground costs 1.6x free (1 + 20 * 8 / 252), optimistic, as it
+  // was at w = 3 with 50; dearer unknown keeps the robot on what it has seen.
+  std::uint8_t unknown_cost = 8;
   std::uint8_t blocked_cost = grid::kNav2Inscribed;  // 253: inscribed and lethal cells are obstacles
   // Errors name the field: w negative, not finite or above 1000; blocked_cost 0 (nothing passable).
   Status validate() const;
