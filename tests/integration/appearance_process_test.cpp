@@ -40,6 +40,7 @@
 #include "services/geometry/core/cell_classifier.hpp"
 #include "services/geometry/dds/geometry_messages.hpp"
 #include "tests/support/binary_path.hpp"
+#include "tests/support/level_camera.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
 namespace farsight {
@@ -186,19 +187,8 @@ class AppearanceProcessTest : public ::testing::Test {
     ASSERT_TRUE(pose_.waitForReaders(1, seconds(30)));
     ASSERT_TRUE(cost_image_.waitForWriters(1, seconds(30)));
     ASSERT_TRUE(grid_reader_.waitForWriters(1, seconds(30)));
-    Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
-    T_base_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical z along x, x to the right
-    T_base_camera.translation() = Eigen::Vector3d(0.0, 0.0, kCameraHeightM);
-    transform_ = convert::toTransformMsg(T_base_camera, base_link_, optical_frame_, runtime::toTime(0.0));
-    msg::TFMessage tf{};
-    bus::borrow(tf.transforms, &transform_, 1);
-    ASSERT_TRUE(tf_.write(tf).ok());
-    msg::GroundPlane plane{};
-    plane.header.frame_id = bus::borrow(base_link_);
-    plane.normal[2] = 1.0;
-    plane.valid = true;
-    plane.inlier_ratio = 1.0F;
-    ASSERT_TRUE(plane_.write(plane).ok());
+    // The camera kCameraHeightM above the control point, looking along x, not tilted; flat ground.
+    ASSERT_TRUE(test::publishLevelCamera(tf_, plane_, kCameraHeightM, base_link_, optical_frame_));
   }
 
   // Sends the frame at stamp_s: pose and camera_info first, then the image
@@ -296,7 +286,6 @@ class AppearanceProcessTest : public ::testing::Test {
   const std::string base_link_ = "base_link";
   const std::string map_ = "map";
   const std::string optical_frame_ = topics::opticalFrame("left", "left");
-  msg::TransformStamped transform_{};
   std::map<double, cv::Mat> costs_;
   std::map<double, Grid> grids_;
   std::unique_ptr<test::ChildProcess> appearance_;

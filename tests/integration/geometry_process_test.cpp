@@ -24,6 +24,7 @@
 #include "common/runtime/clock.hpp"
 #include "services/geometry/dds/geometry_messages.hpp"
 #include "tests/support/binary_path.hpp"
+#include "tests/support/level_camera.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
 namespace farsight {
@@ -92,20 +93,8 @@ class GeometryProcessTest : public ::testing::Test {
                                                                               "--config", config});
     ASSERT_TRUE(points_.waitForReaders(1, seconds(30))) << "farsight-geometry never subscribed to the points";
     ASSERT_TRUE(cells_.waitForWriters(1, seconds(30)));
-    // The camera: 1 m above the control point, looking along x (optical z), not tilted.
-    Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
-    T_base_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    T_base_camera.translation() = Eigen::Vector3d(0.0, 0.0, kCameraHeightM);
-    transform_ = convert::toTransformMsg(T_base_camera, base_link_, optical_frame_, runtime::toTime(0.0));
-    msg::TFMessage tf{};
-    bus::borrow(tf.transforms, &transform_, 1);
-    ASSERT_TRUE(tf_.write(tf).ok());
-    msg::GroundPlane plane{};
-    plane.header.frame_id = bus::borrow(base_link_);
-    plane.normal[2] = 1.0;
-    plane.valid = true;
-    plane.inlier_ratio = 1.0F;
-    ASSERT_TRUE(plane_.write(plane).ok());
+    // The camera kCameraHeightM above the control point, looking along x, not tilted; flat ground.
+    ASSERT_TRUE(test::publishLevelCamera(tf_, plane_, kCameraHeightM, base_link_, optical_frame_));
   }
   // One frame at `stamp_s` with the robot at the origin of map; the cells it gives.
   std::vector<geometry::ClassifiedCell> frame(double stamp_s) {
@@ -156,7 +145,6 @@ class GeometryProcessTest : public ::testing::Test {
   const std::string base_link_ = "base_link";
   const std::string map_ = "map";
   const std::string optical_frame_ = topics::opticalFrame("left", "left");
-  msg::TransformStamped transform_{};
   std::string state_path_;
   std::unique_ptr<test::ChildProcess> geometry_;
 };
