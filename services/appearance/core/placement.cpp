@@ -83,11 +83,13 @@ cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m) {
   return mask;
 }
 
-cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config) {
+namespace {
+// placePixels with the frame's rangeMask already made (rasteriseCosts needs it for the trimming too).
+cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, const cv::Mat& ranged,
+                           const PlacementConfig& config) {
   cv::Mat placed(cost.size(), CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
   if (cost.type() != CV_8UC1) return placed;
   const cv::Mat& pts = frame.points_camera;
-  const cv::Mat ranged = rangeMask(frame, config.max_point_range_m);
   const bool has_points = ranged.size() == cost.size();
   const Eigen::Vector3d& up = frame.ground.normal;
   // Distance from the camera parallel to the ground plane.
@@ -131,15 +133,21 @@ cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const Pla
   return placed;
 }
 
+}  // namespace
+
+cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config) {
+  return placeWithRangeMask(frame, cost, rangeMask(frame, config.max_point_range_m), config);
+}
+
 Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
                                              const PlacementConfig& config) {
   if (Status s = config.validate(); !s) return s.error();
   if (cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) {
     return makeError("rasteriseCosts: cost must be CV_8U of the frame's image size");
   }
-  const cv::Mat trimmed =
-      config.trim_shadows ? trimCostShadows(cost, rangeMask(frame, config.max_point_range_m), config.high_cost, config.max_gap_px) : cost;
-  const cv::Mat placed = placePixels(frame, trimmed, config);
+  const cv::Mat ranged = rangeMask(frame, config.max_point_range_m);
+  const cv::Mat trimmed = config.trim_shadows ? trimCostShadows(cost, ranged, config.high_cost, config.max_gap_px) : cost;
+  const cv::Mat placed = placeWithRangeMask(frame, trimmed, ranged, config);
 
   struct Acc {
     double sum = 0.0;
