@@ -123,6 +123,8 @@ Result<SimFrame> SimFrameSource::next() {
   out.truth_depth_m = cv::Mat(cam.height, cam.width, CV_32FC1, cv::Scalar(kNaN));
   const sim::World& world = simulator_.world();
   const Eigen::Isometry3d T_map_camera = simulator_.truePose().T_map_base * cam.T_base_camera;
+  out.T_map_odom = T_map_camera * f.T_odom_camera.inverse();
+  out.robot_map = simulator_.truePose().T_map_base.translation().head<2>();
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
       const Eigen::Vector3d ray = cam.pixelRay(u, v);

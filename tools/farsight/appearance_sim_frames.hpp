@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "common/core/result.hpp"
@@ -21,6 +22,10 @@ struct SimFrame {
   appearance::AppearanceFrame frame;  // points from stereo, label_cost from the near-range labeler
   cv::Mat truth;                      // CV_8U HeightClass from the world's ground truth
   cv::Mat truth_depth_m;              // CV_32F depth of the true surface hit by each pixel's ray
+  // The true map pose of the frame's odom (frame.T_odom_camera drifts with
+  // odometry), and the robot's true position: to score placed cells without drift.
+  Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
+  Eigen::Vector2d robot_map = Eigen::Vector2d::Zero();
 };
 
 class SimFrameSource {
@@ -38,6 +43,7 @@ class SimFrameSource {
   // seconds towards the goal.
   Result<SimFrame> next();
   double simTime() const { return simulator_.simTime(); }
+  const sim::World& world() const { return simulator_.world(); }
 
  private:
   SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, appearance::GroundPlaneFitter fitter,

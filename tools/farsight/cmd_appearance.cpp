@@ -20,6 +20,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/config/config_reader.hpp"
+#include "common/grid/cell_index.hpp"
 #include "services/appearance/core/evaluation.hpp"
 #include "services/appearance/core/frame_io.hpp"
 #include "services/appearance/core/ground_fit.hpp"
@@ -27,9 +28,11 @@
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
+#include "services/appearance/core/placement.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "tools/farsight/appearance_sim_frames.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/layer_score.hpp"
 
 namespace farsight::cli {
 
@@ -136,6 +139,15 @@ appearance::NearRangeGeometryConfig readNearGeometryConfig(const config::ConfigR
   return c;
 }
 
+// The `placement:` section (the appearance service's placement keys), for
+// the simulator's placed-cell scores; read before makeLearners like near-geometry.
+appearance::PlacementConfig readPlacementConfig(const config::ConfigReader& config) {
+  appearance::PlacementConfig c;
+  c.read(config.section("placement"));
+  if (Status s = c.validate(); !s) fail(s.error().message);
+  return c;
+}
+
 appearance::NearRangeGeometry makeNearGeometry(const appearance::NearRangeGeometryConfig& config) {
   auto made = appearance::NearRangeGeometry::create(config);
   if (!made) fail("near-geometry." + made.error().message);
@@ -203,7 +215,40 @@ struct LearnerScore {
   int frames = 0;
   // --timeline: the target band of each frame, by stamp.
   std::vector<std::pair<double, appearance::BandStats>> timeline;
+  // Simulator runs: the cells each frame's costs are placed into (as the
+  // service places them), against the world's truth; one per band, then the target band.
+  std::vector<LayerScore> placed;
 };
+
+// Places the frame's predicted costs as the appearance service does and
+// scores every cell, in the map frame without odometry drift, per band.
+void scorePlaced(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& predicted, const SimFrame& sim_frame,
+                 const appearance::PlacementConfig& placement) {
+  auto cells = appearance::rasteriseCosts(frame, predicted, placement);
+  if (!cells) fail(s.label + ": placement: " + cells.error().message);
+  for (const appearance::CostCell& c : *cells) {
+    const Eigen::Vector2d odom = grid::cellCenter(c.index, placement.cell_size_m);
+    const Eigen::Vector2d map = (sim_frame.T_map_odom * Eigen::Vector3d(odom.x(), odom.y(), 0.0)).head<2>();
+    const bool flagged = c.cost >= appearance::kTraversableBelow;
+    for (LayerScore& band : s.placed) band.addCell(map, placement.cell_size_m, flagged, sim_frame.robot_map);
+  }
+}
+
+// source=... learner=... placed_band=A-B balanced_error= miss= false_alarm= cells= (fractions, like the pixel
+// lines); with --dump, <dir>/placed_<learner>.png: every placed cell's last verdict in the target band.
+void printPlaced(const LearnerScore& s, const std::string& source, const std::string& dump_dir) {
+  if (!dump_dir.empty() && !s.placed.empty()) {
+    (void)s.placed.back().writeVerdictPng((fs::path(dump_dir) / ("placed_" + s.label + ".png")).string());
+  }
+  for (const LayerScore& score : s.placed) {
+    for (const LayerScore::Band& b : score.bands()) {
+      const auto frac = [](double pct) { return pct < 0.0 ? std::numeric_limits<double>::quiet_NaN() : pct / 100.0; };
+      std::cout << "source=" << source << " learner=" << s.label << " placed_band=" << appearance::RangeBand{b.from_m, b.to_m}.name()
+                << " balanced_error=" << frac(b.balancedErrorPct()) << " miss=" << frac(b.missRatePct())
+                << " false_alarm=" << frac(b.falseAlarmRatePct()) << " cells=" << b.obstacles + b.traversable << "\n";
+    }
+  }
+}
 
 // Frame images for inspection: <dir>/<index>_{image,labels,truth}.png and
 // <index>_<learner>.png (labels and costs on H's scale, truth 1 = traversable, 2 = obstacle, scaled x100).
@@ -606,6 +651,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
 
     const config::ConfigReader config = loadConfig(a->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
+    const appearance::PlacementConfig placement = readPlacementConfig(config);
     std::vector<LearnerScore> scores;
     // The near-range supervision itself against the truth (inside the near range only): the
     // height rule's labels and the cells' geometric costs (>= 128: not traversable).
@@ -636,7 +682,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     int cell_pixels = 0, frames_seen = 0;
     // One frame through every learner: the cells' supervision for those that
     // learn from it, H Table II's predict-then-learn comparison, the scores.
-    const auto process = [&](const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth, int index) {
+    const auto process = [&](const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth, int index,
+                             const SimFrame* sim_frame) {
       dumpFrame(a->dump_dir, index, frame, truth);
       if (Status st = supervision.add(truth, truth_depth, frame.label_cost); !st) fail(st.error().message);
       AppearanceFrame cells_frame;
@@ -651,6 +698,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       if (comparison) comparison->add(cells_frame);
       for (LearnerScore& s : scores) {
         const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : frame, truth, truth_depth, a->dump_dir, index);
+        if (sim_frame) scorePlaced(s, frame, predicted, *sim_frame, placement);
         if (a->timeline) {
           appearance::BandedScore one({target_band});
           if (Status st = one.add(truth, truth_depth, predicted); !st) fail(st.error().message);
@@ -672,11 +720,15 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       options.near_range_m = near;
       auto frames = SimFrameSource::create(*scenario, options);
       if (!frames) fail(frames.error().message);
+      for (LearnerScore& s : scores) {
+        for (const appearance::RangeBand& b : *bands) s.placed.emplace_back((*frames)->world(), std::vector<double>{b.min_m, b.max_m});
+        s.placed.emplace_back((*frames)->world(), std::vector<double>{target_min, target_max});
+      }
       const int count = std::max(1, static_cast<int>(std::lround(a->seconds * a->rate_hz)));
       for (int i = 0; i < count; ++i) {
         auto f = (*frames)->next();
         if (!f) fail(f.error().message);
-        process(f->frame, f->truth, f->truth_depth_m, i);
+        process(f->frame, f->truth, f->truth_depth_m, i, &*f);
       }
     } else {
       source = "dataset:" + fs::path(a->dataset).lexically_normal().filename().string();
@@ -693,7 +745,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
                                                             0.0, std::numeric_limits<double>::infinity());
           cv::Mat depth;
           cv::extractChannel(frame.points_camera, depth, 2);
-          process(frame, truth, depth, index);
+          process(frame, truth, depth, index, nullptr);
           ++index;
         }
       }
@@ -708,6 +760,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
                 << " cells_ms_per_frame=" << cells_ms / std::max(frames_seen, 1) << "\n";
     }
     printScores(scores, source, target_min, target_max);
+    for (const LearnerScore& s : scores) printPlaced(s, source, a->dump_dir);
     if (comparison) comparison->print(source);
     if (a->timeline) printTimeline(scores, source, a->timeline_options);
   });

@@ -23,7 +23,6 @@ void LayerScore::add(const msg::CostGrid& grid, const Eigen::Vector2d& robot_map
   const std::size_t n = static_cast<std::size_t>(grid.width) * grid.height;
   if (grid.cost._length != n || grid.flags._length != n || !(grid.resolution_m > 0.0f)) return;  // malformed: not scored
   const double res = grid.resolution_m;
-  resolution_m_ = res;
   for (std::uint32_t y = 0; y < grid.height; ++y) {
     for (std::uint32_t x = 0; x < grid.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * grid.width + x;
@@ -31,25 +30,30 @@ void LayerScore::add(const msg::CostGrid& grid, const Eigen::Vector2d& robot_map
       if ((flags & farsight_msg_CostGrid_Constants_FLAG_KNOWN) == 0) continue;
       const Eigen::Vector2d c = grid::cellCenter(
           grid::CellIndex{grid.origin_ix + static_cast<std::int32_t>(x), grid.origin_iy + static_cast<std::int32_t>(y)}, res);
-      const double range = (c - robot_map).norm();
-      Band* band = nullptr;
-      for (auto& b : bands_) {
-        if (range >= b.from_m && range < b.to_m) band = &b;
-      }
-      if (band == nullptr) continue;
-      const std::uint8_t truth = world_.groundTruth(c.x(), c.y()).geometric_cost;
       const bool flagged = grid.cost._buffer[i] >= kNotTraversableFrom || (flags & farsight_msg_CostGrid_Constants_FLAG_LETHAL) != 0;
-      const grid::CellIndex cell{grid.origin_ix + static_cast<std::int32_t>(x), grid.origin_iy + static_cast<std::int32_t>(y)};
-      if (truth >= grid::kCostLethal) {
-        ++band->obstacles;
-        if (!flagged) ++band->obstacles_missed;
-        verdicts_[cell] = flagged ? Verdict::kObstacleOk : Verdict::kMissed;
-      } else if (truth <= grid::kCostIntermediate) {
-        ++band->traversable;
-        if (flagged) ++band->traversable_flagged;
-        verdicts_[cell] = flagged ? Verdict::kFalseAlarm : Verdict::kTraversableOk;
-      }
+      addCell(c, res, flagged, robot_map);
     }
+  }
+}
+
+void LayerScore::addCell(const Eigen::Vector2d& c, double resolution_m, bool flagged, const Eigen::Vector2d& robot_map) {
+  const double range = (c - robot_map).norm();
+  Band* band = nullptr;
+  for (auto& b : bands_) {
+    if (range >= b.from_m && range < b.to_m) band = &b;
+  }
+  if (band == nullptr) return;
+  resolution_m_ = resolution_m;
+  const std::uint8_t truth = world_.groundTruth(c.x(), c.y()).geometric_cost;
+  const grid::CellIndex cell = grid::cellOf(c.x(), c.y(), resolution_m);
+  if (truth >= grid::kCostLethal) {
+    ++band->obstacles;
+    if (!flagged) ++band->obstacles_missed;
+    verdicts_[cell] = flagged ? Verdict::kObstacleOk : Verdict::kMissed;
+  } else if (truth <= grid::kCostIntermediate) {
+    ++band->traversable;
+    if (flagged) ++band->traversable_flagged;
+    verdicts_[cell] = flagged ? Verdict::kFalseAlarm : Verdict::kTraversableOk;
   }
 }
 

@@ -33,6 +33,9 @@ class LayerScore {
 
   // Every known cell of one grid (frame map), ranged from robot_map.
   void add(const msg::CostGrid& grid, const Eigen::Vector2d& robot_map);
+  // One cell of resolution_m whose centre is centre_map (frame map); flagged
+  // = the layer calls it not traversable.
+  void addCell(const Eigen::Vector2d& centre_map, double resolution_m, bool flagged, const Eigen::Vector2d& robot_map);
 
   struct Band {
     double from_m = 0, to_m = 0;

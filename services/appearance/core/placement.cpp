@@ -27,6 +27,16 @@ Status PlacementConfig::validate() const {
   return okStatus();
 }
 
+void PlacementConfig::read(const config::ConfigReader& p) {
+  p.readInRange("max_range_m", max_range_m, 1.0, 100.0);
+  p.readInRange("cell_size_m", cell_size_m, 0.01, 10.0);
+  p.read("trim_shadows", trim_shadows);
+  p.read("upright_obstacles", upright_obstacles);
+  p.readInRange("max_point_range_m", max_point_range_m, 0.0, 1000.0);
+  p.readInRange("max_gap_px", max_gap_px, 0, 100);
+  p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
+}
+
 std::optional<Eigen::Vector3d> intersectGround(const PinholeCamera& camera, const CameraGroundPlane& ground, double u,
                                                double v, double min_depression_deg) {
   if (!ground.valid || !(ground.offset_m > 0.0) || !(camera.fx > 0.0) || !(camera.fy > 0.0)) return std::nullopt;

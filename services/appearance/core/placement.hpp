@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "common/config/config_reader.hpp"
 #include "common/core/result.hpp"
 #include "common/grid/cell_index.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
@@ -46,13 +47,22 @@ struct PlacementConfig {
   // Step 1 uses a pixel's own point only this far (distance from the camera)
   // [m]; beyond it the pixel is placed as if it had none. Stereo's range
   // error grows with the square of range (320x240 sim heads: about +-4 m at
-  // 30 m for a quarter pixel), so far points smear obstacles over the
-  // ground around them, where the ground plane and the foot do better.
-  double max_point_range_m = 100.0;
+  // 30 m for a quarter pixel), so far points smear obstacles over the ground
+  // around them, where the ground plane and the foot do better. Measured with
+  // `farsight eval appearance --sim culdesac --width 320 --height 240 --rate 5
+  // --seconds 20` (placed_band lines, 12-40 m balanced error of the placed
+  // cells, n-cnn / h): 100 m 27.3 / 32.3 %, 25 m 22.1 / 26.6 %, 20 m
+  // 20.5 / 23.4 %, 15 m 23.8 %, 12 m 44 / 44 % (obstacles at 12-20 m are
+  // then one cell deep, and their footprint counts as missed).
+  double max_point_range_m = 20.0;
   enum class Aggregate { kMean, kMax };
   Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
 
   Status validate() const;  // names the bad field
+  // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
+  // upright_obstacles, max_point_range_m, max_gap_px, aggregate: max | mean);
+  // out-of-range values are recorded in the reader.
+  void read(const config::ConfigReader& section);
 };
 
 // Where the ray through pixel (u, v) meets the ground plane, in the camera

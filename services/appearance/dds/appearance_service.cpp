@@ -35,15 +35,7 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("max_pending_frames", max_pending_frames, 1, 1000);
   c.read("lethal_from_geometry", lethal_from_geometry);
   c.readInRange("lethal_from_cost", lethal_from_cost, 1, 255);
-  const auto p = c.section("placement");
-  p.readInRange("max_range_m", placement.max_range_m, 1.0, 100.0);
-  p.readInRange("cell_size_m", placement.cell_size_m, 0.01, 10.0);
-  p.read("trim_shadows", placement.trim_shadows);
-  p.read("upright_obstacles", placement.upright_obstacles);
-  p.readInRange("max_point_range_m", placement.max_point_range_m, 0.0, 1000.0);
-  p.readInRange("max_gap_px", placement.max_gap_px, 0, 100);
-  p.readChoice("aggregate", placement.aggregate,
-               {{"max", PlacementConfig::Aggregate::kMax}, {"mean", PlacementConfig::Aggregate::kMean}});
+  placement.read(c.section("placement"));
   if (heads.empty()) c.fail("heads", "at least one head is needed");
   if (Status s = placement.validate(); !s) c.fail("placement", s.error().message);
 }

@@ -81,6 +81,22 @@ TEST_F(LayerScoreTest, CountsMissesAndFalseAlarmsPerBand) {
   EXPECT_NE(lines.find("appearance_cells_25_40=4\n"), std::string::npos) << lines;
 }
 
+TEST_F(LayerScoreTest, SingleCellsScoreLikeAGridsCells) {
+  // What `eval appearance --sim` scores its placed cells with: map-frame centres, one at a time.
+  LayerScore score(*world_, {0.0, 12.0, 40.0});
+  score.addCell(Eigen::Vector2d(31.1, 0.7), kRes, true, Eigen::Vector2d::Zero());    // obstacle flagged, 25-40 m -> band 1
+  score.addCell(Eigen::Vector2d(31.1, -0.5), kRes, false, Eigen::Vector2d::Zero());  // obstacle missed
+  score.addCell(Eigen::Vector2d(10.1, 10.1), kRes, true, Eigen::Vector2d(5.0, 5.0)); // traversable flagged, 7 m -> band 0
+  score.addCell(Eigen::Vector2d(70.1, 70.1), kRes, true, Eigen::Vector2d::Zero());   // beyond the bands
+  const auto& b = score.bands();
+  EXPECT_EQ(b[0].traversable, 1);
+  EXPECT_EQ(b[0].traversable_flagged, 1);
+  EXPECT_EQ(b[1].obstacles, 2);
+  EXPECT_EQ(b[1].obstacles_missed, 1);
+  EXPECT_EQ(b[1].traversable, 0);
+  EXPECT_DOUBLE_EQ(b[1].missRatePct(), 50.0);
+}
+
 TEST_F(LayerScoreTest, MalformedGridsAreNotScoredAndTheVerdictPictureIsWritten) {
   LayerScore score(*world_, {0.0, 40.0});
   const std::string png = ::testing::TempDir() + "/layer_score_verdicts.png";
