@@ -1,9 +1,11 @@
 #include "tools/farsight/closed_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <thread>
 
 #include "common/bus/participant.hpp"
@@ -24,11 +26,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // The trap's walls: cells around the trap region (grown by 1.5 m) that the
-// world's truth makes lethal. "Fully marked" = at least 90 % of them are
-// lethal or high in the merged costmap (a few wall cells are always hidden
-// behind others).
+// world's truth makes lethal, binned by their bearing from the trap's centre
+// into sectors of kSectorDeg. "Fully marked" = the walls are marked without
+// a gap a robot could take: at least 90 % of the sectors that hold wall cells
+// have a cell the merged costmap marks high or lethal. (A share of the wall
+// cells themselves asked for the walls' whole footprint, which a camera in
+// front of a 1.5 m-thick bale never sees; only stereo points smeared metres
+// deep had covered it.)
 class TrapWatch {
  public:
+  static constexpr double kSectorDeg = 5.0;  // 0.44 m of wall 5 m from the centre: narrower than the robot
+
   TrapWatch(const sim::Scenario& scenario, const sim::World& world, double resolution_m) : res_(resolution_m) {
     if (!scenario.trap) return;
     trap_ = *scenario.trap;
@@ -37,7 +45,12 @@ class TrapWatch {
       for (double y = trap_->center_map.y() - reach; y <= trap_->center_map.y() + reach; y += res_) {
         const Eigen::Vector2d p(x, y);
         if (trap_->signedDistance(p) > 1.5) continue;
-        if (world.groundTruth(x, y).geometric_cost >= grid::kCostLethal) walls_.push_back(grid::cellOf(p, res_));
+        if (world.groundTruth(x, y).geometric_cost < grid::kCostLethal) continue;
+        const Eigen::Vector2d d = p - trap_->center_map;
+        const double bearing_deg = std::atan2(d.y(), d.x()) * 180.0 / std::numbers::pi + 180.0;  // 0..360
+        const int sector = std::min(static_cast<int>(bearing_deg / kSectorDeg), static_cast<int>(360.0 / kSectorDeg) - 1);
+        walls_.push_back({grid::cellOf(p, res_), sector});
+        sectors_ = std::max(sectors_, sector + 1);
       }
     }
   }
@@ -45,26 +58,33 @@ class TrapWatch {
   bool contains(const Eigen::Vector2d& p_map) const { return trap_ && trap_->contains(p_map); }
   double distance(const Eigen::Vector2d& p_map) const { return trap_ ? std::max(0.0, trap_->signedDistance(p_map)) : 0; }
 
-  // Share of wall cells the costmap marks high or lethal (Nav2 values).
+  // Share of the walls' sectors with a cell the costmap marks high or lethal (Nav2 values).
   double markedShare(const msg::Costmap& map) const {
     if (walls_.empty()) return 0.0;
     const auto& md = map.metadata;
-    int marked = 0;
-    for (const auto& c : walls_) {
+    std::vector<char> has_wall(static_cast<std::size_t>(sectors_), 0), marked(static_cast<std::size_t>(sectors_), 0);
+    for (const auto& [c, sector] : walls_) {
+      has_wall[static_cast<std::size_t>(sector)] = 1;
       const Eigen::Vector2d p = grid::cellCenter(c, res_);
       const int mx = static_cast<int>(std::floor((p.x() - md.origin.position.x) / md.resolution));
       const int my = static_cast<int>(std::floor((p.y() - md.origin.position.y) / md.resolution));
       if (mx < 0 || my < 0 || mx >= static_cast<int>(md.size_x) || my >= static_cast<int>(md.size_y)) continue;
       const std::uint8_t v = map.data._buffer[static_cast<std::size_t>(my) * md.size_x + static_cast<std::size_t>(mx)];
-      if (v != grid::kNav2Unknown && v >= grid::toNav2Cost(grid::kCostHigh, true, false)) ++marked;
+      if (v != grid::kNav2Unknown && v >= grid::toNav2Cost(grid::kCostHigh, true, false)) marked[static_cast<std::size_t>(sector)] = 1;
     }
-    return static_cast<double>(marked) / static_cast<double>(walls_.size());
+    const auto count = [](const std::vector<char>& v) { return std::count(v.begin(), v.end(), 1); };
+    return static_cast<double>(count(marked)) / static_cast<double>(count(has_wall));
   }
 
  private:
+  struct WallCell {
+    grid::CellIndex cell;
+    int sector;
+  };
   double res_;
   std::optional<sim::Shape> trap_;
-  std::vector<grid::CellIndex> walls_;
+  std::vector<WallCell> walls_;
+  int sectors_ = 0;
 };
 
 std::string path(const std::string& dir, const std::string& file) { return (std::filesystem::path(dir) / file).string(); }

@@ -43,7 +43,7 @@ void addSimTestCommand(CLI::App& app) {
     ClosedLoopConfig config = args->config;
     config.layers = args->layers == "stereo" ? LayerSet::kStereo : LayerSet::kAll;
     config.domain = args->domain.value_or(200 + static_cast<int>(getpid() % 30));
-    int reached = 0, bumps = 0, entered = 0, late = 0;
+    int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0;
     double time_sum = 0, length_sum = 0, wall_sum = 0;
     std::optional<double> first_marked;
     std::vector<LayerScore::Band> stereo_score, appearance_score;
@@ -74,6 +74,7 @@ void addSimTestCommand(CLI::App& app) {
       wall_sum += r->wall_s;
       accumulate(stereo_score, r->stereo_score);
       accumulate(appearance_score, r->appearance_score);
+      marked_runs += r->trap_marked_range_m ? 1 : 0;
       if (r->trap_marked_range_m && (!first_marked || *r->trap_marked_range_m < *first_marked)) {
         first_marked = r->trap_marked_range_m;  // the worst (shortest) range over the runs
       }
@@ -86,7 +87,8 @@ void addSimTestCommand(CLI::App& app) {
     std::printf("%s", bandKeyValues("stereo", stereo_score).c_str());
     if (config.layers == LayerSet::kAll) std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
     if (config.scenario == "culdesac") {
-      std::printf("entered_culdesac=%d\nculdesac_detected_m=%.1f\n", entered, first_marked.value_or(-1.0));
+      std::printf("entered_culdesac=%d\nculdesac_detected_runs=%d\nculdesac_detected_m=%.1f\n", entered, marked_runs,
+                  first_marked.value_or(-1.0));
     }
   });
 }
