@@ -1,7 +1,7 @@
-# farsight::sim_test_scoring - the closed-loop harness's layer scores against
-# the simulator's truth (LayerScore), kept apart to be unit-tested.
+# farsight::sim_test_scoring - the closed-loop harness's scores against the
+# simulator's truth (LayerScore, TrapWatch), kept apart to be unit-tested.
 farsight_add_library(sim_test_scoring
-  SOURCES layer_score.cpp
+  SOURCES layer_score.cpp trap_watch.cpp
   PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid
   PRIVATE_DEPS opencv_imgcodecs)
 

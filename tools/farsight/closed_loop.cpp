@@ -1,11 +1,9 @@
 #include "tools/farsight/closed_loop.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <thread>
 
 #include "common/bus/participant.hpp"
@@ -13,79 +11,16 @@
 #include "common/bus/topics.hpp"
 #include "common/bus/writer.hpp"
 #include "common/convert/pose.hpp"
-#include "common/grid/cell_index.hpp"
-#include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "tools/farsight/local_system.hpp"
+#include "tools/farsight/trap_watch.hpp"
 
 namespace farsight::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The trap's walls: cells around the trap region (grown by 1.5 m) that the
-// world's truth makes lethal, binned by their bearing from the trap's centre
-// into sectors of kSectorDeg. "Fully marked" = the walls are marked without
-// a gap a robot could take: at least 90 % of the sectors that hold wall cells
-// have a cell the merged costmap marks high or lethal. (A share of the wall
-// cells themselves asked for the walls' whole footprint, which a camera in
-// front of a 1.5 m-thick bale never sees; only stereo points smeared metres
-// deep had covered it.)
-class TrapWatch {
- public:
-  static constexpr double kSectorDeg = 5.0;  // 0.44 m of wall 5 m from the centre: narrower than the robot
-
-  TrapWatch(const sim::Scenario& scenario, const sim::World& world, double resolution_m) : res_(resolution_m) {
-    if (!scenario.trap) return;
-    trap_ = *scenario.trap;
-    const double reach = 1.5 + std::max(trap_->radius_m, trap_->size_m.maxCoeff());
-    for (double x = trap_->center_map.x() - reach; x <= trap_->center_map.x() + reach; x += res_) {
-      for (double y = trap_->center_map.y() - reach; y <= trap_->center_map.y() + reach; y += res_) {
-        const Eigen::Vector2d p(x, y);
-        if (trap_->signedDistance(p) > 1.5) continue;
-        if (world.groundTruth(x, y).geometric_cost < grid::kCostLethal) continue;
-        const Eigen::Vector2d d = p - trap_->center_map;
-        const double bearing_deg = std::atan2(d.y(), d.x()) * 180.0 / std::numbers::pi + 180.0;  // 0..360
-        const int sector = std::min(static_cast<int>(bearing_deg / kSectorDeg), static_cast<int>(360.0 / kSectorDeg) - 1);
-        walls_.push_back({grid::cellOf(p, res_), sector});
-        sectors_ = std::max(sectors_, sector + 1);
-      }
-    }
-  }
-  bool active() const { return trap_.has_value() && !walls_.empty(); }
-  bool contains(const Eigen::Vector2d& p_map) const { return trap_ && trap_->contains(p_map); }
-  double distance(const Eigen::Vector2d& p_map) const { return trap_ ? std::max(0.0, trap_->signedDistance(p_map)) : 0; }
-
-  // Share of the walls' sectors with a cell the costmap marks high or lethal (Nav2 values).
-  double markedShare(const msg::Costmap& map) const {
-    if (walls_.empty()) return 0.0;
-    const auto& md = map.metadata;
-    std::vector<char> has_wall(static_cast<std::size_t>(sectors_), 0), marked(static_cast<std::size_t>(sectors_), 0);
-    for (const auto& [c, sector] : walls_) {
-      has_wall[static_cast<std::size_t>(sector)] = 1;
-      const Eigen::Vector2d p = grid::cellCenter(c, res_);
-      const int mx = static_cast<int>(std::floor((p.x() - md.origin.position.x) / md.resolution));
-      const int my = static_cast<int>(std::floor((p.y() - md.origin.position.y) / md.resolution));
-      if (mx < 0 || my < 0 || mx >= static_cast<int>(md.size_x) || my >= static_cast<int>(md.size_y)) continue;
-      const std::uint8_t v = map.data._buffer[static_cast<std::size_t>(my) * md.size_x + static_cast<std::size_t>(mx)];
-      if (v != grid::kNav2Unknown && v >= grid::toNav2Cost(grid::kCostHigh, true, false)) marked[static_cast<std::size_t>(sector)] = 1;
-    }
-    const auto count = [](const std::vector<char>& v) { return std::count(v.begin(), v.end(), 1); };
-    return static_cast<double>(count(marked)) / static_cast<double>(count(has_wall));
-  }
-
- private:
-  struct WallCell {
-    grid::CellIndex cell;
-    int sector;
-  };
-  double res_;
-  std::optional<sim::Shape> trap_;
-  std::vector<WallCell> walls_;
-  int sectors_ = 0;
-};
 
 std::string path(const std::string& dir, const std::string& file) { return (std::filesystem::path(dir) / file).string(); }
 
@@ -198,7 +133,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     if (trap.contains(xy)) result.entered_trap = true;
     if (trap.active()) {
       costmap.take([&](const msg::Costmap& m) {
-        if (!result.trap_marked_range_m && trap.markedShare(m) >= 0.9) result.trap_marked_range_m = trap.distance(xy);
+        if (!result.trap_marked_range_m && trap.fullyMarked(m)) result.trap_marked_range_m = trap.distance(xy);
       });
     }
     if ((scenario->goal_map - xy).norm() < config.goal_tolerance_m) {
