@@ -19,6 +19,7 @@ Status PlacementConfig::validate() const {
   if (!(max_range_m > 0.0 && max_range_m <= 100.0)) return makeError("placement.max_range_m: must be within (0, 100]");
   if (!(cell_size_m > 0.0 && cell_size_m <= 10.0)) return makeError("placement.cell_size_m: must be within (0, 10]");
   if (!(max_point_range_m >= 0.0)) return makeError("placement.max_point_range_m: must be >= 0");
+  if (!(obstacle_depth_m >= 0.0 && obstacle_depth_m <= 10.0)) return makeError("placement.obstacle_depth_m: must be within [0, 10]");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
   }
@@ -33,6 +34,7 @@ void PlacementConfig::read(const config::ConfigReader& p) {
   p.read("trim_shadows", trim_shadows);
   p.read("upright_obstacles", upright_obstacles);
   p.readInRange("max_point_range_m", max_point_range_m, 0.0, 1000.0);
+  p.readInRange("obstacle_depth_m", obstacle_depth_m, 0.0, 10.0);
   p.readInRange("max_gap_px", max_gap_px, 0, 100);
   p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
 }
@@ -175,10 +177,21 @@ Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const
       const Eigen::Vector3d q = frame.T_odom_camera * Eigen::Vector3d(p[c][0], p[c][1], p[c][2]);
       const Eigen::Vector2d d = q.head<2>() - camera_odom.head<2>();
       if (!q.allFinite() || d.squaredNorm() > max_range_sq) continue;
-      Acc& a = cells[grid::cellOf(q.x(), q.y(), config.cell_size_m)];
-      a.sum += k[c];
-      a.max = std::max<int>(a.max, k[c]);
-      ++a.count;
+      const auto add = [&](double x, double y) {
+        Acc& a = cells[grid::cellOf(x, y, config.cell_size_m)];
+        a.sum += k[c];
+        a.max = std::max<int>(a.max, k[c]);
+        ++a.count;
+      };
+      add(q.x(), q.y());
+      const double dn = d.norm();
+      if (k[c] < config.high_cost || config.obstacle_depth_m <= 0.0 || !(dn > 0.0)) continue;
+      // Behind the face, in half-cell steps, within max_range_m.
+      const Eigen::Vector2d away = d / dn;
+      const double step = config.cell_size_m / 2.0;
+      for (double s = step; s <= config.obstacle_depth_m + 1e-9 && (dn + s) * (dn + s) <= max_range_sq; s += step) {
+        add(q.x() + s * away.x(), q.y() + s * away.y());
+      }
     }
   }
   std::vector<CostCell> out;

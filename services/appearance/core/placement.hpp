@@ -55,12 +55,20 @@ struct PlacementConfig {
   // 20.5 / 23.4 %, 15 m 23.8 %, 12 m 44 / 44 % (obstacles at 12-20 m are
   // then one cell deep, and their footprint counts as missed).
   double max_point_range_m = 20.0;
+  // A camera sees an obstacle's face, not how deep it is: each high-cost
+  // pixel also marks the cells behind its point, away from the camera, to
+  // this depth [m] (0: its own cell only). Without it a far obstacle is one
+  // arc of cells that a cost-weighted planner crosses for the price of 0.2 m
+  // of high cost: on culdesac's closed loop, with points to 20 m, 2 of 3 runs
+  // drove into the cul-de-sac (1 of 10 when every stereo point was kept and
+  // smeared obstacles metres deep).
+  double obstacle_depth_m = 1.0;
   enum class Aggregate { kMean, kMax };
   Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
 
   Status validate() const;  // names the bad field
   // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
-  // upright_obstacles, max_point_range_m, max_gap_px, aggregate: max | mean);
+  // upright_obstacles, max_point_range_m, obstacle_depth_m, max_gap_px, aggregate: max | mean);
   // out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
 };
@@ -90,7 +98,7 @@ cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const Pla
 struct CostCell {
   grid::CellIndex index;  // odom-aligned, resolution config.cell_size_m
   std::uint8_t cost = 0;  // H scale, 1-255
-  int count = 0;          // pixels that fell into the cell
+  int count = 0;          // samples in the cell: pixels, and the depth behind high ones (obstacle_depth_m)
 };
 
 // Steps 1-4 for one frame. Cells are sorted by (iy, ix). Errors: a cost image

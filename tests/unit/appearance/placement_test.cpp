@@ -178,10 +178,29 @@ TEST(Rasterise, RangedPixelsKeepTheirPointAndBadInputIsAnError) {
   cost.at<std::uint8_t>(100, 10) = 255;  // no range, no plane: not placed
   PlacementConfig config;
   config.cell_size_m = 0.5;
+  config.obstacle_depth_m = 0.0;
   auto cells = rasteriseCosts(f, cost, config);  // identity pose: odom = optical frame
   ASSERT_TRUE(cells.ok());
   ASSERT_EQ(cells->size(), 1u);
   EXPECT_EQ(cells->front().index, (grid::CellIndex{4, 0}));
+  // With a depth, the high pixel also marks the cells behind it, away from the camera (x 2.0 -> 3.0 m) ...
+  config.obstacle_depth_m = 1.0;
+  cells = rasteriseCosts(f, cost, config);
+  ASSERT_TRUE(cells.ok());
+  ASSERT_EQ(cells->size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ((*cells)[static_cast<std::size_t>(i)].index, (grid::CellIndex{4 + i, 0}));
+    EXPECT_EQ((*cells)[static_cast<std::size_t>(i)].cost, 255);
+  }
+  // ... and a low one only its own.
+  cost.at<std::uint8_t>(10, 10) = 60;
+  cells = rasteriseCosts(f, cost, config);
+  ASSERT_TRUE(cells.ok());
+  ASSERT_EQ(cells->size(), 1u);
+  cost.at<std::uint8_t>(10, 10) = 255;
+  config.obstacle_depth_m = -1.0;
+  EXPECT_NE(rasteriseCosts(f, cost, config).error().message.find("obstacle_depth_m"), std::string::npos);
+  config.obstacle_depth_m = 1.0;
   EXPECT_FALSE(rasteriseCosts(f, cv::Mat(3, 3, CV_8UC1), config).ok());
   config.max_range_m = 150.0;
   EXPECT_FALSE(rasteriseCosts(f, cost, config).ok());
