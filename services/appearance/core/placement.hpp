@@ -15,7 +15,8 @@
 //      its face from its foot out to max_range_m (in the closed loop: 79 %
 //      of the traversable cells at 25-40 m flagged, culdesac);
 //   4. the placed costs are rasterised into cells (common/grid) within
-//      max_range_m (horizontal distance from the camera, in odom).
+//      max_range_m (horizontal distance from the camera, in odom), a high
+//      cost also into the cells behind it to obstacle_depth_m.
 // Stateless; thread safe.
 
 #include <cstdint>

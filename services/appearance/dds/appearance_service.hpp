@@ -11,7 +11,8 @@
 //   learner: h                    h | j-kmeans | j-mog | n-rbf | n-cnn
 //   <learner name>: {...}         that learner's own keys
 //   near_range_m: 12              stereo labels only this close
-//   placement: {max_range_m: 40, aggregate: max, ...}   aggregate: max | mean of the pixels in a cell
+//   placement: {max_range_m: 40, max_point_range_m: 20, obstacle_depth_m: 1, aggregate: max, ...}
+//                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
 //   max_pending_frames: 8
 //   lethal_from_geometry: false   flag cells lethal at farsight-geometry's lethal threshold (H)
 //   lethal_from_cost: 255         the threshold otherwise, and until geometry publishes one
