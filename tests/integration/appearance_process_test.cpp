@@ -62,6 +62,7 @@ constexpr double kResolutionM = 0.2;  // geometry cells
 constexpr double kBoxX0 = 6.1, kBoxX1 = 6.5, kBoxY0 = -1.9, kBoxY1 = -0.7, kBoxTop = 1.2;
 // The far wall: face x = 25 m, y in [3, 8] m, 2 m tall (left of the box, not hidden by it).
 constexpr double kWallX = 25.0, kWallY0 = 3.0, kWallY1 = 8.0, kWallTop = 2.0;
+constexpr double kObstacleDepthM = 1.0;  // placement.obstacle_depth_m: a high cell also marks this far behind it
 // Colours (RGB).
 const cv::Vec3b kGroundRgb(100, 120, 70), kObstacleRgb(170, 50, 40), kSkyRgb(140, 180, 230);
 
@@ -175,7 +176,8 @@ class AppearanceProcessTest : public ::testing::Test {
   void start() {
     const std::string config = dir_ + "/appearance.yaml";
     std::ofstream(config) << "heads: [left]\nlearner: h\nnear_range_m: " << kNearRangeM
-                          << "\nplacement: {max_range_m: 40}\nruntime: {health_period_ms: 200}\n";
+                          << "\nplacement: {max_range_m: 40, obstacle_depth_m: " << kObstacleDepthM
+                          << "}\nruntime: {health_period_ms: 200}\n";
     appearance_ = std::make_unique<test::ChildProcess>(
         test::binaryPath("farsight-appearance"),
         std::vector<std::string>{"--domain", std::to_string(domain_.id()), "--config", config},
@@ -337,7 +339,8 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
 
   // The grid: cells beyond 15 m; the wall's high, the ground's low. The wall
   // stands upright on its foot: its lowest pixel row, whose ray meets the
-  // ground up to one row's footprint behind the face (25 m).
+  // ground up to one row's footprint behind the face (25 m); its cells go
+  // kObstacleDepthM further back.
   int foot_row = 0;
   for (int v = 0; v < kHeight; ++v) {
     for (int u = 0; u < kWidth; ++u) {
@@ -354,9 +357,10 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
     if (p.x() <= 15.0) continue;
     ++far_cells;
     // Placed at the foot's distance along their rays, the wall's pixels spread
-    // out laterally by foot_m / kWallX.
-    const bool at_wall = p.x() >= kWallX - 0.4 && p.x() <= foot_m + 0.4 && p.y() >= kWallY0 - 0.4 &&
-                         p.y() <= kWallY1 * foot_m / kWallX + 0.4;
+    // out laterally by foot_m / kWallX, and their depth behind by as much again.
+    const double back_m = foot_m + kObstacleDepthM;
+    const bool at_wall = p.x() >= kWallX - 0.4 && p.x() <= back_m + 0.4 && p.y() >= kWallY0 - 0.4 &&
+                         p.y() <= kWallY1 * back_m / kWallX + 0.4;
     if (at_wall) {
       wall_cells_high += c >= 128;
     } else {
