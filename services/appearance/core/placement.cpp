@@ -186,11 +186,17 @@ Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const
       add(q.x(), q.y());
       const double dn = d.norm();
       if (k[c] < config.high_cost || config.obstacle_depth_m <= 0.0 || !(dn > 0.0)) continue;
-      // Behind the face, in half-cell steps, within max_range_m.
+      // Behind the face, in half-cell steps (no cell skipped on a diagonal),
+      // within max_range_m; each cell once per pixel, so a mean is not skewed.
       const Eigen::Vector2d away = d / dn;
       const double step = config.cell_size_m / 2.0;
+      grid::CellIndex last = grid::cellOf(q.x(), q.y(), config.cell_size_m);
       for (double s = step; s <= config.obstacle_depth_m + 1e-9 && (dn + s) * (dn + s) <= max_range_sq; s += step) {
-        add(q.x() + s * away.x(), q.y() + s * away.y());
+        const double x = q.x() + s * away.x(), y = q.y() + s * away.y();
+        const grid::CellIndex cell = grid::cellOf(x, y, config.cell_size_m);
+        if (cell == last) continue;
+        last = cell;
+        add(x, y);
       }
     }
   }
