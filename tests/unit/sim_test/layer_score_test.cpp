@@ -7,7 +7,7 @@
 
 #include "common/convert/cost_grid.hpp"
 #include "common/grid/cost.hpp"
-#include "services/sim/core/scenario.hpp"
+#include "tests/unit/sim_test/culdesac_world_fixture.hpp"
 #include "tools/farsight/layer_score.hpp"
 
 namespace farsight::cli {
@@ -15,15 +15,8 @@ namespace {
 
 constexpr double kRes = 0.2;
 
-class LayerScoreTest : public ::testing::Test {
+class LayerScoreTest : public test::CuldesacWorldTest {
  protected:
-  void SetUp() override {
-    auto scenario = sim::loadScenarioByNameOrPath("culdesac");
-    ASSERT_TRUE(scenario.ok()) << scenario.error().message;
-    auto world = sim::World::build(*scenario);
-    ASSERT_TRUE(world.ok()) << world.error().message;
-    world_ = *world;
-  }
   convert::GridCell cell(double x, double y, std::uint8_t cost, bool lethal = false) const {
     return {grid::cellOf(x, y, kRes), cost, 0, lethal};
   }
@@ -31,7 +24,6 @@ class LayerScoreTest : public ::testing::Test {
     const Eigen::Vector2d c = grid::cellCenter(grid::cellOf(x, y, kRes), kRes);
     return world_->groundTruth(c.x(), c.y()).geometric_cost;
   }
-  std::shared_ptr<const sim::World> world_;
   convert::CostGridStorage storage_;
 };
 

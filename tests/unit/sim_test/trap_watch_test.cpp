@@ -10,6 +10,7 @@
 #include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
 #include "services/sim/core/scenario.hpp"
+#include "tests/unit/sim_test/culdesac_world_fixture.hpp"
 #include "tools/farsight/trap_watch.hpp"
 
 namespace farsight::cli {
@@ -17,17 +18,8 @@ namespace {
 
 constexpr double kRes = 0.2;
 
-class TrapWatchTest : public ::testing::Test {
+class TrapWatchTest : public test::CuldesacWorldTest {
  protected:
-  void SetUp() override {
-    auto scenario = sim::loadScenarioByNameOrPath("culdesac");
-    ASSERT_TRUE(scenario.ok()) << scenario.error().message;
-    scenario_ = *scenario;
-    auto world = sim::World::build(scenario_);
-    ASSERT_TRUE(world.ok()) << world.error().message;
-    world_ = *world;
-  }
-
   // A costmap over x 18..38, y -10..10 (Nav2 values): free everywhere, high
   // on every truly lethal cell for which mark(x, y) holds.
   msg::Costmap costmap(const std::function<bool(double, double)>& mark) {
@@ -52,8 +44,6 @@ class TrapWatchTest : public ::testing::Test {
     return m;
   }
 
-  sim::Scenario scenario_;
-  std::shared_ptr<const sim::World> world_;
   std::vector<std::uint8_t> data_;
 };
 
