@@ -24,18 +24,32 @@ inline constexpr std::uint8_t kNav2Inscribed = 253;
 inline constexpr std::uint8_t kNav2Lethal = 254;
 inline constexpr std::uint8_t kNav2Unknown = 255;
 
-// Internal cost -> Nav2: lethal stays lethal, the rest scales into 0..252.
+// The wire scales start at H's low class: a cell of cost kCostLow or less is
+// free (Nav2 0, occupancy 0), and (kCostLow, kCostLethal) scales linearly
+// onto the rest (Nav2 1..252, occupancy 1..99). Free ground that is known
+// must be no dearer to a planner than ground it has never seen: when 25 went
+// out as Nav2 25 (m = 3.0 at w = 20) and unknown cells as 8 (m = 1.6), a
+// cell the appearance layer called traversable at 30 m repelled the planner
+// more than no knowledge at all, and the long-range layers could only ever
+// add detours (sim-test, forest_path and open_field, session 6).
+constexpr unsigned aboveLow(std::uint8_t cost) { return cost > kCostLow ? static_cast<unsigned>(cost - kCostLow) : 0u; }
+inline constexpr unsigned kCostSpan = kCostLethal - 1 - kCostLow;  // 229: cost 254 is the top of the scale
+
+// Internal cost -> Nav2: unknown 255, lethal 254, otherwise 0..252.
 constexpr std::uint8_t toNav2Cost(std::uint8_t cost, bool known, bool lethal) {
   if (!known) return kNav2Unknown;
   if (lethal || cost == kCostLethal) return kNav2Lethal;
-  return static_cast<std::uint8_t>((static_cast<unsigned>(cost) * 252u + 127u) / 254u);
+  return static_cast<std::uint8_t>((aboveLow(cost) * 252u + kCostSpan / 2) / kCostSpan);
 }
 
 // Internal cost -> OccupancyGrid: 0..100, -1 unknown, 100 lethal.
 constexpr std::int8_t toOccupancy(std::uint8_t cost, bool known, bool lethal) {
   if (!known) return -1;
   if (lethal || cost == kCostLethal) return 100;
-  return static_cast<std::int8_t>((static_cast<unsigned>(cost) * 99u + 127u) / 254u);
+  return static_cast<std::int8_t>((aboveLow(cost) * 99u + kCostSpan / 2) / kCostSpan);
 }
+
+static_assert(toNav2Cost(kCostLow, true, false) == kNav2Free && toNav2Cost(254, true, false) == 252);
+static_assert(toOccupancy(kCostLow, true, false) == 0 && toOccupancy(254, true, false) == 99);
 
 }  // namespace farsight::grid

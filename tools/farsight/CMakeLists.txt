@@ -1,8 +1,9 @@
 # farsight::sim_test_scoring - the closed-loop harness's scores against the
-# simulator's truth (LayerScore, TrapWatch), kept apart to be unit-tested.
+# simulator's truth (LayerScore, TrapWatch, the truth route), kept apart to be
+# unit-tested.
 farsight_add_library(sim_test_scoring
-  SOURCES layer_score.cpp trap_watch.cpp
-  PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid
+  SOURCES layer_score.cpp trap_watch.cpp truth_route.cpp
+  PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid farsight::planner_core
   PRIVATE_DEPS opencv_imgcodecs)
 
 farsight_add_executable(farsight

@@ -1,12 +1,16 @@
 // farsight sim-snapshot: the left camera image at a scenario's start pose and
-// a top-down ground-truth map, as PNGs, to see what a scenario looks like.
+// a top-down ground-truth map with the truth route drawn on it, as PNGs, to
+// see what a scenario looks like; prints the truth route's length
+// (truth_route.hpp) beside the straight line's.
 
 #include <cstdio>
 #include <filesystem>
 
 #include "services/sim/core/scenario.hpp"
+#include "services/sim/core/world.hpp"
 #include "services/sim/core/snapshot.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/truth_route.hpp"
 
 namespace farsight::cli {
 
@@ -25,13 +29,21 @@ void addSimSnapshotCommand(CLI::App& app) {
       std::fprintf(stderr, "farsight sim-snapshot: %s\n", scenario.error().message.c_str());
       throw CLI::RuntimeError(1);
     }
+    auto world = sim::World::build(*scenario);
+    if (!world) {
+      std::fprintf(stderr, "farsight sim-snapshot: %s\n", world.error().message.c_str());
+      throw CLI::RuntimeError(1);
+    }
+    auto route = planTruthRoute(*scenario, **world, planner::NavigatorConfig{});
+    if (!route) std::fprintf(stderr, "farsight sim-snapshot: %s\n", route.error().message.c_str());
     std::error_code ec;
     std::filesystem::create_directories(args->out, ec);
-    if (Status s = sim::writeSnapshot(*scenario, args->out); !s) {
+    if (Status s = sim::writeSnapshot(*scenario, args->out, route ? route->points_map : std::vector<Eigen::Vector2d>{}); !s) {
       std::fprintf(stderr, "farsight sim-snapshot: %s\n", s.error().message.c_str());
       throw CLI::RuntimeError(1);
     }
-    std::printf("scenario=%s\nout=%s\n", scenario->name.c_str(), args->out.c_str());
+    std::printf("scenario=%s\nout=%s\nstraight_line_m=%.1f\ntruth_route_m=%.1f\n", scenario->name.c_str(), args->out.c_str(),
+                (scenario->goal_map - scenario->start_map).norm(), route ? route->length_m : -1.0);
   });
 }
 

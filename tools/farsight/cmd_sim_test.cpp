@@ -10,8 +10,11 @@
 #include <memory>
 #include <numeric>
 
+#include "services/sim/core/scenario.hpp"
+#include "services/sim/core/world.hpp"
 #include "tools/farsight/closed_loop.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/truth_route.hpp"
 
 namespace farsight::cli {
 
@@ -80,6 +83,15 @@ void addSimTestCommand(CLI::App& app) {
       }
     }
     const double n = args->runs;
+    // The reference for path_length_m: what a robot that knew the world
+    // would drive, with the planner's default costs.
+    double truth_route_m = -1.0;
+    if (auto scenario = sim::loadScenarioByNameOrPath(config.scenario)) {
+      if (auto world = sim::World::build(*scenario)) {
+        if (auto route = planTruthRoute(*scenario, **world, planner::NavigatorConfig{})) truth_route_m = route->length_m;
+      }
+    }
+    std::printf("truth_route_m=%.1f\n", truth_route_m);
     std::printf("scenario=%s\nlayers=%s\nruns=%d\nreached=%d\ntime_to_goal_s=%.1f\npath_length_m=%.1f\n"
                 "bumper_hits=%d\nbumper_hits_per_run=%.2f\nlate_frames=%d\nwall_s=%.1f\n",
                 config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,

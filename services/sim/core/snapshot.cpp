@@ -8,7 +8,8 @@
 
 namespace farsight::sim {
 
-cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per_cell) {
+cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per_cell,
+                             const std::vector<Eigen::Vector2d>& route) {
   const Scenario& sc = world.scenario();
   const Eigen::Vector2d size = sc.bounds_max_map - sc.bounds_min_map;
   const int w = static_cast<int>(std::ceil(size.x() / resolution_m));
@@ -46,6 +47,9 @@ cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per
     return cv::Point(static_cast<int>((p.x() - sc.bounds_min_map.x()) / resolution_m * px_per_cell),
                      static_cast<int>((sc.bounds_max_map.y() - p.y()) / resolution_m * px_per_cell));
   };
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    cv::line(big, toPx(route[i - 1]), toPx(route[i]), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  }
   const cv::Point start = toPx(sc.start_map);
   const double yaw = sc.start_yaw_deg * 3.14159265358979323846 / 180.0;
   cv::circle(big, start, 8, cv::Scalar(255, 80, 0), cv::FILLED);
@@ -56,7 +60,7 @@ cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per
   return big;
 }
 
-Status writeSnapshot(const Scenario& scenario, const std::string& out_dir) {
+Status writeSnapshot(const Scenario& scenario, const std::string& out_dir, const std::vector<Eigen::Vector2d>& route) {
   SimConfig cfg;
   cfg.cameras.width = 640;
   cfg.cameras.height = 480;
@@ -73,7 +77,7 @@ Status writeSnapshot(const Scenario& scenario, const std::string& out_dir) {
   }
   const Eigen::Vector2d size = scenario.bounds_max_map - scenario.bounds_min_map;
   const double res = std::max(0.2, std::max(size.x(), size.y()) / 600.0);
-  const cv::Mat map = renderGroundTruthMap(sim->world(), res, std::max(1, static_cast<int>(std::lround(1200.0 / (std::max(size.x(), size.y()) / res)))));
+  const cv::Mat map = renderGroundTruthMap(sim->world(), res, std::max(1, static_cast<int>(std::lround(1200.0 / (std::max(size.x(), size.y()) / res)))), route);
   const std::string gt_path = out_dir + "/" + scenario.name + "_ground_truth.png";
   try {
     if (!cv::imwrite(gt_path, map)) return makeError(gt_path + ": cannot write");
