@@ -112,6 +112,33 @@ Status BandedScore::add(const cv::Mat& truth, const cv::Mat& depth_m, const cv::
   return okStatus();
 }
 
+Result<BandStats> scoreAgainstLabels(const cv::Mat& label_cost, const cv::Mat& predicted) {
+  if (label_cost.type() != CV_8UC1) return makeError("near-range agreement: labels must be CV_8U costs");
+  if (predicted.type() != CV_8UC1 || predicted.size() != label_cost.size()) {
+    return makeError("near-range agreement: prediction must be CV_8U of the labels' size");
+  }
+  BandStats s;
+  for (int r = 0; r < label_cost.rows; ++r) {
+    const auto* l = label_cost.ptr<std::uint8_t>(r);
+    const auto* p = predicted.ptr<std::uint8_t>(r);
+    for (int c = 0; c < label_cost.cols; ++c) {
+      if (l[c] == 0) continue;
+      const bool has = p[c] != kNoPrediction;
+      const bool says_obstacle = p[c] >= kTraversableBelow;
+      if (l[c] >= kTraversableBelow) {
+        ++s.obstacle;
+        s.obstacle_predicted += has;
+        s.obstacle_wrong += has && !says_obstacle;
+      } else {
+        ++s.traversable;
+        s.traversable_predicted += has;
+        s.traversable_wrong += has && says_obstacle;
+      }
+    }
+  }
+  return s;
+}
+
 BandStats BandedScore::combined(double min_m, double max_m) const {
   BandStats out{RangeBand{min_m, max_m}};
   for (const BandStats& s : stats_) {

@@ -66,6 +66,14 @@ class BandedScore {
   std::vector<BandStats> stats_;
 };
 
+// How a frame's predictions agree with the frame's own near-range labels,
+// the only truth a robot has online. label_cost: CV_8U, the H cost of the
+// pixel's geometry cell, 0 = unlabelled (not traversable from
+// kTraversableBelow, as predictions); predicted: CV_8U, 0 = none. The
+// counts go into a BandStats whose band is unset. Errors: a type or size
+// that differs.
+Result<BandStats> scoreAgainstLabels(const cv::Mat& label_cost, const cv::Mat& predicted);
+
 // Mean absolute difference of predicted costs from reference costs (H
 // Table II: "mean absolute difference from baseline cost", the baseline
 // being the geometry MLP's cost of the pixel's cell).

@@ -19,6 +19,7 @@
 #include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
+#include "services/appearance/core/evaluation.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 
 namespace farsight::appearance {
@@ -34,7 +35,9 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("near_range_m", near_range_m, 1.0, 100.0);
   c.readInRange("max_pending_frames", max_pending_frames, 1, 1000);
   c.read("lethal_from_geometry", lethal_from_geometry);
-  c.readInRange("lethal_from_cost", lethal_from_cost, 1, 255);
+  c.readInRange("lethal_from_cost", lethal_from_cost, 0, 255);
+  c.readInRange("max_near_false_alarm_pct", max_near_false_alarm_pct, 0.0, 100.0);
+  c.readInRange("near_min_pixels", near_min_pixels, 1, 10'000'000);
   placement.read(c.section("placement"));
   if (heads.empty()) c.fail("heads", "at least one head is needed");
   if (Status s = placement.validate(); !s) c.fail("placement", s.error().message);
@@ -151,6 +154,30 @@ void AppearanceService::tryProcess() {
   }
 }
 
+bool AppearanceService::farFieldTrusted(const AppearanceFrame& frame, const cv::Mat& cost, const std::string& head) {
+  auto near = scoreAgainstLabels(frame.label_cost, cost);
+  if (!near) throw std::runtime_error(near.error().message);
+  const double false_alarm_pct = 100.0 * near->traversableError();
+  // Too few traversable labels (or none predicted): no evidence, publish.
+  const bool withhold = near->traversable_predicted >= config_.near_min_pixels &&
+                        false_alarm_pct > config_.max_near_false_alarm_pct;
+  if (withhold != withholding_) {
+    if (withhold) {
+      spdlog::info("withholding the far field: head {} calls {:.0f} % of {} near pixels stereo found traversable "
+                   "not traversable (> {:.0f} %)",
+                   head, false_alarm_pct, near->traversable_predicted, config_.max_near_false_alarm_pct);
+    } else {
+      spdlog::info("publishing the far field again: head {} calls {:.0f} % of {} traversable near pixels not traversable "
+                   "({} frames withheld, {} published so far)",
+                   head, std::isnan(false_alarm_pct) ? 0.0 : false_alarm_pct, near->traversable_predicted, frames_withheld_,
+                   frames_published_);
+    }
+    withholding_ = withhold;
+  }
+  ++(withhold ? frames_withheld_ : frames_published_);
+  return !withhold;
+}
+
 void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   if (!head.camera) throw std::runtime_error("no camera_info for head " + head.name + " yet");
   const auto T_odom_base = frames_->poses().at(stamp_s);
@@ -219,11 +246,23 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   }();
   (void)head.cost_image->write(image.message());
 
-  auto placed = rasteriseCosts(frame, cost, config_.placement);
-  if (!placed) throw std::runtime_error(placed.error().message);
+  // A withheld frame still gets its CostGrid, empty: lock-step consumers
+  // (the map's frame_sources) count one grid per head frame.
+  std::vector<CostCell> placed_cells;
+  if (farFieldTrusted(frame, cost, head.name)) {
+    auto placed = rasteriseCosts(frame, cost, config_.placement);
+    if (!placed) throw std::runtime_error(placed.error().message);
+    placed_cells = std::move(*placed);
+  }
   std::vector<convert::GridCell> grid_cells;
-  grid_cells.reserve(placed->size());
-  for (const auto& c : *placed) grid_cells.push_back({c.index, c.cost, 0, c.cost >= lethal_threshold_});
+  grid_cells.reserve(placed_cells.size());
+  for (const auto& c : placed_cells) {
+    const bool lethal = lethal_threshold_ > 0.0 && c.cost >= lethal_threshold_;
+    // Cost 255 is lethal on H's scale wherever it is read (the map does): a
+    // cell not flagged lethal tops out at 254.
+    const std::uint8_t cost = lethal ? c.cost : std::min<std::uint8_t>(c.cost, grid::kCostLethal - 1);
+    grid_cells.push_back({c.index, cost, 0, lethal});
+  }
   const msg::CostGrid m = convert::toCostGridMsg(grid_cells, config_.placement.cell_size_m, runtime::toTime(stamp_s), "map",
                                                  "appearance", instance_ + ":" + head.name, false, grid_storage_);
   (void)grid_writer_->write(m);

@@ -15,7 +15,11 @@
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
 //   max_pending_frames: 8
 //   lethal_from_geometry: false   flag cells lethal at farsight-geometry's lethal threshold (H)
-//   lethal_from_cost: 255         the threshold otherwise, and until geometry publishes one
+//   lethal_from_cost: 255         the threshold otherwise, and until geometry publishes one;
+//                                 0: never lethal (costs top out at 254)
+//   max_near_false_alarm_pct: 35  withhold a frame's CostGrid when its predictions call this share
+//                                 of its own traversable near-range labels not traversable (100: never)
+//   near_min_pixels: 1000         traversable labelled pixels a frame needs for that test
 #include <map>
 #include <memory>
 #include <optional>
@@ -49,6 +53,20 @@ struct AppearanceServiceConfig {
   // robot reaches the goal.
   bool lethal_from_geometry = false;
   int lethal_from_cost = grid::kCostLethal;
+  // The far field is trusted only while the near field agrees. After the
+  // learner has learnt a frame, its predictions on that frame's near-range
+  // pixels that stereo labelled traversable are checked: when more than
+  // this share [%] of them is called not traversable, the frame's CostGrid
+  // is not published, and the map keeps what it had. A learner that cannot
+  // tell its own labelled surroundings apart - untrained at the start, or
+  // poisoned by a colour that is both (grass over open_field's ditch) -
+  // calls the whole image not traversable, and shadow trimming then places
+  // that as a disk of high cost out to the ranged points' 20 m round the
+  // robot (sim-test, session 6). Missed near obstacles do not count: a few
+  // hundred pixels of a bale at the image's edge are missed in normal
+  // running, and they do not wall the robot in.
+  double max_near_false_alarm_pct = 35.0;
+  int near_min_pixels = 1000;
 
   void read(const runtime::ConfigReader& reader);
 };
@@ -80,6 +98,9 @@ class AppearanceService final : public runtime::Service {
   HeadInput& input(double stamp_s, const std::string& head);
   void tryProcess();
   void processHead(Head& head, HeadInput& in, double stamp_s);
+  // Whether this frame's predictions agree enough with its near-range labels
+  // to publish them (max_near_error_pct); counts and logs changes.
+  bool farFieldTrusted(const AppearanceFrame& frame, const cv::Mat& cost, const std::string& head);
 
   AppearanceServiceConfig config_;
   std::unique_ptr<AppearanceLearner> learner_;
@@ -88,6 +109,8 @@ class AppearanceService final : public runtime::Service {
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::LethalThreshold>> threshold_reader_;
   double lethal_threshold_ = grid::kCostLethal;  // grid cells at or above it are flagged lethal
+  bool withholding_ = false;                     // the last frame's CostGrid was withheld (logged on change)
+  std::uint64_t frames_withheld_ = 0, frames_published_ = 0;
   std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
   convert::CostGridStorage grid_storage_;  // reused per frame

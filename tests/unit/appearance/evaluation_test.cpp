@@ -65,6 +65,42 @@ TEST(BandedScore, MismatchedInputsAreErrors) {
   EXPECT_FALSE(score.add(cv::Mat(2, 2, CV_8UC1), cv::Mat(2, 2, CV_32FC1), cv::Mat(2, 2, CV_16UC1)).ok());
 }
 
+// The appearance service's far-field gate: a frame's predictions scored
+// against its own near-range label costs (0 = unlabelled, >= 128 obstacle).
+TEST(NearRangeAgreement, CountsEachClassOfLabelledPixels) {
+  // 300 free labels (cost 30): 90 predicted high, 10 unpredicted; 50
+  // obstacle labels (cost 255): 5 predicted low; one unlabelled pixel
+  // predicted high counts nowhere.
+  cv::Mat labels(1, 351, CV_8UC1, cv::Scalar(0)), pred(1, 351, CV_8UC1, cv::Scalar(200));
+  for (int c = 0; c < 300; ++c) {
+    labels.at<std::uint8_t>(0, c) = 30;
+    pred.at<std::uint8_t>(0, c) = c < 90 ? 200 : (c < 100 ? 0 : 40);
+  }
+  for (int c = 300; c < 350; ++c) {
+    labels.at<std::uint8_t>(0, c) = 255;
+    pred.at<std::uint8_t>(0, c) = c < 305 ? 60 : 250;
+  }
+  auto near = scoreAgainstLabels(labels, pred);
+  ASSERT_TRUE(near.ok()) << near.error().message;
+  EXPECT_EQ(near->traversable, 300);
+  EXPECT_EQ(near->traversable_predicted, 290);
+  EXPECT_EQ(near->traversable_wrong, 90);
+  EXPECT_EQ(near->obstacle, 50);
+  EXPECT_EQ(near->obstacle_wrong, 5);
+  EXPECT_EQ(near->obstacle_predicted, 50);
+  EXPECT_NEAR(near->traversableError(), 90.0 / 290.0, 1e-12);
+  EXPECT_NEAR(near->obstacleError(), 5.0 / 50.0, 1e-12);
+}
+
+TEST(NearRangeAgreement, AnUntrainedLearnerThatCallsEverythingHighIsFarOff) {
+  cv::Mat labels(4, 100, CV_8UC1, cv::Scalar(25)), pred(4, 100, CV_8UC1, cv::Scalar(180));
+  auto near = scoreAgainstLabels(labels, pred);
+  ASSERT_TRUE(near.ok());
+  EXPECT_DOUBLE_EQ(near->traversableError(), 1.0);
+  EXPECT_FALSE(scoreAgainstLabels(labels, cv::Mat(4, 99, CV_8UC1)).ok());
+  EXPECT_FALSE(scoreAgainstLabels(cv::Mat(4, 100, CV_16UC1), pred).ok());
+}
+
 TEST(Bands, ParseAndPrint) {
   auto bands = parseBands("20-30,30-45,45-70");
   ASSERT_TRUE(bands.ok());
