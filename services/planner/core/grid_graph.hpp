@@ -45,6 +45,9 @@ struct CostModel {
   // Nav2 cost assumed for unknown (255) cells; >= blocked_cost blocks them.
   // 8: unknown ground costs 1.6x free (1 + 20 * 8 / 252), optimistic, as it
   // was at w = 3 with 50; dearer unknown keeps the robot on what it has seen.
+  // Known traversable ground (H's low class) is free (common/grid/cost.hpp),
+  // so a route over ground the robot has seen or predicted traversable is
+  // preferred to the same length of unknown.
   std::uint8_t unknown_cost = 8;
   std::uint8_t blocked_cost = grid::kNav2Inscribed;  // 253: inscribed and lethal cells are obstacles
   // Errors name the field: w negative, not finite or above 1000; blocked_cost 0 (nothing passable).
