@@ -26,7 +26,7 @@ inline constexpr std::uint8_t kNav2Unknown = 255;
 
 // The wire scales start at H's low class: a cell of cost kCostLow or less is
 // free (Nav2 0, occupancy 0), and (kCostLow, kCostLethal) scales linearly
-// onto the rest (Nav2 1..252, occupancy 1..99). Free ground that is known
+// onto the rest (up to Nav2 252, occupancy 99). Free ground that is known
 // must be no dearer to a planner than ground it has never seen: when 25 went
 // out as Nav2 25 (m = 3.0 at w = 20) and unknown cells as 8 (m = 1.6), a
 // cell the appearance layer called traversable at 30 m repelled the planner
