@@ -154,25 +154,25 @@ void AppearanceService::tryProcess() {
   }
 }
 
-bool AppearanceService::farFieldTrusted(const AppearanceFrame& frame, const cv::Mat& cost, const std::string& head) {
+bool AppearanceService::farFieldTrusted(Head& head, const AppearanceFrame& frame, const cv::Mat& cost) {
   auto near = scoreAgainstLabels(frame.label_cost, cost);
   if (!near) throw std::runtime_error(near.error().message);
   const double false_alarm_pct = 100.0 * near->traversableError();
   // Too few traversable labels (or none predicted): no evidence, publish.
   const bool withhold = near->traversable_predicted >= config_.near_min_pixels &&
                         false_alarm_pct > config_.max_near_false_alarm_pct;
-  if (withhold != withholding_) {
+  if (withhold != head.withholding) {
     if (withhold) {
       spdlog::info("withholding the far field: head {} calls {:.0f} % of {} near pixels stereo found traversable "
                    "not traversable (> {:.0f} %)",
-                   head, false_alarm_pct, near->traversable_predicted, config_.max_near_false_alarm_pct);
+                   head.name, false_alarm_pct, near->traversable_predicted, config_.max_near_false_alarm_pct);
     } else {
       spdlog::info("publishing the far field again: head {} calls {:.0f} % of {} traversable near pixels not traversable "
                    "({} frames withheld, {} published so far)",
-                   head, std::isnan(false_alarm_pct) ? 0.0 : false_alarm_pct, near->traversable_predicted, frames_withheld_,
+                   head.name, std::isnan(false_alarm_pct) ? 0.0 : false_alarm_pct, near->traversable_predicted, frames_withheld_,
                    frames_published_);
     }
-    withholding_ = withhold;
+    head.withholding = withhold;
   }
   ++(withhold ? frames_withheld_ : frames_published_);
   return !withhold;
@@ -249,7 +249,7 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   // A withheld frame still gets its CostGrid, empty: lock-step consumers
   // (the map's frame_sources) count one grid per head frame.
   std::vector<CostCell> placed_cells;
-  if (farFieldTrusted(frame, cost, head.name)) {
+  if (farFieldTrusted(head, frame, cost)) {
     auto placed = rasteriseCosts(frame, cost, config_.placement);
     if (!placed) throw std::runtime_error(placed.error().message);
     placed_cells = std::move(*placed);
@@ -260,8 +260,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
     const bool lethal = lethal_threshold_ > 0.0 && c.cost >= lethal_threshold_;
     // Cost 255 is lethal on H's scale wherever it is read (the map does): a
     // cell not flagged lethal tops out at 254.
-    const std::uint8_t cost = lethal ? c.cost : std::min<std::uint8_t>(c.cost, grid::kCostLethal - 1);
-    grid_cells.push_back({c.index, cost, 0, lethal});
+    const std::uint8_t published = lethal ? c.cost : std::min<std::uint8_t>(c.cost, grid::kCostLethal - 1);
+    grid_cells.push_back({c.index, published, 0, lethal});
   }
   const msg::CostGrid m = convert::toCostGridMsg(grid_cells, config_.placement.cell_size_m, runtime::toTime(stamp_s), "map",
                                                  "appearance", instance_ + ":" + head.name, false, grid_storage_);

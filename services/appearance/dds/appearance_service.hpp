@@ -92,6 +92,7 @@ class AppearanceService final : public runtime::Service {
     std::unique_ptr<bus::Reader<msg::DisparityImage>> disparity;
     std::unique_ptr<bus::Reader<msg::GroundPlane>> plane;
     std::unique_ptr<bus::Writer<msg::Image>> cost_image;
+    bool withholding = false;  // this head's last CostGrid was withheld (logged on change)
     std::optional<PinholeCamera> camera;
     std::optional<msg::GroundPlane> ground_base;
   };
@@ -100,7 +101,7 @@ class AppearanceService final : public runtime::Service {
   void processHead(Head& head, HeadInput& in, double stamp_s);
   // Whether this frame's predictions agree enough with its near-range labels
   // to publish them (max_near_error_pct); counts and logs changes.
-  bool farFieldTrusted(const AppearanceFrame& frame, const cv::Mat& cost, const std::string& head);
+  bool farFieldTrusted(Head& head, const AppearanceFrame& frame, const cv::Mat& cost);
 
   AppearanceServiceConfig config_;
   std::unique_ptr<AppearanceLearner> learner_;
@@ -109,8 +110,7 @@ class AppearanceService final : public runtime::Service {
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::LethalThreshold>> threshold_reader_;
   double lethal_threshold_ = grid::kCostLethal;  // grid cells at or above it are flagged lethal
-  bool withholding_ = false;                     // the last frame's CostGrid was withheld (logged on change)
-  std::uint64_t frames_withheld_ = 0, frames_published_ = 0;
+  std::uint64_t frames_withheld_ = 0, frames_published_ = 0;  // all heads' CostGrids, for the log
   std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::unique_ptr<bus::Writer<msg::CostGrid>> grid_writer_;
   convert::CostGridStorage grid_storage_;  // reused per frame
