@@ -1,6 +1,8 @@
 #include "services/planner/core/navigator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 
@@ -29,6 +31,7 @@ Status NavigatorConfig::validate() const {
   if (Status s = follower.validate(); !s) return makeError("follower." + s.error().message);
   if (!(pose_timeout_s > 0.0) || !std::isfinite(pose_timeout_s)) return makeError("pose_timeout_s: must be > 0");
   if (!(unknown_margin_m >= 0.0) || !std::isfinite(unknown_margin_m)) return makeError("unknown_margin_m: must be >= 0");
+  if (!(keep_path_margin >= 0.0) || !std::isfinite(keep_path_margin)) return makeError("keep_path_margin: must be >= 0");
   if (!(goal_search_radius_m >= 0.0) || !std::isfinite(goal_search_radius_m)) {
     return makeError("goal_search_radius_m: must be >= 0");
   }
@@ -120,6 +123,7 @@ void Navigator::setGoal(const Eigen::Vector2d& goal_m) {
 
 void Navigator::dropPath(std::string why) {
   follower_.clear();
+  followed_cells_m_.clear();
   no_path_why_ = std::move(why);
 }
 
@@ -153,6 +157,34 @@ std::optional<CellIndex> Navigator::nearestPassable(CellIndex cell, double radiu
     }
   }
   return best;
+}
+
+std::vector<CellIndex> Navigator::followedPathFrom(CellIndex start, CellIndex target) const {
+  const PlanningGrid& grid = planner_->grid();
+  std::vector<CellIndex> cells;
+  cells.reserve(followed_cells_m_.size());
+  for (const Eigen::Vector2d& centre : followed_cells_m_) {
+    const auto cell = grid.cellOf(centre);
+    if (!cell) return {};
+    cells.push_back(*cell);
+  }
+  if (cells.empty() || !(cells.back() == target)) return {};
+  // The nearest cell by Chebyshev distance (the number of steps to it); ties to the earliest.
+  const auto steps = [](CellIndex a, CellIndex b) { return std::max(std::abs(a.ix - b.ix), std::abs(a.iy - b.iy)); };
+  std::size_t nearest = 0;
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    if (steps(cells[i], start) < steps(cells[nearest], start)) nearest = i;
+  }
+  const int join = steps(cells[nearest], start);
+  if (join * grid.resolution() > config_.follower.lookahead_m) return {};
+  std::vector<CellIndex> rest{start};
+  for (CellIndex c = start; !(c == cells[nearest]);) {
+    c.ix += (cells[nearest].ix > c.ix) - (cells[nearest].ix < c.ix);
+    c.iy += (cells[nearest].iy > c.iy) - (cells[nearest].iy < c.iy);
+    rest.push_back(c);
+  }
+  rest.insert(rest.end(), cells.begin() + static_cast<std::ptrdiff_t>(nearest) + 1, cells.end());
+  return rest;
 }
 
 Result<ReplanSummary> Navigator::replan(double now_s) {
@@ -195,8 +227,20 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   if (!plan) return fail(plan.error().message);
 
   ReplanSummary summary;
-  summary.cells = plan->cells.size();
+  summary.optimum_cost = plan->cost;
   summary.cost = plan->cost;
+  if (config_.keep_path_margin > 0.0) {
+    std::vector<CellIndex> kept = followedPathFrom(*start, *target);
+    const GridGraph graph(grid, config_.planner.cost);
+    const Cost kept_units = kept.empty() ? kInfiniteCost : pathCost(graph, kept);
+    if (kept_units != kInfiniteCost &&
+        static_cast<double>(kept_units) <= (1.0 + config_.keep_path_margin) * static_cast<double>(plan->cost_units)) {
+      plan->cells = std::move(kept);
+      summary.cost = graph.toMetres(kept_units);
+      summary.kept_path = true;
+    }
+  }
+  summary.cells = plan->cells.size();
   summary.expansions = plan->expansions;
   summary.changed_cells = pending_changes_;
   summary.start_moved = !(*start == *robot_cell);
@@ -214,6 +258,8 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   else path.push_back(end);
   for (std::size_t i = 1; i < path.size(); ++i) summary.length_m += (path[i] - path[i - 1]).norm();
   follower_.setPath(std::move(path));
+  followed_cells_m_.clear();
+  for (const CellIndex& c : plan->cells) followed_cells_m_.push_back(grid.cellCenter(c));
   return summary;
 }
 

@@ -3,8 +3,10 @@
 // latest cost map, pose and goal; replan() plans from the pose to the goal
 // with the configured PathPlanner on the map inflated for the robot (and
 // grown with unknown cells to a goal beyond it), where D* Lite gets a map of
-// the same geometry as the last one as changed cells only; control() turns
-// the path into a velocity command with the PathFollower. It stops — zero command and a reason — when there is no map,
+// the same geometry as the last one as changed cells only; it keeps the path
+// it follows while that is still nearly the cheapest (keep_path_margin);
+// control() turns the path into a velocity command with the PathFollower.
+// It stops — zero command and a reason — when there is no map,
 // no pose or only a stale one (older than pose_timeout_s), no goal, no path,
 // or the goal is reached.
 //
@@ -48,6 +50,14 @@ struct NavigatorConfig {
   // what was seen to go round an obstacle that spans it (open_field's 40 m
   // ditch: without them, "no path" until the map had grown past its ends).
   double unknown_margin_m = 15.0;
+  // Hysteresis between routes: the path being followed is kept while its
+  // rest, costed on the new map, is at most (1 + keep_path_margin) times the
+  // new least-cost path's cost; 0: always switch to the new optimum. Where
+  // two routes cost about the same (round either end of open_field's ditch,
+  // or along forest_path's trail versus round the wood), each new far-field
+  // view tips the balance, and a robot that always takes the optimum turns
+  // back and forth between them instead of driving either.
+  double keep_path_margin = 0.1;
   std::size_t max_grid_cells = 4'000'000;  // 200 m x 200 m at 0.1 m
   Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
 };
@@ -78,6 +88,8 @@ struct ReplanSummary {
   std::size_t changed_cells = 0;  // cells handed to the planner since the last successful replan
   bool start_moved = false;       // planned from a nearby passable cell instead of the robot's blocked one
   bool goal_moved = false;        // planned to the nearest passable cell of a blocked goal
+  bool kept_path = false;         // the path being followed was kept (keep_path_margin); cost is its cost
+  double optimum_cost = 0.0;      // the least-cost path's cost [m of free travel]
 };
 
 class Navigator {
@@ -113,6 +125,11 @@ class Navigator {
   // The nearest passable cell to `cell` within radius_m (itself if passable).
   std::optional<CellIndex> nearestPassable(CellIndex cell, double radius_m) const;
   Status refreshPlanningGrid();
+  // The rest of the path being followed, from `start` on the current grid:
+  // its cells from the one nearest `start` on, joined to `start` by a line
+  // of neighbouring cells; empty when there is none, its target is not
+  // `target`, or it lies farther than the follower's lookahead from `start`.
+  std::vector<CellIndex> followedPathFrom(CellIndex start, CellIndex target) const;
   Status poseStatus(double now_s) const;
   void dropPath(std::string why);
 
@@ -128,6 +145,9 @@ class Navigator {
   std::optional<Eigen::Vector2d> goal_;
   std::optional<CellIndex> goal_cell_;  // set in the planner (the goal's, or its stand-in's)
   bool goal_moved_ = false;             // the path ends at a stand-in: reaching it is not reaching the goal
+  // The cell centres of the path being followed [m] (centres, not indices:
+  // the planning grid may grow between plans); empty when there is none.
+  std::vector<Eigen::Vector2d> followed_cells_m_;
   bool reached_ = false;
   std::string no_path_why_ = "not planned yet";
 };

@@ -54,6 +54,7 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("start_search_radius_m", n.start_search_radius_m, 0.0, 10.0);
   c.readInRange("goal_search_radius_m", n.goal_search_radius_m, 0.0, 50.0);
   c.readInRange("unknown_margin_m", n.unknown_margin_m, 0.0, 200.0);
+  c.readInRange("keep_path_margin", n.keep_path_margin, 0.0, 10.0);
   c.readInRange("goal_tolerance_m", n.follower.goal_tolerance_m, 0.01, 100.0);
   c.read("extend_to_goal", n.extend_to_goal);
   c.readInRange("goal_margin_m", n.goal_margin_m, 0.0, 100.0);

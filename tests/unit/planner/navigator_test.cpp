@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "services/planner/core/navigator.hpp"
@@ -125,6 +126,76 @@ TEST(Navigator, MapUpdatesOfTheSameGeometryReachThePlannerAsChangedCells) {
   double min_y = 1e9;
   for (const auto& p : nav.path()) min_y = std::min(min_y, p.y());
   EXPECT_LT(min_y, 2.6);
+}
+
+// 20 x 14 m at 0.1 m with a wall at x = 10 m from y = 3 to 11 m: two routes
+// of the same length, through the gap below it and the gap above it.
+PlanningGrid twoGapWorld() {
+  PlanningGrid grid = freeGrid(200, 140);
+  fillRect(grid, 100, 30, 101, 109, grid::kNav2Lethal);
+  return grid;
+}
+
+// Replans twoGapWorld with `toll` (a Nav2 cost) on the 2 m strip across the
+// gap the first plan took; says whether the path still takes that gap.
+struct TollOutcome {
+  bool same_gap = false;
+  ReplanSummary summary;
+};
+TollOutcome replanWithToll(double keep_path_margin, std::uint8_t toll) {
+  NavigatorConfig config;
+  config.unknown_margin_m = 0.0;  // the map's two gaps only
+  config.keep_path_margin = keep_path_margin;
+  Navigator nav = std::move(Navigator::create(config).value());
+  PlanningGrid grid = twoGapWorld();
+  nav.setMap(grid);
+  nav.setPose({2.0, 7.0, 0.0}, 0.0);
+  nav.setGoal({18.0, 7.0});
+  const auto above = [&nav] {
+    double max_y = 0.0;
+    for (const auto& p : nav.path()) max_y = std::max(max_y, p.y());
+    return max_y > 11.0;
+  };
+  EXPECT_TRUE(nav.replan(0.0).ok());
+  const bool first_above = above();
+  if (first_above) fillRect(grid, 90, 110, 110, 139, toll);
+  else fillRect(grid, 90, 0, 110, 29, toll);
+  nav.setMap(grid);
+  nav.setPose({2.3, 7.0, 0.0}, 0.1);  // it has driven a little, off the path's cells
+  auto second = nav.replan(0.1);
+  EXPECT_TRUE(second.ok()) << second.error().message;
+  return {above() == first_above, second.ok() ? *second : ReplanSummary{}};
+}
+
+TEST(Navigator, KeepsItsRouteUntilAnotherIsCheaperByTheMargin) {
+  // A toll of 4 adds about 0.6 m of free travel to a route of about 19 m.
+  const TollOutcome kept = replanWithToll(0.1, 4);
+  EXPECT_TRUE(kept.same_gap);
+  EXPECT_TRUE(kept.summary.kept_path);
+  EXPECT_GT(kept.summary.cost, kept.summary.optimum_cost);
+  EXPECT_LE(kept.summary.cost, 1.1 * kept.summary.optimum_cost);
+  EXPECT_NEAR(kept.summary.length_m, 19.0, 2.0);
+  // Without hysteresis the robot turns to the other gap at once.
+  const TollOutcome switched = replanWithToll(0.0, 4);
+  EXPECT_FALSE(switched.same_gap);
+  EXPECT_FALSE(switched.summary.kept_path);
+  EXPECT_DOUBLE_EQ(switched.summary.cost, switched.summary.optimum_cost);
+  // A toll of 40 (about 6 m more) is beyond the margin: it switches.
+  const TollOutcome dear = replanWithToll(0.1, 40);
+  EXPECT_FALSE(dear.same_gap);
+  EXPECT_FALSE(dear.summary.kept_path);
+  // A blocked route is never kept, however small the margin says the detour is.
+  const TollOutcome blocked = replanWithToll(10.0, grid::kNav2Lethal);
+  EXPECT_FALSE(blocked.same_gap);
+  EXPECT_FALSE(blocked.summary.kept_path);
+}
+
+TEST(Navigator, RejectsANegativeKeepPathMargin) {
+  NavigatorConfig config;
+  config.keep_path_margin = -0.1;
+  auto nav = Navigator::create(config);
+  ASSERT_FALSE(nav.ok());
+  EXPECT_NE(nav.error().message.find("keep_path_margin"), std::string::npos) << nav.error().message;
 }
 
 TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {
