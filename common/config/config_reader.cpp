@@ -127,9 +127,17 @@ void ConfigReader::collectUnknown(const YAML::Node& node, const std::string& pre
     return;
   }
   if (!node.IsMap()) return;
+  std::set<std::string> keys;
   for (const auto& entry : node) {
     const std::string key = entry.first.as<std::string>();
     const std::string full = prefix.empty() ? key : prefix + "." + key;
+    // yaml-cpp reads the first of two equal keys and silently drops the
+    // second, so a config appended to another would lose its overrides.
+    if (!keys.insert(key).second) {
+      out.push_back(full + ": given twice (line " + std::to_string(entry.first.Mark().line + 1) +
+                    "); write each key once");
+      continue;
+    }
     if (!state_->visited.count(full)) {
       out.push_back(full + ": unknown key");
       continue;

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "common/bus/participant.hpp"
 #include "common/bus/reader.hpp"
 #include "common/bus/topics.hpp"
 #include "common/bus/writer.hpp"
+#include "common/config/overlay.hpp"
 #include "common/convert/pose.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/sim/core/scenario.hpp"
@@ -46,34 +48,42 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     if (!config.model_path.empty()) g << "model_path: " << config.model_path << "\n";
     g << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
   }
-  const std::string appearance_yaml = path(config.out_dir, "appearance.yaml");
-  {
-    std::ofstream a(appearance_yaml);
-    a << "# farsight-appearance: its defaults";
-    if (!config.appearance_learner.empty()) a << ", except\nlearner: " << config.appearance_learner;
-    a << "\n" << config.appearance_yaml << "\n";
-  }
-  const std::string map_yaml = path(config.out_dir, "map.yaml");
-  std::ofstream(map_yaml) << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
-                          << "frame_sources: "
-                          << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]"
-                                  : "[geometry:left, geometry:right]")
-                          << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
-  const std::string planner_yaml = path(config.out_dir, "planner.yaml");
-  std::ofstream(planner_yaml) << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
-                              // The planner aims closer than the harness's tolerance: it steers by the
-                              // pose estimate, the harness judges by the truth.
-                              << "goal_tolerance_m: " << config.goal_tolerance_m / 2.0 << "\nplan_on: map_update\n"
-                              << config.planner_yaml << "\n";
+  // The harness's settings with the user's --*-yaml laid over them.
+  const auto write_config = [&config](const std::string& file, const std::string& base, const std::string& extra,
+                                      const std::string& option) -> Result<std::string> {
+    auto text = farsight::config::overlayYaml(base, extra, option);
+    if (!text) return text.error();
+    const std::string file_path = path(config.out_dir, file);
+    std::ofstream(file_path) << *text;
+    return file_path;
+  };
+  std::string appearance_base = "{}";
+  if (!config.appearance_learner.empty()) appearance_base = "learner: " + config.appearance_learner;
+  auto appearance_yaml = write_config("appearance.yaml", appearance_base, config.appearance_yaml, "--appearance-yaml");
+  if (!appearance_yaml) return appearance_yaml.error();
+  std::ostringstream map_base;
+  map_base << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
+           << "frame_sources: "
+           << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]" : "[geometry:left, geometry:right]")
+           << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
+  auto map_yaml = write_config("map.yaml", map_base.str(), config.map_yaml, "--map-yaml");
+  if (!map_yaml) return map_yaml.error();
+  std::ostringstream planner_base;
+  planner_base << "goal: [" << scenario->goal_map.x() << ", " << scenario->goal_map.y() << "]\n"
+               // The planner aims closer than the harness's tolerance: it steers by the
+               // pose estimate, the harness judges by the truth.
+               << "goal_tolerance_m: " << config.goal_tolerance_m / 2.0 << "\nplan_on: map_update\n";
+  auto planner_yaml = write_config("planner.yaml", planner_base.str(), config.planner_yaml, "--planner-yaml");
+  if (!planner_yaml) return planner_yaml.error();
 
   LocalSystem system(config.domain, path(config.out_dir, "logs"));
   system.start("sim", "farsight-sim", {"--config", sim_yaml});
   system.start("stereo-left", "farsight-stereo", {"--head", "left"});
   system.start("stereo-right", "farsight-stereo", {"--head", "right"});
   system.start("geometry", "farsight-geometry", {"--config", geometry_yaml});
-  if (all) system.start("appearance", "farsight-appearance", {"--config", appearance_yaml});
-  system.start("map", "farsight-map", {"--config", map_yaml});
-  system.start("planner", "farsight-planner", {"--config", planner_yaml});
+  if (all) system.start("appearance", "farsight-appearance", {"--config", *appearance_yaml});
+  system.start("map", "farsight-map", {"--config", *map_yaml});
+  system.start("planner", "farsight-planner", {"--config", *planner_yaml});
 
   bus::Participant participant(bus::ParticipantOptions{static_cast<dds_domainid_t>(config.domain), "farsight-sim-test"});
   const bus::QosOptions event{bus::QosProfile::kEvent};

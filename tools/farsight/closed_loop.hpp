@@ -36,8 +36,10 @@ struct ClosedLoopConfig {
   int domain = 0;
   std::string model_path;           // geometry model; empty = the service's default
   std::string appearance_learner;   // farsight-appearance's `learner`; empty = its default
-  std::string appearance_yaml;      // more farsight-appearance config (YAML text), appended
-  std::string planner_yaml;         // more farsight-planner config (YAML text), appended
+  // More config for a service (YAML text), laid over the harness's (config/overlay.hpp).
+  std::string appearance_yaml;
+  std::string map_yaml;
+  std::string planner_yaml;
 };
 
 struct ClosedLoopResult {

@@ -39,6 +39,8 @@ void addSimTestCommand(CLI::App& app) {
   cmd->add_option("--learner", args->config.appearance_learner, "Appearance learner (default: the service's)");
   cmd->add_option("--appearance-yaml", args->config.appearance_yaml,
                   "More farsight-appearance config as YAML, e.g. 'placement: {aggregate: mean}'");
+  cmd->add_option("--map-yaml", args->config.map_yaml,
+                  "More farsight-map config as YAML, e.g. 'snapshots: {interval_s: 5}'");
   cmd->add_option("--planner-yaml", args->config.planner_yaml,
                   "More farsight-planner config as YAML, e.g. 'cost: {weight: 10}'");
   cmd->add_option("-d,--domain", args->domain, "DDS domain id (default: a free one in 200..229)")->check(CLI::Range(0, 232));

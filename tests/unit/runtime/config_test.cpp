@@ -7,9 +7,12 @@
 #include <optional>
 
 #include "common/config/config_reader.hpp"
+#include "common/config/overlay.hpp"
 
 namespace farsight::runtime {
 namespace {
+
+using config::overlayYaml;
 
 struct SgbmConfig {
   int block_size = 5;
@@ -84,6 +87,59 @@ TEST(ConfigReader, EveryMistakeNamesItsKey) {
   EXPECT_NE(m.find("unknown_section: unknown key"), std::string::npos) << m;
   // A value that failed to parse keeps its default.
   EXPECT_EQ(sgbm.block_size, 5);
+}
+
+TEST(ConfigReader, AKeyGivenTwiceIsAnError) {
+  // The second `sgbm` (line 3) would be dropped without a word: yaml-cpp reads the first.
+  auto config = ConfigReader::fromString("sgbm: {block_size: 7}\nother: 1\nsgbm: {block_size: 9, wls: false}\n");
+  ASSERT_TRUE(config.ok());
+  SgbmConfig sgbm;
+  sgbm.read(config->section("sgbm"));
+  int other = 0;
+  config->read("other", other);
+  const Status s = config->finish();
+  ASSERT_FALSE(s.ok());
+  const std::string& m = s.error().message;
+  EXPECT_NE(m.find("sgbm: given twice (line 3)"), std::string::npos) << m;
+  EXPECT_EQ(m.find("unknown key"), std::string::npos) << m;  // not a confusing "sgbm.wls: unknown key"
+}
+
+TEST(OverlayYaml, MergesMappingsAtEveryDepthAndReplacesTheRest) {
+  auto merged = overlayYaml("goal: [1, 2]\nsnapshots: {directory: /a, keep: 3}\nheads: [left, right]\n",
+                            "snapshots: {interval_s: 5}\nheads: [left]\ncost: {weight: 10}\n", "--map-yaml");
+  ASSERT_TRUE(merged.ok()) << merged.error().message;
+  auto config = ConfigReader::fromString(*merged);
+  ASSERT_TRUE(config.ok());
+  std::vector<double> goal;
+  std::vector<std::string> heads;
+  std::string directory;
+  int keep = 0;
+  double interval_s = 0.0, weight = 0.0;
+  config->read("goal", goal);
+  config->read("heads", heads);
+  config->section("snapshots").read("directory", directory);
+  config->section("snapshots").read("keep", keep);
+  config->section("snapshots").read("interval_s", interval_s);
+  config->section("cost").read("weight", weight);
+  EXPECT_TRUE(config->finish().ok()) << config->finish().error().message;  // every key once
+  EXPECT_EQ(goal, (std::vector<double>{1, 2}));
+  EXPECT_EQ(heads, (std::vector<std::string>{"left"}));
+  EXPECT_EQ(directory, "/a");
+  EXPECT_EQ(keep, 3);
+  EXPECT_DOUBLE_EQ(interval_s, 5.0);
+  EXPECT_DOUBLE_EQ(weight, 10.0);
+}
+
+TEST(OverlayYaml, EmptyExtraKeepsTheBaseAndBadExtraNamesItsOrigin) {
+  auto same = overlayYaml("a: 1\n", "", "--planner-yaml");
+  ASSERT_TRUE(same.ok());
+  EXPECT_EQ(*same, "a: 1\n");
+  auto invalid = overlayYaml("a: 1\n", "cost: {weight: 10", "--planner-yaml");
+  ASSERT_FALSE(invalid.ok());
+  EXPECT_NE(invalid.error().message.find("--planner-yaml: invalid YAML"), std::string::npos) << invalid.error().message;
+  auto list = overlayYaml("a: 1\n", "[1, 2]", "--planner-yaml");
+  ASSERT_FALSE(list.ok());
+  EXPECT_NE(list.error().message.find("--planner-yaml: must be a mapping"), std::string::npos) << list.error().message;
 }
 
 TEST(ConfigReader, ValidationFailuresNameTheKey) {
