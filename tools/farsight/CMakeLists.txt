@@ -6,6 +6,12 @@ farsight_add_library(sim_test_scoring
   PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid farsight::planner_core
   PRIVATE_DEPS opencv_imgcodecs)
 
+# farsight::map_plan_check - planning on a saved map as farsight-planner
+# would, and what walls the start in when it cannot (`farsight map plan`).
+farsight_add_library(map_plan_check
+  SOURCES plan_on_map.cpp
+  PUBLIC_DEPS farsight::map_core farsight::planner_core)
+
 farsight_add_executable(farsight
   SOURCES
     main.cpp
@@ -21,7 +27,7 @@ farsight_add_executable(farsight
     appearance_sim_frames.cpp
     local_system.cpp
   DEPS farsight::runtime farsight::sim_test_scoring farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
-    farsight::map_core farsight::appearance_core opencv_imgcodecs opencv_imgproc)
+    farsight::map_core farsight::appearance_core farsight::map_plan_check farsight::planner_dds opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
 add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-appearance farsight-map

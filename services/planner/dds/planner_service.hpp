@@ -47,7 +47,8 @@ struct PlannerServiceConfig {
 
   // Keys: algorithm (astar | dstar_lite), plan_on (timer | map_update),
   // replan_rate_hz, control_rate_hz, pose_timeout_s, start_search_radius_m,
-  // goal ([x, y]; or goal_x and goal_y), goal_tolerance_m,
+  // goal_search_radius_m, unknown_margin_m, keep_path_margin, extend_to_goal,
+  // goal_margin_m, goal ([x, y]; or goal_x and goal_y), goal_tolerance_m,
   // cost.{weight, unknown_cost, blocked_cost}, inflation.{radius_m, falloff_m},
   // follower.{lookahead_m, max_linear_mps, min_linear_mps, max_angular_rps,
   // turn_in_place_rad, turn_gain, slow_down_m}.

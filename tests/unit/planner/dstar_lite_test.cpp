@@ -168,6 +168,64 @@ TEST_P(DStarLiteSweep, CostEqualsAStarAfterEveryMoveAndChange) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, DStarLiteSweep, ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u));
 
+// What the map does to the planner in the closed loop: whole disks of cells
+// (an appearance view, up to 20 m across) turn high-cost or lethal, and back,
+// between moves of tens of cells; at times no way is left. After each
+// change, D* Lite's answer (path or no path, and its cost) is A*'s.
+class DStarLiteDiskSweep : public ::testing::TestWithParam<std::uint32_t> {};
+
+TEST_P(DStarLiteDiskSweep, AgreesWithAStarWhenWholeDisksChange) {
+  const std::uint32_t seed = GetParam();
+  PlanningGrid grid = test::randomGrid(160, 120, seed, 40);
+  const CostModel model{};
+  const CellIndex goal{157, 117};
+  DStarLitePlanner planner(model);
+  planner.setGrid(grid);
+  planner.setGoal(goal);
+  CellIndex start{1, 1};
+  std::mt19937 rng(seed * 104729u);
+  std::uniform_int_distribution<int> px(0, 159), py(0, 119), radius(3, 40), kind(0, 3), step(1, 15);
+  int no_path_rounds = 0;
+  for (int round = 0; round < 40; ++round) {
+    auto plan = planner.plan(start);
+    AStarPlanner reference(model);
+    reference.setGrid(grid);
+    reference.setGoal(goal);
+    auto expected = reference.plan(start);
+    ASSERT_EQ(plan.ok(), expected.ok()) << "seed " << seed << " round " << round << ": "
+                                        << (plan.ok() ? expected.error().message : plan.error().message);
+    if (plan.ok()) {
+      expectValidPath(*plan, grid, start, goal, model);
+      ASSERT_EQ(plan->cost_units, expected->cost_units) << "seed " << seed << " round " << round;
+      start = plan->cells.at(std::min<std::size_t>(plan->cells.size() - 1, static_cast<std::size_t>(step(rng))));
+      if (start == goal) break;
+    } else {
+      ++no_path_rounds;
+    }
+    // A disk near the path (or anywhere) turns lethal, high, free or back to the field.
+    const CellIndex centre = plan.ok() && round % 2 == 0
+                                 ? plan->cells.at(std::min<std::size_t>(plan->cells.size() - 1, 30))
+                                 : CellIndex{px(rng), py(rng)};
+    const int r = radius(rng), k = kind(rng);
+    std::vector<CellChange> changes;
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const CellIndex c{centre.ix + dx, centre.iy + dy};
+        if (dx * dx + dy * dy > r * r || !grid.contains(c) || c == start || c == goal) continue;
+        const std::uint8_t v = k == 0 ? grid::kNav2Lethal : k == 1 ? std::uint8_t{200} : k == 2 ? std::uint8_t{0}
+                                                                                        : std::uint8_t{(dx + dy) & 0x7f};
+        if (grid.cost(c) == v) continue;
+        grid.setCost(c, v);
+        changes.push_back({c, v});
+      }
+    }
+    ASSERT_TRUE(planner.updateCells(changes).ok());
+  }
+  RecordProperty("no_path_rounds", no_path_rounds);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, DStarLiteDiskSweep, ::testing::Values(11u, 12u, 13u, 14u, 15u, 16u, 17u, 18u, 19u, 20u));
+
 TEST(DStarLite, ReportsNoPathAndRecoversWhenTheWayReopens) {
   PlanningGrid grid = freeGrid(30, 20);
   fillRect(grid, 15, 0, 15, 19, grid::kNav2Lethal);

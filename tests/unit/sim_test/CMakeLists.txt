@@ -4,3 +4,10 @@ farsight_add_test(sim_test_scoring_test
   DEPS farsight::sim_test_scoring farsight::convert
   LABELS unit
   TIMEOUT 60)
+
+# Planning on a saved map, and what walls the start in.
+farsight_add_test(map_plan_check_test
+  SOURCES plan_on_map_test.cpp
+  DEPS farsight::map_plan_check
+  LABELS unit
+  TIMEOUT 60)
