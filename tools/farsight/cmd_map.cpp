@@ -104,11 +104,13 @@ void addMapCommands(CLI::App& app) {
     if (!report) fail(report.error().message);
     std::printf("planned=%d\n", report->planned ? 1 : 0);
     if (report->planned) {
-      std::printf("length_m=%.2f\ncost=%.2f\n", report->summary.length_m, report->summary.cost);
-      return;
+      std::printf("escaped=%d\nlength_m=%.2f\ncost=%.2f\n", report->summary.escaped ? 1 : 0, report->summary.length_m,
+                  report->summary.cost);
+      if (!report->summary.escaped) return;
+    } else {
+      std::printf("why=\"%s\"\n", report->why.c_str());
     }
-    std::printf("why=\"%s\"\nreachable_cells=%zu\nboundary_cells=%zu\n", report->why.c_str(), report->reachable_cells,
-                report->boundary_cells);
+    std::printf("reachable_cells=%zu\nboundary_cells=%zu\n", report->reachable_cells, report->boundary_cells);
     for (std::size_t i = 0; i < report->boundary_lethal.size(); ++i) {
       const char* name = sourceName(static_cast<map::CellSource>(i));
       std::printf("boundary_lethal_%s=%zu\nboundary_inflated_%s=%zu\n", name, report->boundary_lethal[i], name,

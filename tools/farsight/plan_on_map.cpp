@@ -70,9 +70,10 @@ Result<MapPlanReport> planOnMap(const map::LayeredMap& map, const Eigen::Vector2
   if (summary) {
     report.planned = true;
     report.summary = *summary;
-    return report;
+    if (!summary->escaped) return report;
+  } else {
+    report.why = summary.error().message;
   }
-  report.why = summary.error().message;
 
   // What the start can reach on the grid the planner searched.
   const PlanningGrid& planned = nav->plannedGrid();

@@ -28,7 +28,8 @@ struct MapPlanReport {
   bool planned = false;
   std::string why;               // the planner's error when not planned
   planner::ReplanSummary summary;  // when planned
-  // When not planned: passable cells reachable from the start (its
+  // When not planned, or planned only by escaping through the pocket's wall
+  // (summary.escaped): passable cells reachable from the start (its
   // stand-in's, if the start is blocked), and the blocked cells next to them.
   std::size_t reachable_cells = 0;
   std::size_t boundary_cells = 0;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "services/planner/core/astar_planner.hpp"
+
 namespace farsight::planner {
 namespace {
 
@@ -32,6 +34,7 @@ Status NavigatorConfig::validate() const {
   if (!(pose_timeout_s > 0.0) || !std::isfinite(pose_timeout_s)) return makeError("pose_timeout_s: must be > 0");
   if (!(unknown_margin_m >= 0.0) || !std::isfinite(unknown_margin_m)) return makeError("unknown_margin_m: must be >= 0");
   if (!(keep_path_margin >= 0.0) || !std::isfinite(keep_path_margin)) return makeError("keep_path_margin: must be >= 0");
+  if (!(escape_radius_m >= 0.0) || !std::isfinite(escape_radius_m)) return makeError("escape_radius_m: must be >= 0");
   if (!(goal_search_radius_m >= 0.0) || !std::isfinite(goal_search_radius_m)) {
     return makeError("goal_search_radius_m: must be >= 0");
   }
@@ -187,6 +190,24 @@ std::vector<CellIndex> Navigator::followedPathFrom(CellIndex start, CellIndex ta
   return rest;
 }
 
+Result<Plan> Navigator::planEscape(CellIndex from, CellIndex target) const {
+  PlanningGrid grid = planner_->grid();
+  const GridGraph graph(grid, config_.planner.cost);
+  const int reach = static_cast<int>(std::floor(config_.escape_radius_m / grid.resolution() + 1e-9));
+  constexpr std::uint8_t kDearestFree = grid::kNav2Inscribed - 1;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const CellIndex c{from.ix + dx, from.iy + dy};
+      if (dx * dx + dy * dy > reach * reach || !grid.contains(c) || !graph.blocked(c)) continue;
+      grid.setCost(c, kDearestFree);
+    }
+  }
+  AStarPlanner escape(config_.planner.cost);
+  escape.setGrid(std::move(grid));
+  escape.setGoal(target);
+  return escape.plan(from);
+}
+
 Result<ReplanSummary> Navigator::replan(double now_s) {
   auto fail = [this](std::string why) -> Result<ReplanSummary> {
     dropPath(why);
@@ -217,19 +238,27 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
     goal_cell_ = target;
   }
   goal_moved_ = !(*target == *goal_cell);
-  const auto start = nearestPassable(*robot_cell, config_.start_search_radius_m);
-  if (!start) {
-    return fail("robot at " + formatPoint(robot_m) + " is in a blocked cell with no passable cell within " +
-                std::to_string(config_.start_search_radius_m) + " m");
+  auto start = nearestPassable(*robot_cell, config_.start_search_radius_m);
+  Result<Plan> plan = start ? planner_->plan(*start)
+                            : Result<Plan>(makeError("robot at " + formatPoint(robot_m) +
+                                                     " is in a blocked cell with no passable cell within " +
+                                                     std::to_string(config_.start_search_radius_m) + " m"));
+  bool escaped = false;
+  if (!plan && config_.escape_radius_m > 0.0) {
+    auto escape = planEscape(*robot_cell, *target);
+    if (escape) {
+      plan = std::move(escape);
+      start = robot_cell;
+      escaped = true;
+    }
   }
-
-  auto plan = planner_->plan(*start);
   if (!plan) return fail(plan.error().message);
 
   ReplanSummary summary;
+  summary.escaped = escaped;
   summary.optimum_cost = plan->cost;
   summary.cost = plan->cost;
-  if (config_.keep_path_margin > 0.0) {
+  if (config_.keep_path_margin > 0.0 && !escaped) {
     std::vector<CellIndex> kept = followedPathFrom(*start, *target);
     const GridGraph graph(grid, config_.planner.cost);
     const Cost kept_units = kept.empty() ? kInfiniteCost : pathCost(graph, kept);

@@ -58,6 +58,17 @@ struct NavigatorConfig {
   // view tips the balance, and a robot that always takes the optimum turns
   // back and forth between them instead of driving either.
   double keep_path_margin = 0.1;
+  // Escape from a pocket: when no path leaves the robot's region, plan once
+  // more with the blocked cells within escape_radius_m of the robot made
+  // passable at the dearest free cost (252), so that it drives out through
+  // the thinnest, cheapest part of the wall (Nav2's recovery clears the
+  // costmap round the robot for the same reason). Walls farther away still
+  // block. What walls a robot in within a metre or two is, in the closed
+  // loop, cells it saw wrongly while turning on the spot (open_field's
+  // ditch: 2-8 m^2 pockets, the robot stood for up to 110 s); a real
+  // obstacle that close is one the robot would have had to drive through to
+  // get there. 0: never.
+  double escape_radius_m = 1.5;
   std::size_t max_grid_cells = 4'000'000;  // 200 m x 200 m at 0.1 m
   Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
 };
@@ -89,6 +100,7 @@ struct ReplanSummary {
   bool start_moved = false;       // planned from a nearby passable cell instead of the robot's blocked one
   bool goal_moved = false;        // planned to the nearest passable cell of a blocked goal
   bool kept_path = false;         // the path being followed was kept (keep_path_margin); cost is its cost
+  bool escaped = false;           // no path left the robot's pocket: planned through its wall (escape_radius_m)
   double optimum_cost = 0.0;      // the least-cost path's cost [m of free travel]
 };
 
@@ -130,6 +142,9 @@ class Navigator {
   // of neighbouring cells; empty when there is none, its target is not
   // `target`, or it lies farther than the follower's lookahead from `start`.
   std::vector<CellIndex> followedPathFrom(CellIndex start, CellIndex target) const;
+  // A* from `from` to `target` on the planning grid with the blocked cells
+  // within escape_radius_m of `from` made passable (cost 252).
+  Result<Plan> planEscape(CellIndex from, CellIndex target) const;
   Status poseStatus(double now_s) const;
   void dropPath(std::string why);
 

@@ -55,6 +55,7 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("goal_search_radius_m", n.goal_search_radius_m, 0.0, 50.0);
   c.readInRange("unknown_margin_m", n.unknown_margin_m, 0.0, 200.0);
   c.readInRange("keep_path_margin", n.keep_path_margin, 0.0, 10.0);
+  c.readInRange("escape_radius_m", n.escape_radius_m, 0.0, 10.0);
   c.readInRange("goal_tolerance_m", n.follower.goal_tolerance_m, 0.01, 100.0);
   c.read("extend_to_goal", n.extend_to_goal);
   c.readInRange("goal_margin_m", n.goal_margin_m, 0.0, 100.0);
@@ -206,6 +207,15 @@ void PlannerService::replan(double now_s, msg::Time plan_stamp) {
                      summary->goal_moved ? " (to the nearest free cell: the goal's is blocked)" : "");
       }
       last_replan_error_.clear();
+      if (summary->escaped != escaping_) {
+        if (summary->escaped) {
+          spdlog::warn("walled in: no path leaves the robot's pocket; driving out through the blocked cells within "
+                       "{} m (escape_radius_m)", config_.navigator.escape_radius_m);
+        } else {
+          spdlog::info("out of the pocket: planning on the map as it is again");
+        }
+        escaping_ = summary->escaped;
+      }
     }
   }
   const std::string frame = frame_.empty() ? "map" : frame_;

@@ -47,7 +47,7 @@ struct PlannerServiceConfig {
 
   // Keys: algorithm (astar | dstar_lite), plan_on (timer | map_update),
   // replan_rate_hz, control_rate_hz, pose_timeout_s, start_search_radius_m,
-  // goal_search_radius_m, unknown_margin_m, keep_path_margin, extend_to_goal,
+  // goal_search_radius_m, unknown_margin_m, keep_path_margin, escape_radius_m, extend_to_goal,
   // goal_margin_m, goal ([x, y]; or goal_x and goal_y), goal_tolerance_m,
   // cost.{weight, unknown_cost, blocked_cost}, inflation.{radius_m, falloff_m},
   // follower.{lookahead_m, max_linear_mps, min_linear_mps, max_angular_rps,
@@ -76,6 +76,7 @@ class PlannerService : public runtime::Service {
   std::string frame_;        // the costmap's frame; pose and goal must share it
   msg::Time pose_stamp_{};   // stamp of the latest pose, for the plan's header in timer mode
   std::optional<NavStatus> reported_status_;
+  bool escaping_ = false;    // the last plan escaped from a pocket (logged on change)
   std::string last_replan_error_ = "not planned yet";  // the first success is logged
   PathStorage path_storage_;
 

@@ -190,12 +190,71 @@ TEST(Navigator, KeepsItsRouteUntilAnotherIsCheaperByTheMargin) {
   EXPECT_FALSE(blocked.summary.kept_path);
 }
 
-TEST(Navigator, RejectsANegativeKeepPathMargin) {
+// A ring of lethal cells of `radius_m` (0.1 m thick) round (5, 5) m in a free 20 x 10 m map.
+PlanningGrid ringWorld(double radius_m) {
+  PlanningGrid grid = freeGrid(200, 100);
+  for (int iy = 0; iy < 100; ++iy) {
+    for (int ix = 0; ix < 200; ++ix) {
+      const double r = std::hypot((ix + 0.5) * 0.1 - 5.0, (iy + 0.5) * 0.1 - 5.0);
+      if (std::abs(r - radius_m) < 0.05) grid.setCost({ix, iy}, grid::kNav2Lethal);
+    }
+  }
+  return grid;
+}
+
+Result<ReplanSummary> planOutOfRing(double radius_m, double escape_radius_m) {
+  NavigatorConfig config;
+  config.unknown_margin_m = 0.0;
+  config.escape_radius_m = escape_radius_m;
+  Navigator nav = std::move(Navigator::create(config).value());
+  nav.setMap(ringWorld(radius_m));
+  nav.setPose({5.0, 5.0, 0.0}, 0.0);
+  nav.setGoal({18.0, 5.0});
+  return nav.replan(0.0);
+}
+
+TEST(Navigator, EscapesFromAPocketThroughItsWallOnlyWhenTheWallIsClose) {
+  // Walled in at 1 m (inflated to 1.45 m): out through the wall towards the goal.
+  auto close = planOutOfRing(1.0, 1.5);
+  ASSERT_TRUE(close.ok()) << close.error().message;
+  EXPECT_TRUE(close->escaped);
+  EXPECT_NEAR(close->length_m, 13.0, 0.2);  // straight to the goal
+  // Without the escape, or with the wall beyond the radius: no path.
+  auto none = planOutOfRing(1.0, 0.0);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("no path"), std::string::npos) << none.error().message;
+  EXPECT_FALSE(planOutOfRing(2.5, 1.5).ok());
+  // An open map needs no escape.
+  auto open = planOutOfRing(30.0, 1.5);
+  ASSERT_TRUE(open.ok());
+  EXPECT_FALSE(open->escaped);
+}
+
+TEST(Navigator, EscapesWhenTheRobotStandsInABlockedCellWithNothingPassableNearIt) {
+  NavigatorConfig config;
+  config.unknown_margin_m = 0.0;
+  Navigator nav = std::move(Navigator::create(config).value());
+  PlanningGrid grid = freeGrid(200, 100);
+  fillRect(grid, 40, 40, 60, 60, grid::kNav2Lethal);  // a 2 m block; the robot in its middle
+  nav.setMap(grid);
+  nav.setPose({5.0, 5.0, 0.0}, 0.0);
+  nav.setGoal({18.0, 5.0});
+  auto escaped = nav.replan(0.0);
+  ASSERT_TRUE(escaped.ok()) << escaped.error().message;
+  EXPECT_TRUE(escaped->escaped);
+  EXPECT_FALSE(escaped->start_moved);
+  EXPECT_DOUBLE_EQ(nav.path().front().x(), 5.0);
+}
+
+TEST(Navigator, RejectsABadKeepPathMarginOrEscapeRadius) {
   NavigatorConfig config;
   config.keep_path_margin = -0.1;
   auto nav = Navigator::create(config);
   ASSERT_FALSE(nav.ok());
   EXPECT_NE(nav.error().message.find("keep_path_margin"), std::string::npos) << nav.error().message;
+  config = {};
+  config.escape_radius_m = std::nan("");
+  EXPECT_NE(Navigator::create(config).error().message.find("escape_radius_m"), std::string::npos);
 }
 
 TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {

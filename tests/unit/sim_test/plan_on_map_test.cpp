@@ -71,9 +71,10 @@ void addRing(map::LayeredMap& layers, bool appearance_arc) {
   layers.update(1.0);
 }
 
-planner::NavigatorConfig mapOnly() {
+planner::NavigatorConfig mapOnly(double escape_radius_m = 0.0) {
   planner::NavigatorConfig config;
   config.unknown_margin_m = 0.0;
+  config.escape_radius_m = escape_radius_m;
   return config;
 }
 
@@ -105,6 +106,17 @@ TEST(PlanOnMap, NamesTheLayersOfAClosedRing) {
   EXPECT_EQ(report->boundary_cells, stereo + appearance + report->boundary_other +
                                         report->boundary_lethal[static_cast<std::size_t>(map::CellSource::kStereo)] +
                                         report->boundary_lethal[static_cast<std::size_t>(map::CellSource::kAppearance)]);
+}
+
+TEST(PlanOnMap, AnEscapeThroughTheWallStillSaysWhatTheWallIs) {
+  map::LayeredMap layers = openGround();
+  addRing(layers, true);
+  auto report = planOnMap(layers, {5.0, 5.0}, {18.0, 5.0}, mapOnly(3.0));
+  ASSERT_TRUE(report.ok()) << report.error().message;
+  ASSERT_TRUE(report->planned);
+  EXPECT_TRUE(report->summary.escaped);
+  EXPECT_GT(report->boundary_cells, 0u);
+  EXPECT_GT(report->boundary_inflated[static_cast<std::size_t>(map::CellSource::kStereo)], 0u);
 }
 
 TEST(PlanOnMap, AnEmptyMapIsAnError) {
