@@ -73,9 +73,9 @@ class MapProcessTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);  // no snapshots of an earlier run
     std::filesystem::create_directories(dir_);
   }
-  void start() {
+  void start(const std::string& frame_sources = "[\"geometry:left\"]") {
     const std::string config = dir_ + "/map.yaml";
-    std::ofstream(config) << "heads: []\nframe_sources: [\"geometry:left\"]\noctomap_rate_hz: 0\n"
+    std::ofstream(config) << "heads: []\nframe_sources: " << frame_sources << "\noctomap_rate_hz: 0\n"
                           << "snapshots: {directory: " << dir_ << "/snapshots, interval_s: " << kSnapshotIntervalS
                           << ", keep: 3}\nruntime: {health_period_ms: 200}\n";
     map_ = std::make_unique<test::ChildProcess>(test::binaryPath("farsight-map"),
@@ -88,22 +88,28 @@ class MapProcessTest : public ::testing::Test {
   // Sends frame k (stamp k s) and returns the map published for it.
   Grid frame(int k) {
     const double stamp_s = k;
+    Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+    T_map_base.translation().x() = k - 2.0;
+    geometry::CellFeaturesStorage storage;
+    const msg::CellFeatures m = geometry::toMsg(strip(k), kResolutionM, T_map_base, runtime::toTime(stamp_s), "geometry:left", storage);
+    return frameOf(k, T_map_base, {&m});
+  }
+  // Sends the pose and `cells` (in this order) for stamp k s until the map
+  // publishes for it, and returns that map.
+  Grid frameOf(int k, const Eigen::Isometry3d& T_map_base, const std::vector<const msg::CellFeatures*>& cells) {
+    const double stamp_s = k;
     msg::PoseStamped pose{};
     pose.header.stamp = runtime::toTime(stamp_s);
     pose.header.frame_id = bus::borrow(map_frame_);
-    Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
-    T_map_base.translation().x() = k - 2.0;
     pose.pose = convert::toMsg(T_map_base);
     EXPECT_TRUE(pose_.write(pose).ok());
-    geometry::CellFeaturesStorage storage;
-    const msg::CellFeatures m = geometry::toMsg(strip(k), kResolutionM, T_map_base, runtime::toTime(stamp_s), "geometry:left", storage);
     Grid grid;
     // Sent until the map answers: after a SIGKILL the writer may still match the
     // dead reader for a while and the new one miss the first sample. Repeats
     // change nothing (equal confidence, same cost).
     EXPECT_TRUE(test::waitUntil([&] {
       (void)pose_.write(pose);
-      (void)cells_.write(m);
+      for (const msg::CellFeatures* m : cells) (void)cells_.write(*m);
       std::this_thread::sleep_for(milliseconds(50));
       map_reader_.take([&](const msg::OccupancyGrid& g) {
         if (std::abs(runtime::toSeconds(g.header.stamp) - stamp_s) > 1e-6) return;
@@ -138,6 +144,37 @@ class MapProcessTest : public ::testing::Test {
   int starts_ = 0;
   std::unique_ptr<test::ChildProcess> map_;
 };
+
+// Both heads see the same cells with the same confidence, so the stereo
+// layer keeps whichever is applied last: in frame_sources order (right), not
+// in the order the messages arrive, so a stepped run repeats.
+TEST_F(MapProcessTest, AppliesAFramesInputsInFrameSourcesOrderWhateverTheArrivalOrder) {
+  start("[\"geometry:left\", \"geometry:right\"]");
+  const auto cellsOf = [](int k, std::uint8_t cost, bool lethal) {
+    std::vector<geometry::ClassifiedCell> cells = strip(k);
+    for (auto& c : cells) {
+      c.record.confidence = 0.5F;
+      c.cost = cost;
+      c.lethal = lethal;
+      c.activations = lethal ? std::array<float, 4>{0, 0, 0, 1} : std::array<float, 4>{0, 1, 0, 0};
+    }
+    return cells;
+  };
+  const std::int8_t intermediate = grid::toOccupancy(grid::kCostIntermediate, true, false);
+  for (const bool right_first : {true, false}) {
+    const int k = right_first ? 1 : 2;
+    Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+    geometry::CellFeaturesStorage left_storage, right_storage;
+    const msg::CellFeatures left = geometry::toMsg(cellsOf(k, grid::kCostLethal, true), kResolutionM, T_map_base,
+                                                   runtime::toTime(k), "geometry:left", left_storage);
+    const msg::CellFeatures right = geometry::toMsg(cellsOf(k, grid::kCostIntermediate, false), kResolutionM,
+                                                    T_map_base, runtime::toTime(k), "geometry:right", right_storage);
+    const Grid g = right_first ? frameOf(k, T_map_base, {&right, &left}) : frameOf(k, T_map_base, {&left, &right});
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_EQ(g.at(k + 0.1, 0.1 + j * kResolutionM), intermediate) << "right first: " << right_first << ", cell " << j;
+    }
+  }
+}
 
 TEST_F(MapProcessTest, RestoresTheNewestSnapshotAfterSigkill) {
   start();

@@ -135,15 +135,9 @@ void MapService::onCells(const msg::CellFeatures& m) {
     throw std::runtime_error("cells from " + source + " at resolution " + std::to_string(m.resolution_m) +
                              " m, the map's is " + std::to_string(config_.core.layers.resolution_m) + " m");
   }
-  if (config_.uses("stereo")) {
-    auto stats = layers_->addGeometry(toGeometryFrame(m));
-    if (!stats) throw std::runtime_error(stats.error().message);
-    if (stats->rejected > 0) {
-      spdlog::debug("{} cell(s) from {} rejected (non-finite or confidence outside 0-1)", stats->rejected, source);
-    }
-  }
   latest_stamp_s_ = std::max(latest_stamp_s_, stamp_s);
-  frameInput(source, stamp_s);
+  if (config_.uses("stereo")) frameInput(source, stamp_s, toGeometryFrame(m));
+  else frameInput(source, stamp_s);
 }
 
 void MapService::onAppearance(const msg::CostGrid& m) {
@@ -151,17 +145,25 @@ void MapService::onAppearance(const msg::CostGrid& m) {
   const std::string source(bus::view(m.source));
   const bool resolution_ok = std::abs(m.resolution_m - config_.core.layers.resolution_m) <= 1e-6;
   const bool size_ok = m.cost._length == static_cast<std::size_t>(m.width) * m.height && m.flags._length == m.cost._length;
-  if (resolution_ok && size_ok) {
-    auto written = layers_->addAppearance(toPatch(m));
-    if (!written) {
-      frameInput(source, stamp_s);
-      throw std::runtime_error(written.error().message);
-    }
-  }
   latest_stamp_s_ = std::max(latest_stamp_s_, stamp_s);
-  frameInput(source, stamp_s);
+  if (resolution_ok && size_ok) frameInput(source, stamp_s, toPatch(m));
+  else frameInput(source, stamp_s);
   if (!resolution_ok) throw std::runtime_error("appearance grid from " + source + " at another resolution");
   if (!size_ok) throw std::runtime_error("appearance grid from " + source + ": cost/flags sizes do not match width x height");
+}
+
+void MapService::apply(const std::string& source, const LayerInput& input) {
+  if (const auto* frame = std::get_if<GeometryFrame>(&input)) {
+    auto stats = layers_->addGeometry(*frame);
+    if (!stats) {
+      spdlog::warn("cells from {} not applied: {}", source, stats.error().message);
+    } else if (stats->rejected > 0) {
+      spdlog::debug("{} cell(s) from {} rejected (non-finite or confidence outside 0-1)", stats->rejected, source);
+    }
+  } else if (const auto* patch = std::get_if<CostPatch>(&input)) {
+    auto written = layers_->addAppearance(*patch);
+    if (!written) spdlog::warn("appearance grid from {} not applied: {}", source, written.error().message);
+  }
 }
 
 void MapService::onPoints(const std::string& head, const msg::PointCloud2& m) {
@@ -180,15 +182,30 @@ void MapService::onPoints(const std::string& head, const msg::PointCloud2& m) {
   if (!stats) throw std::runtime_error(stats.error().message);
 }
 
-void MapService::frameInput(const std::string& source, double stamp_s) {
-  if (config_.frame_sources.empty()) return;
-  auto& delivered = pending_frames_[stamp_s];
-  delivered.insert(source);
+void MapService::frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input) {
+  if (config_.frame_sources.empty()) {
+    if (input) apply(source, *input);
+    return;
+  }
+  PendingFrame& frame = pending_frames_[stamp_s];
+  frame.delivered.insert(source);
+  if (input) frame.inputs.emplace_back(source, std::move(*input));
   const bool complete = std::all_of(config_.frame_sources.begin(), config_.frame_sources.end(),
-                                    [&](const std::string& s) { return delivered.count(s) > 0; });
+                                    [&](const std::string& s) { return frame.delivered.count(s) > 0; });
   if (!complete) return;
-  // Everything up to this stamp is done (a frame a source never delivered is given up).
-  pending_frames_.erase(pending_frames_.begin(), pending_frames_.upper_bound(stamp_s));
+  // Everything up to this stamp is done (a frame a source never delivered is
+  // given up, but what it did deliver is applied): frame by frame, each
+  // frame's inputs in frame_sources order, whatever order they arrived in.
+  const auto rank = [this](const std::string& s) {
+    return std::find(config_.frame_sources.begin(), config_.frame_sources.end(), s) - config_.frame_sources.begin();
+  };
+  const auto last = pending_frames_.upper_bound(stamp_s);
+  for (auto it = pending_frames_.begin(); it != last; ++it) {
+    auto& inputs = it->second.inputs;
+    std::stable_sort(inputs.begin(), inputs.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+    for (const auto& [from, layer_input] : inputs) apply(from, layer_input);
+  }
+  pending_frames_.erase(pending_frames_.begin(), last);
   publish(stamp_s);
 }
 

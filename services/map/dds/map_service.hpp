@@ -16,7 +16,12 @@
 //   heads: [left, right]         clouds inserted into the OctoMap
 //   layers_enabled: [stereo, appearance]   inputs used (the stereo-only baseline drops appearance)
 //   frame_sources: []            publish once every listed source ("geometry:left", ...)
-//                                delivered a frame's stamp (lock-step runs); empty: at publish_rate_hz
+//                                delivered a frame's stamp (lock-step runs); empty: at publish_rate_hz.
+//                                A frame's inputs are held until then and applied in this
+//                                order, whatever order they arrive in: the stereo layer's
+//                                confidence ties and the appearance layer's overwrites of
+//                                cells both heads see then do not depend on which head's
+//                                message came first, so a stepped run repeats.
 //   publish_rate_hz: 2           costmap / map / tiles rate when frame_sources is empty
 //   octomap_rate_hz: 0.5         rt/octomap_binary rate
 //   window_m: 0                  publish a window this wide around the robot (0: all known cells)
@@ -25,6 +30,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "common/bus/reader.hpp"
@@ -61,7 +68,16 @@ class MapService final : public runtime::Service {
   void onCells(const msg::CellFeatures& m);
   void onAppearance(const msg::CostGrid& m);
   void onPoints(const std::string& head, const msg::PointCloud2& m);
-  void frameInput(const std::string& source, double stamp_s);
+  // A layer's input from one source: geometry cells or an appearance grid.
+  using LayerInput = std::variant<GeometryFrame, CostPatch>;
+  struct PendingFrame {
+    std::set<std::string> delivered;                          // sources, with or without an input
+    std::vector<std::pair<std::string, LayerInput>> inputs;  // in arrival order
+  };
+  // Counts `source` as delivered for stamp_s, with its input if any; applies
+  // it at once without frame_sources, else when the frame is complete.
+  void frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input = std::nullopt);
+  void apply(const std::string& source, const LayerInput& input);  // errors are logged with the source
   void publish(double stamp_s);
   void publishOctomap(double stamp_s);
   void snapshotIfDue(double stamp_s);
@@ -72,7 +88,7 @@ class MapService final : public runtime::Service {
   std::optional<SnapshotStore> snapshots_;
   double latest_stamp_s_ = 0.0;
   Eigen::Vector2d robot_xy_ = Eigen::Vector2d::Zero();
-  std::map<double, std::set<std::string>> pending_frames_;  // stamp -> sources delivered
+  std::map<double, PendingFrame> pending_frames_;  // by stamp
 
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::CostGrid>> appearance_reader_;
