@@ -89,7 +89,6 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   const bus::QosOptions event{bus::QosProfile::kEvent};
   const bus::ReaderOptions deep{bus::QosOptions{bus::QosProfile::kSensor, 64}};
   bus::Reader<msg::SimStep> tick(participant, topics::kSimTick, bus::ReaderOptions{event});
-  bus::Writer<msg::SimStep> step(participant, topics::kSimStep, event);
   bus::Reader<msg::PoseStamped> truth(participant, topics::kGroundTruthPose, deep);
   bus::Reader<msg::BumperEvent> bumper(participant, topics::kBumper, bus::ReaderOptions{event});
   bus::Reader<msg::Path> plan(participant, topics::kPlan, deep);
@@ -100,8 +99,20 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   const bus::ReaderOptions grids{bus::QosOptions{bus::QosProfile::kSensor, 16}};
   bus::Reader<msg::CostGrid> stereo_grid(participant, topics::kGeometryLocalCostmap, grids);
   bus::Reader<msg::CostGrid> appearance_grid(participant, topics::kAppearanceGrid, grids);
-  if (!step.waitForReaders(1, std::chrono::seconds(60)) || !plan.waitForWriters(1, std::chrono::seconds(60))) {
+  // The simulator holds its first frame until the step writer below exists.
+  // Create it only once every service is up, so that frame 0 reaches them
+  // all (a frame lost while they were still starting was answered late, and
+  // the run took another course): each service's writer has matched the
+  // harness, and a moment more lets them discover one another.
+  const auto up = [](auto& reader) { return reader.waitForWriters(1, std::chrono::seconds(60)); };
+  if (!up(tick) || !up(plan) || !up(cmd_vel) || !up(costmap) || !up(stereo_grid) || (all && !up(appearance_grid))) {
     return makeError("the services did not come up within 60 s; see " + system.logDir());
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  bus::Writer<msg::SimStep> step(participant, topics::kSimStep, event);
+  if (!step.waitForReaders(1, std::chrono::seconds(60))) {
+    return makeError("the simulator did not subscribe to " + std::string(topics::kSimStep) + " within 60 s; see " +
+                     system.logDir());
   }
 
   ClosedLoopResult result;

@@ -88,7 +88,7 @@ Status GeometryService::activate(runtime::ServiceContext& context) {
     head->plane_reader = std::make_unique<bus::Reader<msg::GroundPlane>>(p, topics::stereoGroundPlane(name),
                                                                          bus::ReaderOptions{state});
     Head& h = *head;
-    d.subscribe(*h.plane_reader, [&h](const msg::GroundPlane& m) { h.plane = m; });
+    d.subscribe(*h.plane_reader, [this, &h](const msg::GroundPlane& m) { onPlane(h, m); });
     d.subscribe(*h.points, [this, &h](const msg::PointCloud2& m) { onPoints(h, m); });
     heads_.push_back(std::move(head));
   }
@@ -113,16 +113,43 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
   std::size_t skipped = 0;
   auto points = convert::readCloud(cloud, &skipped);
   if (!points) throw std::runtime_error(points.error().message);
-  points_odom_.clear();
+  // An earlier cloud still waiting for its plane goes with the latest one
+  // (what it reports must not cost this cloud).
+  if (head.pending) {
+    try {
+      classifyPending(head);
+    } catch (const std::exception& e) {
+      spdlog::warn("stereo/{}/points: {}", head.name, e.what());
+    }
+  }
+  Head::PendingCloud& pending = head.pending.emplace();
+  pending.stamp = cloud.header.stamp;
+  pending.T_odom_base = *T_odom_base;
+  pending.T_base_camera = *T_base_camera;
+  pending.skipped = skipped;
   const Eigen::Isometry3f T = T_odom_base->cast<float>();
-  for (const auto& q : *points) points_odom_.push_back(T * q.position);
+  pending.points_odom.reserve(points->size());
+  for (const auto& q : *points) pending.points_odom.push_back(T * q.position);
+  if (head.plane && runtime::toSeconds(head.plane->header.stamp) == stamp_s) classifyPending(head);
+}
 
+void GeometryService::onPlane(Head& head, const msg::GroundPlane& plane) {
+  head.plane = plane;
+  if (head.pending && runtime::toSeconds(head.pending->stamp) == runtime::toSeconds(plane.header.stamp)) {
+    classifyPending(head);
+  }
+}
+
+void GeometryService::classifyPending(Head& head) {
+  Head::PendingCloud cloud = std::move(*head.pending);
+  head.pending.reset();
+  const double stamp_s = runtime::toSeconds(cloud.stamp);
   GeometryFrameInput input;
-  input.points_odom = points_odom_;
-  input.T_odom_base = T;
-  input.T_odom_camera = (*T_odom_base * *T_base_camera).cast<float>();
+  input.points_odom = cloud.points_odom;
+  input.T_odom_base = cloud.T_odom_base.cast<float>();
+  input.T_odom_camera = (cloud.T_odom_base * cloud.T_base_camera).cast<float>();
   input.stamp_s = stamp_s;
-  if (head.plane) input.ground_plane_odom = planeInOdom(*head.plane, *T_odom_base);
+  if (head.plane) input.ground_plane_odom = planeInOdom(*head.plane, cloud.T_odom_base);
   if (Status s = processor_->process(input, frame_); !s) throw std::runtime_error(s.error().message);
 
   if (Status s = classifier_->classify(frame_.cells, classes_); !s) throw std::runtime_error("classifier: " + s.error().message);
@@ -137,11 +164,11 @@ void GeometryService::onPoints(Head& head, const msg::PointCloud2& cloud) {
   }
   // One message per head frame, even with no cells: the map counts frames.
   const std::string source = instance_ + ":" + head.name;
-  (void)cells_writer_->write(toMsg(classified_, config_.core.resolution_m, *T_odom_base, cloud.header.stamp,
+  (void)cells_writer_->write(toMsg(classified_, config_.core.resolution_m, cloud.T_odom_base, cloud.stamp,
                                    source, cells_storage_));
-  (void)grid_writer_->write(toCostGrid(classified_, config_.core.resolution_m, cloud.header.stamp, source, grid_storage_));
-  if (skipped > 0 || frame_.counters.non_finite > 0) {
-    throw std::runtime_error(std::to_string(skipped + frame_.counters.non_finite) +
+  (void)grid_writer_->write(toCostGrid(classified_, config_.core.resolution_m, cloud.stamp, source, grid_storage_));
+  if (cloud.skipped > 0 || frame_.counters.non_finite > 0) {
+    throw std::runtime_error(std::to_string(cloud.skipped + frame_.counters.non_finite) +
                              " non-finite point(s) dropped from stereo/" + head.name + "/points");
   }
 }

@@ -50,9 +50,25 @@ class GeometryService final : public runtime::Service {
     std::string optical_frame;
     std::unique_ptr<bus::Reader<msg::PointCloud2>> points;
     std::unique_ptr<bus::Reader<msg::GroundPlane>> plane_reader;
-    std::optional<msg::GroundPlane> plane;
+    std::optional<msg::GroundPlane> plane;  // the latest
+    // A cloud whose frame's plane has not arrived yet (the two topics'
+    // samples may arrive in either order). Classified when that plane
+    // arrives, or, with the latest plane, when the next cloud does: so each
+    // cloud is classified with its own frame's plane whatever the arrival
+    // order, and a stepped run repeats.
+    struct PendingCloud {
+      msg::Time stamp{};
+      Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();
+      Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+      std::vector<Eigen::Vector3f> points_odom;
+      std::size_t skipped = 0;  // non-finite points the reader dropped
+    };
+    std::optional<PendingCloud> pending;
   };
   void onPoints(Head& head, const msg::PointCloud2& cloud);
+  void onPlane(Head& head, const msg::GroundPlane& plane);
+  // Classifies head.pending (with head.plane if any) and publishes its cells.
+  void classifyPending(Head& head);
   void onBumper(const msg::BumperEvent& event);
   void publishThreshold(double stamp_s);
   void persistThreshold() const;
@@ -70,7 +86,6 @@ class GeometryService final : public runtime::Service {
   std::string instance_;
 
   // Per-frame buffers, reused.
-  std::vector<Eigen::Vector3f> points_odom_;
   GeometryFrameOutput frame_;
   std::vector<CellClass> classes_;
   std::vector<ClassifiedCell> classified_;

@@ -162,6 +162,9 @@ void StereoService::processPair(PendingImage left, PendingImage right) {
   const std::string base = "base_link";
   msg::Header camera_header{left.stamp, bus::borrow(left.frame_id)};
   msg::Header base_header{left.stamp, bus::borrow(base)};
+  // The plane before the cloud: farsight-geometry classifies a cloud with
+  // the plane of the same frame, and waits for it otherwise.
+  (void)ground_writer_->write(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
   (void)disparity_writer_->write(toMsg(frame->disparity.disparity_px, *calibration, camera_header));
   toCloud(clouds.in_range_base, base, left.stamp, near_cloud_);
   (void)points_writer_->write(near_cloud_.message());
@@ -169,7 +172,6 @@ void StereoService::processPair(PendingImage left, PendingImage right) {
     toCloud(clouds.full_base, base, left.stamp, full_cloud_);
     (void)points_full_writer_->write(full_cloud_.message());
   }
-  (void)ground_writer_->write(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
 }
 
 }  // namespace farsight::stereo
