@@ -11,6 +11,10 @@
 //   lethal: {initial_threshold, floor, margin, ...}   LethalThresholdConfig
 //   max_pose_gap_s: 0.25          the pose estimate (rt/pose, map) must cover a frame's stamp within this
 // Cells are indexed in `map` (the frame of the pose estimate; see farsight-map).
+// Each cloud is classified with the ground plane of its own frame (same
+// stamp), which farsight-stereo sends just before it; a cloud that arrives
+// first waits for it. A source that sends no planes gets each cloud
+// classified with the last plane when the next cloud arrives: one frame late.
 #include <map>
 #include <memory>
 #include <optional>
