@@ -15,6 +15,10 @@
 namespace farsight::map {
 namespace {
 
+// Frames held at most in lock-step; beyond, the oldest is applied as it is
+// (a frame source that stopped must not make the map hold every input).
+constexpr std::size_t kMaxPendingFrames = 50;
+
 const std::string kMapFrame = "map";
 
 GeometryFrame toGeometryFrame(const msg::CellFeatures& m) {
@@ -190,23 +194,38 @@ void MapService::frameInput(const std::string& source, double stamp_s, std::opti
   PendingFrame& frame = pending_frames_[stamp_s];
   frame.delivered.insert(source);
   if (input) frame.inputs.emplace_back(source, std::move(*input));
+  if (pending_frames_.size() > kMaxPendingFrames) {
+    // A listed source has stopped (or never started): apply what the oldest
+    // frame holds rather than hold every input from now on.
+    auto oldest = pending_frames_.begin();
+    std::vector<std::string> missing;
+    for (const auto& s : config_.frame_sources) {
+      if (oldest->second.delivered.count(s) == 0) missing.push_back(s);
+    }
+    spdlog::warn("frame {:.3f} s never completed (no input from {}); applying what it has", oldest->first,
+                 fmt::join(missing, ", "));
+    applyFrame(oldest->second);
+    pending_frames_.erase(oldest);
+  }
   const bool complete = std::all_of(config_.frame_sources.begin(), config_.frame_sources.end(),
                                     [&](const std::string& s) { return frame.delivered.count(s) > 0; });
   if (!complete) return;
   // Everything up to this stamp is done (a frame a source never delivered is
   // given up, but what it did deliver is applied): frame by frame, each
   // frame's inputs in frame_sources order, whatever order they arrived in.
+  const auto last = pending_frames_.upper_bound(stamp_s);
+  for (auto it = pending_frames_.begin(); it != last; ++it) applyFrame(it->second);
+  pending_frames_.erase(pending_frames_.begin(), last);
+  publish(stamp_s);
+}
+
+void MapService::applyFrame(PendingFrame& frame) {
   const auto rank = [this](const std::string& s) {
     return std::find(config_.frame_sources.begin(), config_.frame_sources.end(), s) - config_.frame_sources.begin();
   };
-  const auto last = pending_frames_.upper_bound(stamp_s);
-  for (auto it = pending_frames_.begin(); it != last; ++it) {
-    auto& inputs = it->second.inputs;
-    std::stable_sort(inputs.begin(), inputs.end(), [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
-    for (const auto& [from, layer_input] : inputs) apply(from, layer_input);
-  }
-  pending_frames_.erase(pending_frames_.begin(), last);
-  publish(stamp_s);
+  std::stable_sort(frame.inputs.begin(), frame.inputs.end(),
+                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
+  for (const auto& [from, layer_input] : frame.inputs) apply(from, layer_input);
 }
 
 void MapService::publish(double stamp_s) {

@@ -78,6 +78,7 @@ class MapService final : public runtime::Service {
   // it at once without frame_sources, else when the frame is complete.
   void frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input = std::nullopt);
   void apply(const std::string& source, const LayerInput& input);  // errors are logged with the source
+  void applyFrame(PendingFrame& frame);                             // its inputs, in frame_sources order
   void publish(double stamp_s);
   void publishOctomap(double stamp_s);
   void snapshotIfDue(double stamp_s);
