@@ -2,6 +2,7 @@
 farsight_add_library(bus
   SOURCES
     dispatcher.cpp
+    domain_lease.cpp
     loan.cpp
     participant.cpp
     qos.cpp

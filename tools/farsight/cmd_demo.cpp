@@ -14,7 +14,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <unistd.h>
 
 #include "services/map/core/map_config.hpp"
 #include "services/map/core/map_export.hpp"
@@ -22,6 +21,7 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/snapshot.hpp"
 #include "tools/farsight/closed_loop.hpp"
+#include "tools/farsight/local_system.hpp"
 #include "tools/farsight/commands.hpp"
 
 namespace farsight::cli {
@@ -48,7 +48,12 @@ int runDemo(const DemoArgs& args) {
   config.scenario = args.scenario;
   config.max_sim_s = args.duration_s;
   config.out_dir = args.out;
-  config.domain = args.domain.value_or(200 + static_cast<int>(getpid() % 30));
+  auto domain = chooseDomain(args.domain);
+  if (!domain) {
+    std::fprintf(stderr, "farsight demo: %s\n", domain.error().message.c_str());
+    return 1;
+  }
+  config.domain = domain->id;
   auto run = runClosedLoop(config);
   if (!run) {
     std::fprintf(stderr, "farsight demo: %s\n", run.error().message.c_str());
@@ -99,7 +104,7 @@ void addDemoCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->scenario, "Bundled scenario name or scenario YAML file")->capture_default_str();
   cmd->add_option("--duration", args->duration_s, "Sim seconds at most")->capture_default_str()->check(CLI::Range(1.0, 3600.0));
   cmd->add_option("--out", args->out, "Report folder")->capture_default_str();
-  cmd->add_option("-d,--domain", args->domain, "DDS domain id (default: a free one in 200..229)")->check(CLI::Range(0, 232));
+  cmd->add_option("-d,--domain", args->domain, kDomainHelp)->check(CLI::Range(0, 232));
   cmd->callback([args] { throw CLI::RuntimeError(runDemo(*args)); });
 }
 

@@ -4,7 +4,6 @@
 // geometry-only baseline the full system is compared against (H §III.E,
 // N Table II).
 
-#include <unistd.h>
 
 #include <cstdio>
 #include <memory>
@@ -13,6 +12,7 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/world.hpp"
 #include "tools/farsight/closed_loop.hpp"
+#include "tools/farsight/local_system.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/truth_route.hpp"
 
@@ -43,11 +43,16 @@ void addSimTestCommand(CLI::App& app) {
                   "More farsight-map config as YAML, e.g. 'snapshots: {interval_s: 5}'");
   cmd->add_option("--planner-yaml", args->config.planner_yaml,
                   "More farsight-planner config as YAML, e.g. 'cost: {weight: 10}'");
-  cmd->add_option("-d,--domain", args->domain, "DDS domain id (default: a free one in 200..229)")->check(CLI::Range(0, 232));
+  cmd->add_option("-d,--domain", args->domain, kDomainHelp)->check(CLI::Range(0, 232));
   cmd->callback([args] {
     ClosedLoopConfig config = args->config;
     config.layers = args->layers == "stereo" ? LayerSet::kStereo : LayerSet::kAll;
-    config.domain = args->domain.value_or(200 + static_cast<int>(getpid() % 30));
+    auto domain = chooseDomain(args->domain);
+    if (!domain) {
+      std::fprintf(stderr, "farsight sim-test: %s\n", domain.error().message.c_str());
+      throw CLI::RuntimeError(1);
+    }
+    config.domain = domain->id;
     int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0;
     double time_sum = 0, length_sum = 0, wall_sum = 0;
     std::optional<double> first_marked;

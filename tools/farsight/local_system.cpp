@@ -14,6 +14,16 @@ std::string ddsConfigUri() {
   return std::string("file://") + FARSIGHT_SOURCE_DIR + "/deploy/dds/loopback.xml";
 }
 
+Result<LocalDomain> chooseDomain(std::optional<int> given) {
+  if (given) return LocalDomain{*given, std::nullopt};
+  auto lease = bus::DomainLease::claim();
+  if (!lease) return lease.error();
+  LocalDomain domain;
+  domain.id = lease->id();
+  domain.lease.emplace(std::move(*lease));
+  return domain;
+}
+
 LocalSystem::LocalSystem(int domain_id, std::string log_dir) : domain_id_(domain_id), log_dir_(std::move(log_dir)) {
   std::filesystem::create_directories(log_dir_);
   bin_dir_ = std::filesystem::canonical("/proc/self/exe").parent_path().string();

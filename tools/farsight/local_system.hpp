@@ -6,9 +6,12 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/bus/domain_lease.hpp"
+#include "common/core/result.hpp"
 #include "common/runtime/child_process.hpp"
 
 namespace farsight::cli {
@@ -39,5 +42,15 @@ class LocalSystem {
 // CYCLONEDDS_URI if set, else the repository's loopback config: a demo on one
 // machine must not reach out to the network.
 std::string ddsConfigUri();
+
+// The domain a local system runs on: the one given, or a free one held by a
+// lease for as long as this lives (bus::DomainLease: a test or another run
+// started beside it never shares it).
+struct LocalDomain {
+  int id = 0;
+  std::optional<bus::DomainLease> lease;
+};
+Result<LocalDomain> chooseDomain(std::optional<int> given);
+inline constexpr const char* kDomainHelp = "DDS domain id (default: a free one in 100..230, held while it runs)";
 
 }  // namespace farsight::cli
