@@ -76,7 +76,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   auto planner_yaml = write_config("planner.yaml", planner_base.str(), config.planner_yaml, "--planner-yaml");
   if (!planner_yaml) return planner_yaml.error();
 
-  LocalSystem system(config.domain, path(config.out_dir, "logs"));
+  LocalSystem system(config.domain, path(config.out_dir, "logs"), config.service_log_level);
   system.start("sim", "farsight-sim", {"--config", sim_yaml});
   system.start("stereo-left", "farsight-stereo", {"--head", "left"});
   system.start("stereo-right", "farsight-stereo", {"--head", "right"});

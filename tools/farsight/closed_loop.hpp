@@ -40,6 +40,7 @@ struct ClosedLoopConfig {
   std::string appearance_yaml;
   std::string map_yaml;
   std::string planner_yaml;
+  std::string service_log_level;    // every service's --log-level; empty: their default (info)
 };
 
 struct ClosedLoopResult {

@@ -43,6 +43,9 @@ void addSimTestCommand(CLI::App& app) {
                   "More farsight-map config as YAML, e.g. 'snapshots: {interval_s: 5}'");
   cmd->add_option("--planner-yaml", args->config.planner_yaml,
                   "More farsight-planner config as YAML, e.g. 'cost: {weight: 10}'");
+  cmd->add_option("--service-log-level", args->config.service_log_level,
+                  "Every service's --log-level (debug: the planner logs each plan, kept or escaped)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   cmd->add_option("-d,--domain", args->domain, kDomainHelp)->check(CLI::Range(0, 232));
   cmd->callback([args] {
     ClosedLoopConfig config = args->config;

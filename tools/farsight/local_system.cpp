@@ -24,7 +24,8 @@ Result<LocalDomain> chooseDomain(std::optional<int> given) {
   return domain;
 }
 
-LocalSystem::LocalSystem(int domain_id, std::string log_dir) : domain_id_(domain_id), log_dir_(std::move(log_dir)) {
+LocalSystem::LocalSystem(int domain_id, std::string log_dir, std::string log_level)
+    : domain_id_(domain_id), log_dir_(std::move(log_dir)), log_level_(std::move(log_level)) {
   std::filesystem::create_directories(log_dir_);
   bin_dir_ = std::filesystem::canonical("/proc/self/exe").parent_path().string();
   setenv("CYCLONEDDS_URI", ddsConfigUri().c_str(), 1);
@@ -34,6 +35,7 @@ LocalSystem::~LocalSystem() { stopAll(); }
 
 void LocalSystem::start(const std::string& name, const std::string& binary, std::vector<std::string> args) {
   args.insert(args.begin(), {"--domain", std::to_string(domain_id_), "--instance", name});
+  if (!log_level_.empty()) args.insert(args.end(), {"--log-level", log_level_});
   processes_.emplace_back(name, std::make_unique<runtime::ChildProcess>(bin_dir_ + "/" + binary, args,
                                                                        std::vector<std::string>{},
                                                                        log_dir_ + "/" + name + ".log"));

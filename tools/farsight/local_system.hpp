@@ -19,7 +19,8 @@ namespace farsight::cli {
 class LocalSystem {
  public:
   // Binaries are looked up next to the running `farsight` executable.
-  LocalSystem(int domain_id, std::string log_dir);
+  // log_level: every service's --log-level ("" = their default, info).
+  LocalSystem(int domain_id, std::string log_dir, std::string log_level = "");
   ~LocalSystem();
 
   // Starts `binary` (e.g. "farsight-stereo") as `name` with `args`; throws
@@ -35,6 +36,7 @@ class LocalSystem {
  private:
   int domain_id_;
   std::string log_dir_;
+  std::string log_level_;
   std::string bin_dir_;
   std::vector<std::pair<std::string, std::unique_ptr<runtime::ChildProcess>>> processes_;
 };

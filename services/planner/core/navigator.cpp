@@ -172,13 +172,28 @@ std::vector<CellIndex> Navigator::followedPathFrom(CellIndex start, CellIndex ta
     cells.push_back(*cell);
   }
   if (cells.empty() || !(cells.back() == target)) return {};
-  // The nearest cell by Chebyshev distance (the number of steps to it); ties to the earliest.
-  const auto steps = [](CellIndex a, CellIndex b) { return std::max(std::abs(a.ix - b.ix), std::abs(a.iy - b.iy)); };
+  // Join at the nearest cell (ties to the farthest along), or at the next
+  // one when the robot is already past it: a join that went back to a cell
+  // behind the robot, as the first cell of a tie does, made the path start
+  // with a step backwards every frame, and the robot crawled (0.4 m/s).
+  const auto d2 = [start](CellIndex c) {
+    const long dx = c.ix - start.ix, dy = c.iy - start.iy;
+    return dx * dx + dy * dy;
+  };
+  // Only near the path's start, where the robot was one plan ago: a path
+  // that comes back past the robot later must not be short-cut.
+  const auto window = std::min(cells.size(), static_cast<std::size_t>(std::ceil(2.0 * config_.follower.lookahead_m /
+                                                                                   grid.resolution())) + 1);
   std::size_t nearest = 0;
-  for (std::size_t i = 1; i < cells.size(); ++i) {
-    if (steps(cells[i], start) < steps(cells[nearest], start)) nearest = i;
+  for (std::size_t i = 1; i < window; ++i) {
+    if (d2(cells[i]) <= d2(cells[nearest])) nearest = i;
   }
-  const int join = steps(cells[nearest], start);
+  if (nearest + 1 < cells.size()) {
+    const long ax = start.ix - cells[nearest].ix, ay = start.iy - cells[nearest].iy;
+    const long bx = cells[nearest + 1].ix - cells[nearest].ix, by = cells[nearest + 1].iy - cells[nearest].iy;
+    if (ax * bx + ay * by > 0) ++nearest;  // past it, towards the next
+  }
+  const int join = std::max(std::abs(cells[nearest].ix - start.ix), std::abs(cells[nearest].iy - start.iy));
   if (join * grid.resolution() > config_.follower.lookahead_m) return {};
   std::vector<CellIndex> rest{start};
   for (CellIndex c = start; !(c == cells[nearest]);) {

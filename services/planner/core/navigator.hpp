@@ -138,8 +138,9 @@ class Navigator {
   std::optional<CellIndex> nearestPassable(CellIndex cell, double radius_m) const;
   Status refreshPlanningGrid();
   // The rest of the path being followed, from `start` on the current grid:
-  // its cells from the one nearest `start` on, joined to `start` by a line
-  // of neighbouring cells; empty when there is none, its target is not
+  // its cells from the one nearest `start` within its first 2 lookaheads on
+  // (the next one if the robot is past it), joined to `start` by a line of
+  // neighbouring cells; empty when there is none, its target is not
   // `target`, or it lies farther than the follower's lookahead from `start`.
   std::vector<CellIndex> followedPathFrom(CellIndex start, CellIndex target) const;
   // A* from `from` to `target` on the planning grid with the blocked cells

@@ -207,6 +207,10 @@ void PlannerService::replan(double now_s, msg::Time plan_stamp) {
                      summary->goal_moved ? " (to the nearest free cell: the goal's is blocked)" : "");
       }
       last_replan_error_.clear();
+      spdlog::debug("plan: {} cells, {:.2f} m, cost {:.2f} (optimum {:.2f}){}{}, {} changed cells, {} expansions",
+                    summary->cells, summary->length_m, summary->cost, summary->optimum_cost,
+                    summary->kept_path ? ", kept" : "", summary->escaped ? ", escaped" : "", summary->changed_cells,
+                    summary->expansions);
       if (summary->escaped != escaping_) {
         if (summary->escaped) {
           spdlog::warn("walled in: no path leaves the robot's pocket; driving out through the blocked cells within "

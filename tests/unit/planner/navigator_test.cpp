@@ -246,6 +246,44 @@ TEST(Navigator, EscapesWhenTheRobotStandsInABlockedCellWithNothingPassableNearIt
   EXPECT_DOUBLE_EQ(nav.path().front().x(), 5.0);
 }
 
+// Lock-step driving as in sim-test: a replan and one command every 0.2 s, on
+// the map's 0.2 m cells, round a wall; the robot leaves the path's cell
+// centres as pure pursuit cuts the corners.
+double lockStepTimeToGoal(double keep_path_margin, int& kept) {
+  NavigatorConfig config;
+  config.keep_path_margin = keep_path_margin;
+  Navigator nav = std::move(Navigator::create(config).value());
+  // The map's 0.2 m cells, a wall at x = 20 m from y = 0 to 14 m.
+  PlanningGrid grid = freeGrid(200, 100, 0.2);
+  fillRect(grid, 100, 0, 101, 69, grid::kNav2Lethal);
+  nav.setMap(grid);
+  nav.setGoal({38.0, 10.0});
+  Pose2D pose{2.0, 10.0, 0.0};
+  kept = 0;
+  for (int step = 0; step < 1000; ++step) {
+    const double t = 0.2 * step;
+    nav.setPose(pose, t);
+    auto summary = nav.replan(t);
+    if (summary.ok() && summary->kept_path) ++kept;
+    const NavCommand c = nav.control(t);
+    if (c.status == NavStatus::kGoalReached) return t;
+    pose = test::integrate(pose, c.cmd, 0.2);
+  }
+  return 1e9;
+}
+
+TEST(Navigator, AKeptPathIsFollowedAsFastAsAFreshOne) {
+  int kept_fresh = 0, kept = 0;
+  const double fresh = lockStepTimeToGoal(0.0, kept_fresh);
+  const double with_margin = lockStepTimeToGoal(0.1, kept);
+  EXPECT_EQ(kept_fresh, 0);
+  EXPECT_GT(kept, 50);  // the path was kept most of the way
+  // Joining a kept path at a cell behind the robot made it crawl: 81 s here
+  // instead of 40.8 s (and 0.4 m/s on open_field).
+  EXPECT_LT(with_margin, 1.05 * fresh) << "fresh " << fresh << " s, kept " << with_margin << " s";
+  EXPECT_LT(fresh, 50.0);
+}
+
 TEST(Navigator, RejectsABadKeepPathMarginOrEscapeRadius) {
   NavigatorConfig config;
   config.keep_path_margin = -0.1;
