@@ -2,10 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
+
+#include <pthread.h>
+#include <signal.h>
 
 #include "common/bus/participant.hpp"
 #include "common/bus/reader.hpp"
@@ -26,9 +30,37 @@ using Clock = std::chrono::steady_clock;
 
 std::string path(const std::string& dir, const std::string& file) { return (std::filesystem::path(dir) / file).string(); }
 
+// SIGINT and SIGTERM held pending while a run lasts and polled by the
+// harness, so that `kill` or Ctrl-C ends the run through the destructors,
+// which stop every service it started; by default the signal would kill the
+// harness alone and leave the services running.
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
+  }
+  ~StopSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  // The signal that arrived (taken), or 0.
+  int take() {
+    const timespec now{0, 0};
+    const int sig = sigtimedwait(&set_, nullptr, &now);
+    return sig > 0 ? sig : 0;
+  }
+
+ private:
+  sigset_t set_{}, previous_{};
+};
+
 }  // namespace
 
 Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
+  // Before any process or DDS thread: every thread inherits the mask.
+  StopSignals stop_signals;
   auto scenario = sim::loadScenarioByNameOrPath(config.scenario);
   if (!scenario) return scenario.error();
   auto world_sim = sim::Simulator::create(*scenario);  // truth for the trap's walls
@@ -126,10 +158,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   while (true) {
     std::optional<msg::SimStep> frame;
     const auto deadline = Clock::now() + std::chrono::seconds(60);
-    while (!frame && Clock::now() < deadline) {
+    int signal = 0;
+    while (!frame && Clock::now() < deadline && (signal = stop_signals.take()) == 0) {
       tick.take([&](const msg::SimStep& s) { frame = s; });
       if (!frame) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+    if (signal != 0) return makeError(std::string("interrupted by ") + strsignal(signal) + "; the services were stopped");
     if (!frame) {
       result.outcome = "simulator stopped answering";
       break;
