@@ -17,6 +17,7 @@
 #include "common/bus/writer.hpp"
 #include "common/config/overlay.hpp"
 #include "common/convert/pose.hpp"
+#include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
@@ -185,6 +186,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     appearance_grid.take([&](const msg::CostGrid& g) { appearance_score.add(g, xy); });
     result.path_map.push_back(xy);
     ++result.frames;
+    if (world_sim->world().groundTruth(xy.x(), xy.y()).cost >= grid::kCostLethal) ++result.lethal_ground_frames;
     if (trap.contains(xy)) result.entered_trap = true;
     if (trap.active()) {
       costmap.take([&](const msg::Costmap& m) {

@@ -49,6 +49,11 @@ struct ClosedLoopResult {
   double time_to_goal_s = 0.0;      // sim time at the end
   double path_length_m = 0.0;       // along the true path
   int bumper_hits = 0;
+  // Frames whose true position was on lethal ground (H cost 255 in the
+  // world's truth: a ditch, a slope too steep). A bumper feels only what
+  // stands up; the simulator lets the robot drive through a ditch, so this
+  // is the count that says it did.
+  int lethal_ground_frames = 0;
   int frames = 0;
   int late_frames = 0;              // frames the planner did not answer in time (the last command was held)
   bool entered_trap = false;        // the scenario's trap region (cul-de-sac), if it has one

@@ -56,7 +56,7 @@ void addSimTestCommand(CLI::App& app) {
       throw CLI::RuntimeError(1);
     }
     config.domain = domain->id;
-    int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0;
+    int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0, lethal_ground_runs = 0;
     double time_sum = 0, length_sum = 0, wall_sum = 0;
     std::optional<double> first_marked;
     std::vector<LayerScore::Band> stereo_score, appearance_score;
@@ -73,13 +73,15 @@ void addSimTestCommand(CLI::App& app) {
         std::fprintf(stderr, "farsight sim-test: run %d: %s\n", run, r.error().message.c_str());
         throw CLI::RuntimeError(1);
       }
-      std::printf("run=%d reached=%d outcome=\"%s\" time_s=%.1f path_length_m=%.1f bumper_hits=%d entered_trap=%d "
-                  "trap_marked_m=%.1f frames=%d late_frames=%d wall_s=%.1f\n",
+      std::printf("run=%d reached=%d outcome=\"%s\" time_s=%.1f path_length_m=%.1f bumper_hits=%d lethal_ground_s=%.1f "
+                  "entered_trap=%d trap_marked_m=%.1f frames=%d late_frames=%d wall_s=%.1f\n",
                   run, r->reached ? 1 : 0, r->outcome.c_str(), r->time_to_goal_s, r->path_length_m, r->bumper_hits,
-                  r->entered_trap ? 1 : 0, r->trap_marked_range_m.value_or(-1.0), r->frames, r->late_frames, r->wall_s);
+                  r->lethal_ground_frames / config.camera_rate_hz, r->entered_trap ? 1 : 0,
+                  r->trap_marked_range_m.value_or(-1.0), r->frames, r->late_frames, r->wall_s);
       std::fflush(stdout);
       reached += r->reached;
       bumps += r->bumper_hits;
+      lethal_ground_runs += r->lethal_ground_frames > 0 ? 1 : 0;
       entered += r->entered_trap;
       late += r->late_frames;
       time_sum += r->time_to_goal_s;
@@ -103,9 +105,9 @@ void addSimTestCommand(CLI::App& app) {
     }
     std::printf("truth_route_m=%.1f\n", truth_route_m);
     std::printf("scenario=%s\nlayers=%s\nruns=%d\nreached=%d\ntime_to_goal_s=%.1f\npath_length_m=%.1f\n"
-                "bumper_hits=%d\nbumper_hits_per_run=%.2f\nlate_frames=%d\nwall_s=%.1f\n",
+                "bumper_hits=%d\nbumper_hits_per_run=%.2f\nlethal_ground_runs=%d\nlate_frames=%d\nwall_s=%.1f\n",
                 config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,
-                bumps, bumps / n, late, wall_sum / n);
+                bumps, bumps / n, lethal_ground_runs, late, wall_sum / n);
     std::printf("%s", bandKeyValues("stereo", stereo_score).c_str());
     if (config.layers == LayerSet::kAll) std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
     if (config.scenario == "culdesac") {

@@ -78,6 +78,23 @@ TEST(sim_scenario, CulDeSacMatchesHappoldSetup) {
   EXPECT_TRUE(blocked);
 }
 
+TEST(sim_scenario, OpenFieldsDitchWallsAreLethalGroundAcrossTheStraightLine) {
+  // sim-test's lethal_ground_s counts frames on such ground: the robot's
+  // bumper does not feel a ditch, and the simulator lets it drive through.
+  auto sc = loadBundledScenario("open_field");
+  ASSERT_TRUE(sc.ok());
+  auto world = World::build(*sc);
+  ASSERT_TRUE(world.ok());
+  // The ditch runs from (55, -20) to (62, 20), 1.6 m wide, 0.5 m deep: at
+  // y = 0 its axis is at x = 58.5, and its walls (x 57.9-58.3 and
+  // 58.7-59.1, slopes of 32-45 deg) are lethal; its narrow floor is not.
+  for (const double wall_x : {57.9, 58.1, 58.3, 58.7, 58.9, 59.1}) {
+    EXPECT_EQ((*world)->groundTruth(wall_x, 0.0).cost, kCostLethal) << "x " << wall_x;
+  }
+  EXPECT_LT((*world)->groundTruth(57.0, 0.0).cost, kCostLethal);
+  EXPECT_LT((*world)->groundTruth(60.0, 0.0).cost, kCostLethal);
+}
+
 TEST(sim_scenario, ValidParses) {
   auto r = parseScenario(kValid, "test.yaml");
   ASSERT_TRUE(r.ok()) << r.error().message;
