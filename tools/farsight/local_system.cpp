@@ -27,7 +27,10 @@ Result<LocalDomain> chooseDomain(std::optional<int> given) {
 LocalSystem::LocalSystem(int domain_id, std::string log_dir, std::string log_level)
     : domain_id_(domain_id), log_dir_(std::move(log_dir)), log_level_(std::move(log_level)) {
   std::filesystem::create_directories(log_dir_);
-  bin_dir_ = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+  // Resolved once per process: a rebuild during a multi-run sim-test
+  // replaces the executable, and /proc/self/exe then names a deleted file.
+  static const std::string bin_dir = std::filesystem::canonical("/proc/self/exe").parent_path().string();
+  bin_dir_ = bin_dir;
   setenv("CYCLONEDDS_URI", ddsConfigUri().c_str(), 1);
 }
 
