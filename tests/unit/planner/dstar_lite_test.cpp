@@ -213,7 +213,7 @@ TEST_P(DStarLiteDiskSweep, AgreesWithAStarWhenWholeDisksChange) {
         const CellIndex c{centre.ix + dx, centre.iy + dy};
         if (dx * dx + dy * dy > r * r || !grid.contains(c) || c == start || c == goal) continue;
         const std::uint8_t v = k == 0 ? grid::kNav2Lethal : k == 1 ? std::uint8_t{200} : k == 2 ? std::uint8_t{0}
-                                                                                        : std::uint8_t{(dx + dy) & 0x7f};
+                                                                                        : static_cast<std::uint8_t>((dx + dy) & 0x7f);
         if (grid.cost(c) == v) continue;
         grid.setCost(c, v);
         changes.push_back({c, v});
