@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "common/grid/cell_index.hpp"
 #include "services/planner/core/grid_graph.hpp"
 
 namespace farsight::cli {
@@ -15,12 +16,6 @@ using planner::GridGraph;
 using planner::PlanningGrid;
 
 std::size_t sourceIndex(map::CellSource source) { return static_cast<std::size_t>(source); }
-
-// The map cell holding a point [m].
-CellIndex mapCellOf(const map::LayeredMap& map, const Eigen::Vector2d& p) {
-  return {static_cast<std::int32_t>(std::floor(p.x() / map.resolution())),
-          static_cast<std::int32_t>(std::floor(p.y() / map.resolution()))};
-}
 
 // The layer of the nearest lethal map cell within radius_m of `centre`, if any.
 std::optional<map::CellSource> nearestLethalSource(const map::LayeredMap& map, CellIndex centre, double radius_m) {
@@ -108,7 +103,7 @@ Result<MapPlanReport> planOnMap(const map::LayeredMap& map, const Eigen::Vector2
       } else if (graph.blocked(n)) {
         seen[planned.index(n)] = 2;
         ++report.boundary_cells;
-        const CellIndex m = mapCellOf(map, planned.cellCenter(n));
+        const CellIndex m = grid::cellOf(planned.cellCenter(n), map.resolution());
         const map::MergedCell& cell = map.cell(m);
         if (cell.known && cell.lethal) {
           ++report.boundary_lethal[sourceIndex(cell.source)];

@@ -23,6 +23,14 @@ Plan aStar(const PlanningGrid& grid, CellIndex start, CellIndex goal, const Cost
   return plan.ok() ? *plan : Plan{};
 }
 
+// A*'s answer, path or error, as the reference for D* Lite.
+Result<Plan> referencePlan(const PlanningGrid& grid, const CostModel& model, CellIndex start, CellIndex goal) {
+  AStarPlanner reference(model);
+  reference.setGrid(grid);
+  reference.setGoal(goal);
+  return reference.plan(start);
+}
+
 void expectValidPath(const Plan& plan, const PlanningGrid& grid, CellIndex start, CellIndex goal,
                      const CostModel& model = {}) {
   ASSERT_FALSE(plan.cells.empty());
@@ -138,10 +146,7 @@ TEST_P(DStarLiteSweep, CostEqualsAStarAfterEveryMoveAndChange) {
   std::uniform_int_distribution<int> px(0, 49), py(0, 39), cost(0, 255);
   for (int round = 0; round < 12; ++round) {
     auto plan = planner.plan(start);
-    AStarPlanner reference(model);
-    reference.setGrid(grid);
-    reference.setGoal(goal);
-    auto expected = reference.plan(start);
+    auto expected = referencePlan(grid, model, start, goal);
     ASSERT_EQ(plan.ok(), expected.ok()) << "round " << round << ": "
                                         << (plan.ok() ? expected.error().message : plan.error().message);
     if (!plan.ok()) break;
@@ -188,10 +193,7 @@ TEST_P(DStarLiteDiskSweep, AgreesWithAStarWhenWholeDisksChange) {
   int no_path_rounds = 0;
   for (int round = 0; round < 40; ++round) {
     auto plan = planner.plan(start);
-    AStarPlanner reference(model);
-    reference.setGrid(grid);
-    reference.setGoal(goal);
-    auto expected = reference.plan(start);
+    auto expected = referencePlan(grid, model, start, goal);
     ASSERT_EQ(plan.ok(), expected.ok()) << "seed " << seed << " round " << round << ": "
                                         << (plan.ok() ? expected.error().message : plan.error().message);
     if (plan.ok()) {
