@@ -74,13 +74,6 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   std::ofstream(sim_yaml) << "scenario: " << config.scenario << "\nstepped: true\nground_truth_rate_hz: 0\n"
                           << "camera_rate_hz: " << config.camera_rate_hz << "\nwidth: " << config.width
                           << "\nheight: " << config.height << "\nnoise_seed: " << config.run_seed << "\n";
-  const std::string geometry_yaml = path(config.out_dir, "geometry.yaml");
-  {
-    std::ofstream g(geometry_yaml);
-    g << "heads: [left, right]\n";
-    if (!config.model_path.empty()) g << "model_path: " << config.model_path << "\n";
-    g << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
-  }
   // The harness's settings with the user's --*-yaml laid over them.
   const auto write_config = [&config](const std::string& file, const std::string& base, const std::string& extra,
                                       const std::string& option) -> Result<std::string> {
@@ -90,6 +83,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     std::ofstream(file_path) << *text;
     return file_path;
   };
+  std::ostringstream geometry_base;
+  geometry_base << "heads: [left, right]\n";
+  if (!config.model_path.empty()) geometry_base << "model_path: " << config.model_path << "\n";
+  geometry_base << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
+  auto geometry_yaml = write_config("geometry.yaml", geometry_base.str(), config.geometry_yaml, "--geometry-yaml");
+  if (!geometry_yaml) return geometry_yaml.error();
   std::string appearance_base = "{}";
   if (!config.appearance_learner.empty()) appearance_base = "learner: " + config.appearance_learner;
   auto appearance_yaml = write_config("appearance.yaml", appearance_base, config.appearance_yaml, "--appearance-yaml");
@@ -113,7 +112,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   system.start("sim", "farsight-sim", {"--config", sim_yaml});
   system.start("stereo-left", "farsight-stereo", {"--head", "left"});
   system.start("stereo-right", "farsight-stereo", {"--head", "right"});
-  system.start("geometry", "farsight-geometry", {"--config", geometry_yaml});
+  system.start("geometry", "farsight-geometry", {"--config", *geometry_yaml});
   if (all) system.start("appearance", "farsight-appearance", {"--config", *appearance_yaml});
   system.start("map", "farsight-map", {"--config", *map_yaml});
   system.start("planner", "farsight-planner", {"--config", *planner_yaml});

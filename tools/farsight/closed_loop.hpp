@@ -37,6 +37,7 @@ struct ClosedLoopConfig {
   std::string model_path;           // geometry model; empty = the service's default
   std::string appearance_learner;   // farsight-appearance's `learner`; empty = its default
   // More config for a service (YAML text), laid over the harness's (config/overlay.hpp).
+  std::string geometry_yaml;
   std::string appearance_yaml;
   std::string map_yaml;
   std::string planner_yaml;

@@ -37,6 +37,8 @@ void addSimTestCommand(CLI::App& app) {
   cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
   cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");
   cmd->add_option("--learner", args->config.appearance_learner, "Appearance learner (default: the service's)");
+  cmd->add_option("--geometry-yaml", args->config.geometry_yaml,
+                  "More farsight-geometry config as YAML, e.g. 'core: {negative_obstacle: {enabled: false}}'");
   cmd->add_option("--appearance-yaml", args->config.appearance_yaml,
                   "More farsight-appearance config as YAML, e.g. 'placement: {aggregate: mean}'");
   cmd->add_option("--map-yaml", args->config.map_yaml,

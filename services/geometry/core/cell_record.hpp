@@ -40,6 +40,9 @@
 //    the empty space over the ground was seen.
 // All five are 0 for a column with nothing in the voxel range. The grid is
 // rebuilt each frame: the features describe what this frame's rays saw.
+//
+// Negative obstacles (NegativeObstacleConfig) are not a per-cell feature: the
+// floor is the cell's own, the step down compares it with its neighbours'.
 
 #include <array>
 #include <cstdint>
@@ -102,6 +105,13 @@ struct CellRecord {
   std::uint32_t point_count = 0;  // raw points in the cell
   std::uint32_t pass_count = 0;   // pass-throughs (the rule of GeometryConfig::pass_through)
   float confidence = 0.0f;        // H eq. 5-8, (0, 1]
+  // Height of the cell's floor above the ground plane [m] (below: negative);
+  // 0 when the cell has too few points to have one.
+  float floor_m = 0.0f;
+  // How far the floor lies below the floor of the highest cell around it,
+  // counted from ground level at most [m]; 0 when no neighbour is higher.
+  float step_down_m = 0.0f;
+  bool negative_obstacle = false;  // a ditch or hole: lethal whatever the classifier says
 };
 
 }  // namespace farsight::geometry

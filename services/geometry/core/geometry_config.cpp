@@ -24,6 +24,19 @@ Status ConfidenceConfig::validate() const {
   return okStatus();
 }
 
+Status NegativeObstacleConfig::validate() const {
+  if (!nonNegative(min_depth_m)) return makeError("negative_obstacle.min_depth_m: must be >= 0");
+  if (!positive(min_step_m)) return makeError("negative_obstacle.min_step_m: must be > 0");
+  if (!(std::isfinite(step_radius_m) && step_radius_m > 0.0 && step_radius_m <= 5.0)) {
+    return makeError("negative_obstacle.step_radius_m: must be within (0, 5]");
+  }
+  if (min_points < 1) return makeError("negative_obstacle.min_points: must be >= 1");
+  if (!(std::isfinite(floor_quantile) && floor_quantile >= 0.0 && floor_quantile <= 1.0)) {
+    return makeError("negative_obstacle.floor_quantile: must be within [0, 1]");
+  }
+  return okStatus();
+}
+
 Status GeometryConfig::validate() const {
   if (!positive(resolution_m)) return makeError("resolution_m: must be > 0");
   if (!positive(grid_extent_m)) return makeError("grid_extent_m: must be > 0");
@@ -53,6 +66,7 @@ Status GeometryConfig::validate() const {
         voxel.ground_density_threshold < 1.0)) {
     return makeError("voxel.ground_density_threshold: must be within [0, 1)");
   }
+  if (Status st = negative_obstacle.validate(); !st) return st;
   return confidence.validate();
 }
 
@@ -88,6 +102,13 @@ void GeometryConfig::read(const config::ConfigReader& reader) {
   c.read("fov_deg", confidence.fov_deg);
   c.read("fov_start_m", confidence.fov_start_m);
   c.read("peak_range_m", confidence.peak_range_m);
+  const auto neg = reader.section("negative_obstacle");
+  neg.read("enabled", negative_obstacle.enabled);
+  neg.read("min_depth_m", negative_obstacle.min_depth_m);
+  neg.read("min_step_m", negative_obstacle.min_step_m);
+  neg.read("step_radius_m", negative_obstacle.step_radius_m);
+  neg.read("min_points", negative_obstacle.min_points);
+  neg.read("floor_quantile", negative_obstacle.floor_quantile);
   if (Status st = validate(); !st) {
     // validate() names the field by its path below this section.
     const std::string& message = st.error().message;

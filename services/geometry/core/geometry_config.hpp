@@ -11,6 +11,8 @@
 //   slope:      {iterations: 16, max_points: 64, inlier_threshold_m: 0.03, seed: 1}
 //   voxel:      {height_m: 0.1, below_ground_m: 1.0, above_ground_m: 2.0, ground_density_threshold: 0.2}
 //   confidence: {fov_deg: 63, fov_start_m: 0, peak_range_m: 2}
+//   negative_obstacle: {enabled: true, min_depth_m: 0.25, min_step_m: 0.25, step_radius_m: 0.6,
+//                       min_points: 3, floor_quantile: 0.1}
 // Stateless; thread safe.
 
 #include <cstdint>
@@ -69,6 +71,26 @@ struct ConfidenceConfig {
   Status validate() const;
 };
 
+// Negative obstacles: ditches and holes. H's and J's features describe each
+// cell alone, and the floor of a ditch looks like any flat ground to them
+// (on the simulator's open_field, 98 % of the cells seen in a 0.5 m ditch
+// were classed low). So the step down into a cell is measured across cells:
+// a cell is a negative obstacle when its floor (a low quantile of its points'
+// heights above the ground plane) lies at least min_depth_m below the plane
+// and at least min_step_m below the floor of some cell within step_radius_m.
+// A neighbour's floor counts from ground level at most, so a bush or a rock
+// does not make the ground beside it a hole; the plane test keeps a gentle
+// dip, all of whose cells are low, from being one.
+struct NegativeObstacleConfig {
+  bool enabled = true;
+  double min_depth_m = 0.25;    // below the ground plane
+  double min_step_m = 0.25;     // below a neighbour's floor: 0.25 m in 0.6 m is a 23 deg wall at least
+  double step_radius_m = 0.6;   // neighbours: cells whose centres are at most this far
+  int min_points = 3;           // a cell with fewer points has no floor
+  double floor_quantile = 0.1;  // of the cell's point heights: robust to a stray low stereo point
+  Status validate() const;
+};
+
 struct GeometryConfig {
   double resolution_m = 0.2;       // cell edge (H: 20 cm x 20 cm, infinite height)
   double grid_extent_m = 5.5;      // cells whose centre lies within this of the control point
@@ -82,6 +104,7 @@ struct GeometryConfig {
   SlopeFitConfig slope;
   VoxelGridConfig voxel;
   ConfidenceConfig confidence;
+  NegativeObstacleConfig negative_obstacle;
 
   // Errors name the field ("voxel.height_m: must be > 0").
   Status validate() const;

@@ -59,6 +59,16 @@ GeometryFrameProcessor::GeometryFrameProcessor(const GeometryConfig& config) : c
   pass_diff_.resize(cells * static_cast<std::size_t>(layers_ + 1));
   column_passes_.resize(static_cast<std::size_t>(layers_));
   sample_.reserve(static_cast<std::size_t>(config_.slope.max_points));
+  floor_.resize(cells);
+  // (0.6 / 0.2 is 2.9999999999999996 in doubles: the epsilon keeps the third ring.)
+  const int reach = static_cast<int>(std::floor(config_.negative_obstacle.step_radius_m / config_.resolution_m + 1e-9));
+  const double radius2 = config_.negative_obstacle.step_radius_m * config_.negative_obstacle.step_radius_m;
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const double d2 = (dx * dx + dy * dy) * config_.resolution_m * config_.resolution_m;
+      if ((dx != 0 || dy != 0) && d2 <= radius2 + 1e-9) step_offsets_.emplace_back(dx, dy);
+    }
+  }
 }
 
 GroundPlane GeometryFrameProcessor::resolvePlane(const GeometryFrameInput& input, GeometryFrameOutput& out) {
@@ -248,12 +258,13 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   for (int c = 0; c < n * n; ++c) {
     if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, out.cells[r++]);
   }
+  if (config_.negative_obstacle.enabled) findNegativeObstacles(plane, out.cells, counters);
   const double t_end = threadCpuMs();
 
   out.timings.bin_ms = t_binned - t_start;
   out.timings.trace_ms = t_traced - t_binned;
   out.timings.cell_features_ms = t_features - t_traced;
-  out.timings.voxel_features_ms = t_end - t_features;
+  out.timings.voxel_features_ms = t_end - t_features;  // negative obstacles included
   out.timings.total_ms = t_end - t_start;
   out.timings.total_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_start).count();
   return okStatus();
@@ -368,6 +379,55 @@ float GeometryFrameProcessor::fitSlopeDeg(int cell, grid::CellIndex index) {
   if (eig.eigenvalues()(1) > 1e-6f * std::max(eig.eigenvalues()(2), 1e-12f)) normal = eig.eigenvectors().col(0);
   const float cos_tilt = std::min(1.0f, std::fabs(normal.z()));
   return static_cast<float>(std::acos(cos_tilt) * 180.0 / std::numbers::pi);
+}
+
+void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, std::vector<CellRecord>& cells,
+                                                   FrameCounters& counters) {
+  const NegativeObstacleConfig& config = config_.negative_obstacle;
+  const int n = window_;
+  std::fill(floor_.begin(), floor_.end(), std::numeric_limits<float>::quiet_NaN());
+  // Records are in row-major window order, so the record's window cell is
+  // recovered from the cells with points, in the same order.
+  std::size_t r = 0;
+  for (int c = 0; c < n * n; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    if (count_[cu] == 0) continue;
+    CellRecord& record = cells[r++];
+    record.floor_m = 0.0f;
+    record.step_down_m = 0.0f;
+    record.negative_obstacle = false;
+    if (count_[cu] < static_cast<std::uint32_t>(config.min_points)) continue;
+    heights_.clear();
+    for (std::uint32_t i = offset_[cu]; i < offset_[cu + 1]; ++i) heights_.push_back(plane.heightAbove(binned_[i].p_odom));
+    const auto k = static_cast<std::size_t>(std::floor(config.floor_quantile * static_cast<double>(heights_.size() - 1)));
+    std::nth_element(heights_.begin(), heights_.begin() + static_cast<std::ptrdiff_t>(k), heights_.end());
+    floor_[cu] = heights_[k];
+    record.floor_m = heights_[k];
+  }
+  const float min_depth = static_cast<float>(config.min_depth_m);
+  const float min_step = static_cast<float>(config.min_step_m);
+  r = 0;
+  for (int c = 0; c < n * n; ++c) {
+    if (count_[static_cast<std::size_t>(c)] == 0) continue;
+    CellRecord& record = cells[r++];
+    const float own = floor_[static_cast<std::size_t>(c)];
+    if (std::isnan(own)) continue;
+    const int ix = c % n;
+    const int iy = c / n;
+    float step = 0.0f;
+    for (const auto& [dx, dy] : step_offsets_) {
+      const int jx = ix + dx;
+      const int jy = iy + dy;
+      if (jx < 0 || jy < 0 || jx >= n || jy >= n) continue;
+      const float neighbour = floor_[static_cast<std::size_t>(jy * n + jx)];
+      if (!std::isnan(neighbour)) step = std::max(step, std::min(neighbour, 0.0f) - own);
+    }
+    record.step_down_m = step;
+    if (own <= -min_depth && step >= min_step) {
+      record.negative_obstacle = true;
+      ++counters.negative_obstacles;
+    }
+  }
 }
 
 void GeometryFrameProcessor::computeVoxelFeatures(int cell, CellRecord& record) {

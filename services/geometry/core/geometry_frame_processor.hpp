@@ -56,6 +56,7 @@ struct FrameCounters {
   std::uint32_t outside_grid = 0;   // in range, no cell within grid_extent_m: ray traced, not binned
   std::uint32_t missing_plane = 0;  // 1 when the input had no plane
   std::uint32_t rejected_plane = 0;  // 1 when the input's plane was non-finite or too tilted
+  std::uint32_t negative_obstacles = 0;  // cells flagged as a ditch or hole
 };
 
 // Stage costs in CPU time of the calling thread [ms] (comparable on a busy
@@ -112,6 +113,9 @@ class GeometryFrameProcessor {
   GroundPlane resolvePlane(const GeometryFrameInput& input, GeometryFrameOutput& out);
   void computeCellFeatures(int cell, const GroundPlane& plane, CellRecord& record);
   void computeVoxelFeatures(int cell, CellRecord& record);
+  // Floors of every cell, then each cell's step down from its neighbours
+  // (NegativeObstacleConfig), over the window's records.
+  void findNegativeObstacles(const GroundPlane& plane, std::vector<CellRecord>& cells, FrameCounters& counters);
   float fitSlopeDeg(int cell, grid::CellIndex index);
 
   GeometryConfig config_;
@@ -136,6 +140,9 @@ class GeometryFrameProcessor {
   std::vector<TracePoint> trace_;
   std::vector<BinnedPoint> binned_;  // grouped by cell through offset_
   std::vector<Eigen::Vector3f> sample_;  // RANSAC scratch
+  std::vector<float> floor_;             // per window cell: floor height above the plane, NaN if none
+  std::vector<float> heights_;           // scratch: one cell's point heights
+  std::vector<std::pair<int, int>> step_offsets_;  // window offsets of the neighbours within step_radius_m
 };
 
 }  // namespace farsight::geometry

@@ -158,7 +158,8 @@ void GeometryService::classifyPending(Head& head) {
     ClassifiedCell& c = classified_[i];
     c.record = frame_.cells[i];
     c.activations = classes_[i].activations;
-    c.cost = classes_[i].cost;
+    // A ditch's floor looks like flat ground to the classifier (GeometryConfig::negative_obstacle).
+    c.cost = c.record.negative_obstacle ? std::uint8_t{255} : classes_[i].cost;
     lethal_->observe(stamp_s, c.record.cell, c.cost, c.record.confidence);
     c.lethal = lethal_->isLethal(c.cost);
   }

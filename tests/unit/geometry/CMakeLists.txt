@@ -5,6 +5,7 @@ farsight_add_test(geometry_core_test
     confidence_test.cpp
     cell_features_test.cpp
     frame_processor_test.cpp
+    negative_obstacle_test.cpp
     voxel_classifier_test.cpp
     lethal_threshold_test.cpp
     cell_classifier_test.cpp
