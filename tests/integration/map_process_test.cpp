@@ -137,9 +137,11 @@ class MapProcessTest : public ::testing::Test {
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "map_process_test"}};
   bus::Writer<msg::PoseStamped> pose_{participant_, topics::kPose, bus::QosOptions{bus::QosProfile::kSensor, 16}};
   bus::Writer<msg::CellFeatures> cells_{participant_, topics::kGeometryCells, bus::QosOptions{bus::QosProfile::kSensor, 16}};
+  bus::Writer<msg::BumperEvent> bumper_{participant_, topics::kBumper, bus::QosOptions{bus::QosProfile::kEvent}};
   bus::Reader<msg::OccupancyGrid> map_reader_{participant_, topics::kMap,
                                               bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState}}};
   const std::string map_frame_ = "map";
+  const std::string base_frame_ = "base_link";
   std::string dir_;
   int starts_ = 0;
   std::unique_ptr<test::ChildProcess> map_;
@@ -174,6 +176,50 @@ TEST_F(MapProcessTest, AppliesAFramesInputsInFrameSourcesOrderWhateverTheArrival
       EXPECT_EQ(g.at(k + 0.1, 0.1 + j * kResolutionM), intermediate) << "right first: " << right_first << ", cell " << j;
     }
   }
+}
+
+// What the robot ran into is lethal from the next map on, and stays so
+// whatever stereo says of the cell later; a hit that cannot be placed (no
+// pose at its stamp) is reported and changes nothing.
+TEST_F(MapProcessTest, ABumperHitMarksItsContactLethalForGood) {
+  start();
+  ASSERT_TRUE(bumper_.waitForReaders(1, seconds(30))) << "farsight-map never subscribed to the bumper";
+  (void)frame(2);  // the robot at (0, 0) at t = 2 s
+  const auto hit = [&](double stamp_s) {
+    msg::BumperEvent e{};
+    e.header.stamp = runtime::toTime(stamp_s);
+    e.header.frame_id = bus::borrow(base_frame_);
+    e.pressed = true;
+    e.contact_point.x = 0.45;  // the bumper's face
+    e.contact_point.y = 0.05;
+    EXPECT_TRUE(bumper_.write(e).ok());
+  };
+  hit(2.0);
+  hit(100.0);  // no pose then
+  std::this_thread::sleep_for(milliseconds(300));
+  const Grid g = frame(3);
+  EXPECT_EQ(g.at(0.45, 0.05), 100) << "the contact";
+  EXPECT_EQ(g.at(0.65, 0.05), 100) << "0.2 m from the contact";
+  EXPECT_EQ(g.at(0.45, 0.45), -1) << "0.4 m from the contact: never seen";
+  EXPECT_TRUE(hasStrip(g, 3)) << "frames after the bad hit are applied";
+
+  // Stereo later calls the contact cell free: the mark stays.
+  std::vector<geometry::ClassifiedCell> free_cells = strip(4);
+  for (auto& c : free_cells) {
+    c.record.cell = grid::cellOf(0.45, 0.05, kResolutionM);
+    c.record.confidence = 1.0F;
+    c.cost = grid::kCostLow;
+    c.lethal = false;
+    c.activations = {1.0F, 0.0F, 0.0F, 0.0F};
+  }
+  geometry::CellFeaturesStorage storage;
+  const msg::CellFeatures m = geometry::toMsg(free_cells, kResolutionM, Eigen::Isometry3d::Identity(),
+                                              runtime::toTime(4.0), "geometry:left", storage);
+  const Grid later = frameOf(4, Eigen::Isometry3d::Identity(), {&m});
+  EXPECT_EQ(later.at(0.45, 0.05), 100);
+  const std::string log = map_->log();
+  EXPECT_NE(log.find("bumper hit at (0.45, 0.05)"), std::string::npos) << log;
+  EXPECT_NE(log.find("no pose estimate at the hit's stamp 100"), std::string::npos) << log;
 }
 
 TEST_F(MapProcessTest, RestoresTheNewestSnapshotAfterSigkill) {

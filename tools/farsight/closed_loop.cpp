@@ -94,7 +94,9 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   auto appearance_yaml = write_config("appearance.yaml", appearance_base, config.appearance_yaml, "--appearance-yaml");
   if (!appearance_yaml) return appearance_yaml.error();
   std::ostringstream map_base;
-  map_base << "layers_enabled: " << (all ? "[stereo, appearance]" : "[stereo]") << "\n"
+  // The bumper's hits count in both: the stereo-only baseline is geometry
+  // without appearance, not a robot that forgets what it ran into.
+  map_base << "layers_enabled: " << (all ? "[stereo, appearance, bumper]" : "[stereo, bumper]") << "\n"
            << "frame_sources: "
            << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]" : "[geometry:left, geometry:right]")
            << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";

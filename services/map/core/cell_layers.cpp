@@ -323,6 +323,30 @@ void LipLayer::updateCosts(MasterGrid& master, const CellBounds& bounds) {
   foldMax(*this, master, bounds, CellSource::kLip);
 }
 
+// ---------------------------------------------------------------- lethalDisc
+
+CostPatch lethalDisc(const Eigen::Vector2d& centre_map, double radius_m, double resolution_m, double stamp_s) {
+  const CellIndex centre = grid::cellOf(centre_map.x(), centre_map.y(), resolution_m);
+  const auto reach = static_cast<std::int32_t>(std::ceil(radius_m / resolution_m));
+  CostPatch patch;
+  patch.stamp_s = stamp_s;
+  patch.origin = {centre.ix - reach, centre.iy - reach};
+  patch.width = patch.height = 2 * reach + 1;
+  const auto cells = static_cast<std::size_t>(patch.width) * static_cast<std::size_t>(patch.height);
+  patch.cost.assign(cells, 0);
+  patch.flags.assign(cells, 0);
+  for (std::int32_t y = 0; y < patch.height; ++y) {
+    for (std::int32_t x = 0; x < patch.width; ++x) {
+      const CellIndex c{patch.origin.ix + x, patch.origin.iy + y};
+      if (c != centre && (grid::cellCenter(c, resolution_m) - centre_map).norm() > radius_m) continue;
+      const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(patch.width) + static_cast<std::size_t>(x);
+      patch.cost[i] = 255;
+      patch.flags[i] = kPatchKnown | kPatchLethal;
+    }
+  }
+  return patch;
+}
+
 // ---------------------------------------------------------------- toMapGrid
 
 GeometryFrame toMapGrid(const GeometryFrame& frame, double source_resolution_m, const Eigen::Isometry2d& T_map_source,

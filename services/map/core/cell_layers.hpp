@@ -160,6 +160,10 @@ class LipLayer final : public CostPatchLayer {
   void updateCosts(MasterGrid& master, const CellBounds& bounds) override;
 };
 
+// The cells whose centres lie within radius_m of centre_map (at least the
+// cell under it), as a known, lethal patch of cost 255: what the bumper felt.
+CostPatch lethalDisc(const Eigen::Vector2d& centre_map, double radius_m, double resolution_m, double stamp_s);
+
 // Re-indexes cells of another 2-D grid (e.g. geometry's odom grid at
 // source_resolution_m) into the map grid: each cell centre is moved by
 // T_map_source and takes the map cell it lands in. Order is kept.

@@ -63,8 +63,11 @@ void MapServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("publish_rate_hz", publish_rate_hz, 0.01, 100.0);
   c.readInRange("octomap_rate_hz", octomap_rate_hz, 0.0, 100.0);
   c.readInRange("window_m", window_m, 0.0, 10000.0);
+  c.readInRange("bumper_radius_m", bumper_radius_m, 0.0, 5.0);
   for (const auto& l : layers_enabled) {
-    if (l != "stereo" && l != "appearance") c.fail("layers_enabled", "unknown layer '" + l + "' (stereo, appearance)");
+    if (l != "stereo" && l != "appearance" && l != "bumper") {
+      c.fail("layers_enabled", "unknown layer '" + l + "' (stereo, appearance, bumper)");
+    }
   }
 }
 
@@ -100,6 +103,8 @@ Status MapService::activate(runtime::ServiceContext& context) {
   const bus::ReaderOptions inputs{bus::QosOptions{bus::QosProfile::kSensor, 16}};
   cells_reader_ = std::make_unique<bus::Reader<msg::CellFeatures>>(p, topics::kGeometryCells, inputs);
   appearance_reader_ = std::make_unique<bus::Reader<msg::CostGrid>>(p, topics::kAppearanceGrid, inputs);
+  bumper_reader_ = std::make_unique<bus::Reader<msg::BumperEvent>>(
+      p, topics::kBumper, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent}});
   map_writer_ = std::make_unique<bus::Writer<msg::OccupancyGrid>>(p, topics::kMap, state);
   costmap_writer_ = std::make_unique<bus::Writer<msg::Costmap>>(p, topics::kGlobalCostmap, state);
   octomap_writer_ = std::make_unique<bus::Writer<msg::Octomap>>(p, topics::kOctomap, state);
@@ -117,6 +122,7 @@ Status MapService::activate(runtime::ServiceContext& context) {
   if (config_.uses("appearance")) {
     d.subscribe(*appearance_reader_, [this](const msg::CostGrid& m) { onAppearance(m); });
   }
+  if (config_.uses("bumper")) d.subscribe(*bumper_reader_, [this](const msg::BumperEvent& m) { onBumper(m); });
   if (config_.frame_sources.empty()) {
     d.every(std::chrono::milliseconds(static_cast<long>(1000.0 / config_.publish_rate_hz)), "publish", [this] { publish(latest_stamp_s_); });
   }
@@ -184,6 +190,23 @@ void MapService::onPoints(const std::string& head, const msg::PointCloud2& m) {
   const Eigen::Vector3f origin = (*T_odom_base * *T_base_camera).translation().cast<float>();
   auto stats = octree_->insertCloud(points_map_, origin);
   if (!stats) throw std::runtime_error(stats.error().message);
+}
+
+void MapService::onBumper(const msg::BumperEvent& m) {
+  if (!m.pressed) return;
+  // Placed with the pose estimate at the hit, like the cells (the event's
+  // robot_pose is odometry, which drifts from it). Applied at once, in
+  // lock-step too: the LiP layer's cells only ever become lethal, so the
+  // order of inputs does not change the result.
+  const double stamp_s = runtime::toSeconds(m.header.stamp);
+  const auto T_map_base = frames_->poses().at(stamp_s);
+  if (!T_map_base) throw std::runtime_error("bumper: no pose estimate at the hit's stamp " + std::to_string(stamp_s) + " s");
+  const Eigen::Vector3d contact = *T_map_base * Eigen::Vector3d(m.contact_point.x, m.contact_point.y, m.contact_point.z);
+  if (!contact.allFinite()) throw std::runtime_error("bumper: contact point is not finite");
+  const CostPatch patch = lethalDisc(contact.head<2>(), config_.bumper_radius_m, config_.core.layers.resolution_m, stamp_s);
+  auto written = layers_->addLip(patch);
+  if (!written) throw std::runtime_error("bumper: " + written.error().message);
+  spdlog::info("bumper hit at ({:.2f}, {:.2f}): {} cell(s) marked lethal", contact.x(), contact.y(), *written);
 }
 
 void MapService::frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input) {

@@ -1,7 +1,8 @@
 #pragma once
 // farsight-map: the robot's world model, what planners subscribe to.
 // Inputs: geometry cells (stereo layer, H's confidence rule), appearance cost
-// grids, stereo clouds (into the OctoMap). Outputs: rt/map (OccupancyGrid),
+// grids, stereo clouds (into the OctoMap), bumper hits (the LiP layer: what
+// the robot felt is lethal there, kept). Outputs: rt/map (OccupancyGrid),
 // rt/global_costmap/costmap (Nav2 Costmap), rt/octomap_binary, and CostGrid
 // tiles of what changed. Periodic snapshots; the newest valid one is
 // restored on start.
@@ -14,7 +15,14 @@
 // Config (YAML, every key optional): the map core's sections (layers, octree,
 // snapshots, export; services/map/core/map_config.hpp) and
 //   heads: [left, right]         clouds inserted into the OctoMap
-//   layers_enabled: [stereo, appearance]   inputs used (the stereo-only baseline drops appearance)
+//   layers_enabled: [stereo, appearance, bumper]   inputs used (the stereo-only baseline drops appearance).
+//                                bumper: a hit marks the cells within bumper_radius_m of the
+//                                contact lethal in the LiP layer, for good. Stereo often
+//                                cannot see what the robot ran into (too close, or too low for
+//                                the classifier), and a planner that is not told drives into
+//                                it again. J's LiP learns from these hits; until farsight-slip
+//                                publishes a LiP grid, the hits themselves are its content.
+//   bumper_radius_m: 0.3         cells whose centre is this close to the contact point
 //   frame_sources: []            publish once every listed source ("geometry:left", ...)
 //                                delivered a frame's stamp (lock-step runs); empty: at publish_rate_hz.
 //                                A frame's inputs are held until then and applied in this
@@ -48,7 +56,8 @@ namespace farsight::map {
 struct MapServiceConfig {
   MapCoreConfig core;
   std::vector<std::string> heads{"left", "right"};
-  std::vector<std::string> layers_enabled{"stereo", "appearance"};
+  std::vector<std::string> layers_enabled{"stereo", "appearance", "bumper"};
+  double bumper_radius_m = 0.3;
   std::vector<std::string> frame_sources;
   double publish_rate_hz = 2.0;
   double octomap_rate_hz = 0.5;
@@ -68,6 +77,7 @@ class MapService final : public runtime::Service {
   void onCells(const msg::CellFeatures& m);
   void onAppearance(const msg::CostGrid& m);
   void onPoints(const std::string& head, const msg::PointCloud2& m);
+  void onBumper(const msg::BumperEvent& m);
   // A layer's input from one source: geometry cells or an appearance grid.
   using LayerInput = std::variant<GeometryFrame, CostPatch>;
   struct PendingFrame {
@@ -93,6 +103,7 @@ class MapService final : public runtime::Service {
 
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::CostGrid>> appearance_reader_;
+  std::unique_ptr<bus::Reader<msg::BumperEvent>> bumper_reader_;
   std::unique_ptr<frames::RobotFrames> frames_;  // the robot's pose estimate (map), tf_static
   std::vector<std::unique_ptr<bus::Reader<msg::PointCloud2>>> points_readers_;
   std::unique_ptr<bus::Writer<msg::OccupancyGrid>> map_writer_;

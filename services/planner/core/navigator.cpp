@@ -35,6 +35,9 @@ Status NavigatorConfig::validate() const {
   if (!(unknown_margin_m >= 0.0) || !std::isfinite(unknown_margin_m)) return makeError("unknown_margin_m: must be >= 0");
   if (!(keep_path_margin >= 0.0) || !std::isfinite(keep_path_margin)) return makeError("keep_path_margin: must be >= 0");
   if (!(escape_radius_m >= 0.0) || !std::isfinite(escape_radius_m)) return makeError("escape_radius_m: must be >= 0");
+  if (!(back_up.distance_m >= 0.0) || !std::isfinite(back_up.distance_m)) return makeError("back_up.distance_m: must be >= 0");
+  if (!(back_up.speed_mps > 0.0) || !std::isfinite(back_up.speed_mps)) return makeError("back_up.speed_mps: must be > 0");
+  if (!(back_up.timeout_s > 0.0) || !std::isfinite(back_up.timeout_s)) return makeError("back_up.timeout_s: must be > 0");
   if (!(goal_search_radius_m >= 0.0) || !std::isfinite(goal_search_radius_m)) {
     return makeError("goal_search_radius_m: must be >= 0");
   }
@@ -53,6 +56,7 @@ const char* toString(NavStatus status) {
     case NavStatus::kNoGoal: return "no goal";
     case NavStatus::kNoPath: return "no path";
     case NavStatus::kGoalReached: return "goal reached";
+    case NavStatus::kBackingUp: return "backing up";
   }
   return "unknown";
 }
@@ -307,6 +311,11 @@ Result<ReplanSummary> Navigator::replan(double now_s) {
   return summary;
 }
 
+void Navigator::onBumperHit(double now_s) {
+  if (config_.back_up.distance_m <= 0.0 || !pose_) return;
+  backing_up_ = BackingUp{*pose_, now_s};
+}
+
 NavCommand Navigator::control(double now_s) {
   NavCommand out;
   if (!has_map_) {
@@ -329,6 +338,16 @@ NavCommand Navigator::control(double now_s) {
     out.follow = FollowState::kReached;
     out.detail = "goal " + formatPoint(*goal_) + " reached";
     return out;
+  }
+  if (backing_up_) {
+    const double moved_m = std::hypot(pose_->x_m - backing_up_->from.x_m, pose_->y_m - backing_up_->from.y_m);
+    if (moved_m < config_.back_up.distance_m && now_s - backing_up_->since_s < config_.back_up.timeout_s) {
+      out.status = NavStatus::kBackingUp;
+      out.cmd.linear_mps = -config_.back_up.speed_mps;
+      out.detail = "backing up after a bumper hit";
+      return out;
+    }
+    backing_up_.reset();
   }
   if (follower_.path().empty()) {
     out.status = NavStatus::kNoPath;

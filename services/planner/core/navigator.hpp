@@ -69,6 +69,16 @@ struct NavigatorConfig {
   // obstacle that close is one the robot would have had to drive through to
   // get there. 0: never.
   double escape_radius_m = 1.5;
+  // After a bumper hit, reverse straight back this far before following a
+  // path again (Nav2's BackUp behaviour): the simulator, like a real robot,
+  // stalls against what it hit, and a path that still leads through it
+  // (stereo did not see it; the map marks it only now) would keep it pushing.
+  // It ends early after timeout_s (something behind). distance_m 0: never.
+  struct BackUp {
+    double distance_m = 0.5;
+    double speed_mps = 0.3;
+    double timeout_s = 4.0;
+  } back_up;
   std::size_t max_grid_cells = 4'000'000;  // 200 m x 200 m at 0.1 m
   Status validate() const;  // errors name the field ("follower.lookahead_m: ...")
 };
@@ -81,6 +91,7 @@ enum class NavStatus {
   kNoGoal,
   kNoPath,       // the last replan failed (detail says why) or none ran yet
   kGoalReached,
+  kBackingUp,    // reversing after a bumper hit (back_up)
 };
 const char* toString(NavStatus status);
 
@@ -121,7 +132,13 @@ class Navigator {
   // "goal reached").
   Result<ReplanSummary> replan(double now_s);
 
+  // Velocity command for now: the path follower's, a stop with the reason,
+  // or reversing after a bumper hit.
   NavCommand control(double now_s);
+  // The bumper hit something: back up (NavigatorConfig::back_up) from the
+  // latest pose before driving on. A hit while backing up restarts it.
+  void onBumperHit(double now_s);
+  bool backingUp() const { return backing_up_.has_value(); }
 
   // The path being followed, robot position first, goal last [m]; empty when none.
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
@@ -166,6 +183,11 @@ class Navigator {
   std::vector<Eigen::Vector2d> followed_cells_m_;
   bool reached_ = false;
   std::string no_path_why_ = "not planned yet";
+  struct BackingUp {
+    Pose2D from;
+    double since_s = 0.0;
+  };
+  std::optional<BackingUp> backing_up_;
 };
 
 }  // namespace farsight::planner

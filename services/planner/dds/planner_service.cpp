@@ -96,6 +96,11 @@ void PlannerServiceConfig::read(const runtime::ConfigReader& c) {
   f.readInRange("turn_gain", fc.turn_gain, 0.01, 100.0);
   f.readInRange("slow_down_m", fc.slow_down_m, 0.0, 100.0);
   if (fc.min_linear_mps > fc.max_linear_mps) f.fail("min_linear_mps", "must not exceed max_linear_mps");
+
+  const runtime::ConfigReader b = c.section("back_up");
+  b.readInRange("distance_m", n.back_up.distance_m, 0.0, 10.0);
+  b.readInRange("speed_mps", n.back_up.speed_mps, 0.01, 5.0);
+  b.readInRange("timeout_s", n.back_up.timeout_s, 0.01, 60.0);
 }
 
 void PlannerService::configure(const runtime::ConfigReader& config) { config_.read(config); }
@@ -113,6 +118,8 @@ Status PlannerService::activate(runtime::ServiceContext& context) {
   pose_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(
       p, topics::kPose, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor}});
   goal_reader_ = std::make_unique<bus::Reader<msg::PoseStamped>>(p, topics::kGoalPose, bus::ReaderOptions{state});
+  bumper_reader_ = std::make_unique<bus::Reader<msg::BumperEvent>>(
+      p, topics::kBumper, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kEvent}});
   cmd_writer_ = std::make_unique<bus::Writer<msg::Twist>>(p, topics::kCmdVel, bus::QosOptions{bus::QosProfile::kEvent});
   plan_writer_ = std::make_unique<bus::Writer<msg::Path>>(p, topics::kPlan, state);
 
@@ -123,6 +130,7 @@ Status PlannerService::activate(runtime::ServiceContext& context) {
   d.subscribe(*goal_reader_, [this](const msg::PoseStamped& m) { onGoal(m); });
   d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) { onPose(m); });
   d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
+  d.subscribe(*bumper_reader_, [this](const msg::BumperEvent& m) { onBumper(m); });
   const char* algorithm = toString(config_.navigator.planner.algorithm);
   if (config_.plan_on == PlanTrigger::kTimer) {
     d.every(periodOf(config_.replan_rate_hz), "replan", [this] { replan(monotonicSeconds(), pose_stamp_); });
@@ -187,6 +195,16 @@ void PlannerService::onGoal(const msg::PoseStamped& goal) {
     spdlog::info("goal ({:.2f}, {:.2f}) from {}", g.x(), g.y(), topics::kGoalPose);
   }
   navigator_->setGoal(g);
+}
+
+void PlannerService::onBumper(const msg::BumperEvent& event) {
+  if (!event.pressed) return;
+  const double now_s =
+      config_.plan_on == PlanTrigger::kTimer ? monotonicSeconds() : runtime::toSeconds(event.header.stamp);
+  navigator_->onBumperHit(now_s);
+  if (navigator_->backingUp()) {
+    spdlog::info("bumper hit: backing up {:.2f} m", config_.navigator.back_up.distance_m);
+  }
 }
 
 void PlannerService::replan(double now_s, msg::Time plan_stamp) {

@@ -51,7 +51,8 @@ struct PlannerServiceConfig {
   // goal_margin_m, goal ([x, y]; or goal_x and goal_y), goal_tolerance_m,
   // cost.{weight, unknown_cost, blocked_cost}, inflation.{radius_m, falloff_m},
   // follower.{lookahead_m, max_linear_mps, min_linear_mps, max_angular_rps,
-  // turn_in_place_rad, turn_gain, slow_down_m}.
+  // turn_in_place_rad, turn_gain, slow_down_m}, back_up.{distance_m,
+  // speed_mps, timeout_s} (reverse after a hit on rt/bumper).
   void read(const runtime::ConfigReader& config);
 };
 
@@ -65,6 +66,7 @@ class PlannerService : public runtime::Service {
   void onCostmap(const msg::Costmap& costmap);
   void onPose(const msg::PoseStamped& pose);
   void onGoal(const msg::PoseStamped& goal);
+  void onBumper(const msg::BumperEvent& event);
   void replan(double now_s, msg::Time plan_stamp);
   void control(double now_s);
   void checkFrame(const char* frame_id, const char* what) const;
@@ -82,6 +84,7 @@ class PlannerService : public runtime::Service {
 
   std::unique_ptr<bus::Reader<msg::Costmap>> costmap_reader_;
   std::unique_ptr<bus::Reader<msg::PoseStamped>> pose_reader_, goal_reader_;
+  std::unique_ptr<bus::Reader<msg::BumperEvent>> bumper_reader_;
   std::unique_ptr<bus::Writer<msg::Twist>> cmd_writer_;
   std::unique_ptr<bus::Writer<msg::Path>> plan_writer_;
 };

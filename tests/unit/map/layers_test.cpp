@@ -162,6 +162,31 @@ TEST(GridLayerTest, CellsOlderThanMaxAgeRevertToUnknownAndFreeTheirTiles) {
   EXPECT_EQ(b, (CellBounds{200, 0, 201, 1}));
 }
 
+TEST(LethalDiscTest, MarksTheCellsWithinTheRadiusAndAlwaysTheOneUnderTheCentre) {
+  const CostPatch disc = lethalDisc({1.05, -0.15}, 0.3, 0.2, 7.0);
+  EXPECT_EQ(disc.stamp_s, 7.0);
+  ASSERT_EQ(disc.width, 5);
+  ASSERT_EQ(disc.height, 5);
+  EXPECT_EQ(disc.origin, (CellIndex{3, -3}));
+  int marked = 0;
+  for (std::int32_t y = 0; y < disc.height; ++y) {
+    for (std::int32_t x = 0; x < disc.width; ++x) {
+      const auto i = static_cast<std::size_t>(y * disc.width + x);
+      const CellIndex c{disc.origin.ix + x, disc.origin.iy + y};
+      const double d = (grid::cellCenter(c, 0.2) - Eigen::Vector2d(1.05, -0.15)).norm();
+      const bool in = d <= 0.3;
+      EXPECT_EQ(disc.flags[i], in ? (kPatchKnown | kPatchLethal) : 0) << c.ix << "," << c.iy;
+      EXPECT_EQ(disc.cost[i], in ? 255 : 0);
+      marked += in ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(marked, 8);  // cells 4..6 x -2..0 round the centre (5, -1), less the far corner (6, 0) at 0.35 m
+  const CostPatch dot = lethalDisc({1.05, -0.15}, 0.0, 0.2, 7.0);
+  ASSERT_EQ(dot.width, 1);
+  EXPECT_EQ(dot.origin, (CellIndex{5, -1}));
+  EXPECT_EQ(dot.flags[0], kPatchKnown | kPatchLethal);
+}
+
 TEST(ToMapGridTest, MovesCellCentresAndReindexes) {
   GeometryFrame frame{3.0, {geometryCell(0, 0, 100, 0.5f), geometryCell(-1, 2, 150, 0.7f)}};
   // Identity, same resolution: unchanged.

@@ -295,6 +295,55 @@ TEST(Navigator, RejectsABadKeepPathMarginOrEscapeRadius) {
   EXPECT_NE(Navigator::create(config).error().message.find("escape_radius_m"), std::string::npos);
 }
 
+// A bumper hit: reverse straight back back_up.distance_m, then follow the
+// path again; something behind (the robot does not move) ends it at the
+// timeout; distance 0 turns it off.
+TEST(Navigator, BacksUpAfterABumperHitThenDrivesOn) {
+  const auto run = [](double distance_m, bool stuck, double& backed_m, double& backing_s) {
+    NavigatorConfig config;
+    config.back_up.distance_m = distance_m;
+    Navigator nav = std::move(Navigator::create(config).value());
+    nav.setMap(wallWorld());
+    nav.setGoal({8.0, 2.0});
+    Pose2D pose{2.0, 2.0, 0.0};
+    nav.setPose(pose, 0.0);
+    EXPECT_TRUE(nav.replan(0.0).ok());
+    EXPECT_EQ(nav.control(0.0).status, NavStatus::kDriving);
+    nav.onBumperHit(0.0);
+    const Pose2D hit = pose;
+    backing_s = -1.0;
+    for (int step = 0; step < 200; ++step) {
+      const double t = 0.05 * step;
+      nav.setPose(pose, t);
+      const NavCommand c = nav.control(t);
+      if (c.status != NavStatus::kBackingUp) {
+        EXPECT_EQ(c.status, NavStatus::kDriving) << c.detail;
+        EXPECT_GT(c.cmd.linear_mps, 0.0);
+        backing_s = t;
+        break;
+      }
+      EXPECT_EQ(c.cmd.linear_mps, -config.back_up.speed_mps);
+      EXPECT_EQ(c.cmd.angular_rps, 0.0);
+      EXPECT_NE(c.detail.find("bumper"), std::string::npos);
+      if (!stuck) pose = test::integrate(pose, c.cmd, 0.05);
+    }
+    backed_m = hit.x_m - pose.x_m;
+  };
+  double backed_m = 0.0, backing_s = 0.0;
+  run(0.5, false, backed_m, backing_s);
+  EXPECT_NEAR(backed_m, 0.5, 0.02);  // 0.3 m/s x 0.05 s steps
+  EXPECT_NEAR(backing_s, 0.5 / 0.3, 0.1);
+  run(0.5, true, backed_m, backing_s);
+  EXPECT_EQ(backed_m, 0.0);
+  EXPECT_NEAR(backing_s, 4.0, 0.06) << "the timeout";
+  run(0.0, false, backed_m, backing_s);
+  EXPECT_EQ(backing_s, 0.0) << "never backs up";
+
+  NavigatorConfig bad;
+  bad.back_up.speed_mps = 0.0;
+  EXPECT_NE(Navigator::create(bad).error().message.find("back_up.speed_mps"), std::string::npos);
+}
+
 TEST(Navigator, EscapesFromInsideTheInflationAndRejectsABlockedGoal) {
   NavigatorConfig strict;
   strict.goal_search_radius_m = 0.0;  // a blocked goal is an error
