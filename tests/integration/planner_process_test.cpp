@@ -285,5 +285,49 @@ TEST_F(PlannerProcessTest, AnswersEveryCostmapWithAPlanStampedWithItsTime) {
   EXPECT_EQ(planner_->wait(seconds(10)), 0);
 }
 
+// A hit on rt/bumper: the next commands reverse until the robot is
+// back_up.distance_m back, then it drives on along a path.
+TEST_F(PlannerProcessTest, BacksUpAfterABumperHit) {
+  start("plan_on: map_update\ngoal: [18, 5]\nruntime: {health_period_ms: 200}\n");
+  bus::Writer<msg::BumperEvent> bumper(participant_, topics::kBumper, bus::QosOptions{bus::QosProfile::kEvent});
+  ASSERT_TRUE(costmap_.waitForReaders(1, seconds(30)));
+  ASSERT_TRUE(pose_.waitForReaders(1, seconds(30)));
+  ASSERT_TRUE(bumper.waitForReaders(1, seconds(30)));
+  ASSERT_TRUE(cmd_.waitForWriters(1, seconds(30)));
+  const WallWorld world{20.0, 10.0, 10.0, 7.0};
+  const auto command = [&](double t_s, double x_m) {
+    EXPECT_TRUE(pose_.write(poseMsg(x_m, 5.0, 0.0, t_s)).ok());
+    EXPECT_TRUE(pose_.waitForAcks(seconds(5)).ok());
+    publishMap(world, t_s);
+    msg::Twist out{};
+    bool got = false;
+    EXPECT_TRUE(test::waitUntil([&] {
+      cmd_.take([&](const msg::Twist& c) {
+        out = c;
+        got = true;
+      });
+      return got;
+    }, seconds(10))) << "no cmd_vel for t = " << t_s;
+    return out;
+  };
+  EXPECT_GT(command(3.0, 2.0).linear.x, 0.0);
+  msg::BumperEvent hit{};
+  static const std::string base = "base_link";
+  hit.header.stamp = runtime::toTime(3.1);
+  hit.header.frame_id = bus::borrow(base);
+  hit.pressed = true;
+  hit.contact_point.x = 0.45;
+  ASSERT_TRUE(bumper.write(hit).ok());
+  ASSERT_TRUE(bumper.waitForAcks(seconds(5)).ok());
+  const msg::Twist back = command(3.2, 2.0);
+  EXPECT_DOUBLE_EQ(back.linear.x, -0.3);
+  EXPECT_EQ(back.angular.z, 0.0);
+  std::string detail;
+  EXPECT_TRUE(waitForHealth("backing up after a bumper hit", seconds(5), detail)) << "last health detail: " << detail;
+  EXPECT_DOUBLE_EQ(command(3.4, 1.8).linear.x, -0.3) << "0.2 m back of 0.5";
+  EXPECT_GT(command(3.6, 1.45).linear.x, 0.0) << "0.55 m back: driving on";
+  EXPECT_NE(planner_->log().find("bumper hit: backing up 0.50 m"), std::string::npos) << planner_->log();
+}
+
 }  // namespace
 }  // namespace farsight
