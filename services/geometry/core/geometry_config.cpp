@@ -31,6 +31,8 @@ Status NegativeObstacleConfig::validate() const {
     return makeError("negative_obstacle.step_radius_m: must be within (0, 5]");
   }
   if (min_points < 1) return makeError("negative_obstacle.min_points: must be >= 1");
+  if (!positive(max_range_m)) return makeError("negative_obstacle.max_range_m: must be > 0");
+  if (min_cells < 1) return makeError("negative_obstacle.min_cells: must be >= 1");
   if (!(std::isfinite(floor_quantile) && floor_quantile >= 0.0 && floor_quantile <= 1.0)) {
     return makeError("negative_obstacle.floor_quantile: must be within [0, 1]");
   }
@@ -109,6 +111,8 @@ void GeometryConfig::read(const config::ConfigReader& reader) {
   neg.read("step_radius_m", negative_obstacle.step_radius_m);
   neg.read("min_points", negative_obstacle.min_points);
   neg.read("floor_quantile", negative_obstacle.floor_quantile);
+  neg.read("max_range_m", negative_obstacle.max_range_m);
+  neg.read("min_cells", negative_obstacle.min_cells);
   if (Status st = validate(); !st) {
     // validate() names the field by its path below this section.
     const std::string& message = st.error().message;

@@ -12,7 +12,7 @@
 //   voxel:      {height_m: 0.1, below_ground_m: 1.0, above_ground_m: 2.0, ground_density_threshold: 0.2}
 //   confidence: {fov_deg: 63, fov_start_m: 0, peak_range_m: 2}
 //   negative_obstacle: {enabled: true, min_depth_m: 0.25, min_step_m: 0.25, step_radius_m: 0.6,
-//                       min_points: 3, floor_quantile: 0.1}
+//                       min_points: 8, floor_quantile: 0.5, max_range_m: 4, min_cells: 2}
 // Stateless; thread safe.
 
 #include <cstdint>
@@ -75,7 +75,7 @@ struct ConfidenceConfig {
 // cell alone, and the floor of a ditch looks like any flat ground to them
 // (on the simulator's open_field, 98 % of the cells seen in a 0.5 m ditch
 // were classed low). So the step down into a cell is measured across cells:
-// a cell is a negative obstacle when its floor (a low quantile of its points'
+// a cell is a negative obstacle when its floor (the median of its points'
 // heights above the ground plane) lies at least min_depth_m below the plane
 // and at least min_step_m below the floor of some cell within step_radius_m.
 // A neighbour's floor counts from ground level at most, so a bush or a rock
@@ -86,8 +86,23 @@ struct NegativeObstacleConfig {
   double min_depth_m = 0.25;    // below the ground plane
   double min_step_m = 0.25;     // below a neighbour's floor: 0.25 m in 0.6 m is a 23 deg wall at least
   double step_radius_m = 0.6;   // neighbours: cells whose centres are at most this far
-  int min_points = 3;           // a cell with fewer points has no floor
-  double floor_quantile = 0.1;  // of the cell's point heights: robust to a stray low stereo point
+  int min_points = 8;           // a cell with fewer points has no floor
+  // Only cells whose centre lies within this horizontal distance of the
+  // camera. A disparity pixel at 320x240 moves a point 5 m out by about
+  // 0.2 m vertically, so flat ground there reads 0.25 m low in whole
+  // cells (farsight-bench-geometry: 80 % of the false cells lay beyond 4 m).
+  double max_range_m = 4.0;
+  // A flagged cell needs this many flagged cells in its 8-connected group
+  // (itself included): a ditch or hole spans cells, a wrong stereo blob
+  // (coherent points 0.5-0.9 m "down" in one cell beside a bale) does not.
+  int min_cells = 2;
+  // Of the cell's point heights. The median, not a low quantile: SGBM
+  // smears cells at obstacle edges 4-5 m out down to 0.3-0.5 m below flat
+  // ground (their height variation 0.3-0.5 m; the median stays near 0),
+  // where a ditch's floor and walls are smooth (farsight-bench-geometry on
+  // open_field: with the 10th percentile, 2.8 such cells a frame and none
+  // of them in a dip; with the median, NONE).
+  double floor_quantile = 0.5;
   Status validate() const;
 };
 

@@ -60,6 +60,8 @@ GeometryFrameProcessor::GeometryFrameProcessor(const GeometryConfig& config) : c
   column_passes_.resize(static_cast<std::size_t>(layers_));
   sample_.reserve(static_cast<std::size_t>(config_.slope.max_points));
   floor_.resize(cells);
+  record_of_.resize(cells);
+  hole_.resize(cells);
   // (0.6 / 0.2 is 2.9999999999999996 in doubles: the epsilon keeps the third ring.)
   const int reach = static_cast<int>(std::floor(config_.negative_obstacle.step_radius_m / config_.resolution_m + 1e-9));
   const double radius2 = config_.negative_obstacle.step_radius_m * config_.negative_obstacle.step_radius_m;
@@ -258,13 +260,15 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   for (int c = 0; c < n * n; ++c) {
     if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, out.cells[r++]);
   }
-  if (config_.negative_obstacle.enabled) findNegativeObstacles(plane, out.cells, counters);
+  const double t_voxel = threadCpuMs();
+  if (config_.negative_obstacle.enabled) findNegativeObstacles(plane, cam.head<2>(), out.cells, counters);
   const double t_end = threadCpuMs();
 
   out.timings.bin_ms = t_binned - t_start;
   out.timings.trace_ms = t_traced - t_binned;
   out.timings.cell_features_ms = t_features - t_traced;
-  out.timings.voxel_features_ms = t_end - t_features;  // negative obstacles included
+  out.timings.voxel_features_ms = t_voxel - t_features;
+  out.timings.negative_obstacles_ms = t_end - t_voxel;
   out.timings.total_ms = t_end - t_start;
   out.timings.total_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_start).count();
   return okStatus();
@@ -381,18 +385,21 @@ float GeometryFrameProcessor::fitSlopeDeg(int cell, grid::CellIndex index) {
   return static_cast<float>(std::acos(cos_tilt) * 180.0 / std::numbers::pi);
 }
 
-void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, std::vector<CellRecord>& cells,
-                                                   FrameCounters& counters) {
+void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, const Eigen::Vector2f& camera_xy,
+                                                   std::vector<CellRecord>& cells, FrameCounters& counters) {
   const NegativeObstacleConfig& config = config_.negative_obstacle;
   const int n = window_;
   std::fill(floor_.begin(), floor_.end(), std::numeric_limits<float>::quiet_NaN());
-  // Records are in row-major window order, so the record's window cell is
-  // recovered from the cells with points, in the same order.
-  std::size_t r = 0;
+  std::fill(record_of_.begin(), record_of_.end(), -1);
+  std::fill(hole_.begin(), hole_.end(), std::uint8_t{0});
+  // 1. Floors. Records are in row-major window order: the record of a
+  // window cell is found by counting the cells with points.
+  std::int32_t r = 0;
   for (int c = 0; c < n * n; ++c) {
     const auto cu = static_cast<std::size_t>(c);
     if (count_[cu] == 0) continue;
-    CellRecord& record = cells[r++];
+    record_of_[cu] = r;
+    CellRecord& record = cells[static_cast<std::size_t>(r++)];
     record.floor_m = 0.0f;
     record.step_down_m = 0.0f;
     record.negative_obstacle = false;
@@ -404,13 +411,13 @@ void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, std
     floor_[cu] = heights_[k];
     record.floor_m = heights_[k];
   }
+  // 2. Step downs, and the candidates: deep, stepped into, near enough.
   const float min_depth = static_cast<float>(config.min_depth_m);
   const float min_step = static_cast<float>(config.min_step_m);
-  r = 0;
+  const double max_range2 = config.max_range_m * config.max_range_m;
   for (int c = 0; c < n * n; ++c) {
-    if (count_[static_cast<std::size_t>(c)] == 0) continue;
-    CellRecord& record = cells[r++];
-    const float own = floor_[static_cast<std::size_t>(c)];
+    const auto cu = static_cast<std::size_t>(c);
+    const float own = floor_[cu];
     if (std::isnan(own)) continue;
     const int ix = c % n;
     const int iy = c / n;
@@ -422,9 +429,37 @@ void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, std
       const float neighbour = floor_[static_cast<std::size_t>(jy * n + jx)];
       if (!std::isnan(neighbour)) step = std::max(step, std::min(neighbour, 0.0f) - own);
     }
+    CellRecord& record = cells[static_cast<std::size_t>(record_of_[cu])];
     record.step_down_m = step;
-    if (own <= -min_depth && step >= min_step) {
-      record.negative_obstacle = true;
+    const Eigen::Vector2d centre = grid::cellCenter(record.cell, config_.resolution_m);
+    const double range2 = (centre - camera_xy.cast<double>()).squaredNorm();
+    if (own <= -min_depth && step >= min_step && range2 <= max_range2) hole_[cu] = 1;
+  }
+  // 3. Groups of fewer than min_cells 8-connected candidates are dropped.
+  for (int c = 0; c < n * n; ++c) {
+    if (hole_[static_cast<std::size_t>(c)] != 1) continue;
+    group_.clear();
+    group_.push_back(c);
+    hole_[static_cast<std::size_t>(c)] = 2;  // visited
+    for (std::size_t g = 0; g < group_.size(); ++g) {
+      const int ix = group_[g] % n;
+      const int iy = group_[g] / n;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jx = ix + dx;
+          const int jy = iy + dy;
+          if (jx < 0 || jy < 0 || jx >= n || jy >= n) continue;
+          const auto j = static_cast<std::size_t>(jy * n + jx);
+          if (hole_[j] != 1) continue;
+          hole_[j] = 2;
+          group_.push_back(jy * n + jx);
+        }
+      }
+    }
+    const bool kept = static_cast<int>(group_.size()) >= config.min_cells;
+    for (int member : group_) {
+      if (!kept) continue;
+      cells[static_cast<std::size_t>(record_of_[static_cast<std::size_t>(member)])].negative_obstacle = true;
       ++counters.negative_obstacles;
     }
   }

@@ -66,6 +66,7 @@ struct StageTimings {
   double trace_ms = 0.0;           // 2-D cell and 3-D voxel ray traces
   double cell_features_ms = 0.0;   // the eight H features (RANSAC slope included) and confidence
   double voxel_features_ms = 0.0;  // J's column features
+  double negative_obstacles_ms = 0.0;  // floors and step downs (NegativeObstacleConfig)
   double total_ms = 0.0;           // CPU, all stages
   double total_wall_ms = 0.0;
 };
@@ -115,7 +116,8 @@ class GeometryFrameProcessor {
   void computeVoxelFeatures(int cell, CellRecord& record);
   // Floors of every cell, then each cell's step down from its neighbours
   // (NegativeObstacleConfig), over the window's records.
-  void findNegativeObstacles(const GroundPlane& plane, std::vector<CellRecord>& cells, FrameCounters& counters);
+  void findNegativeObstacles(const GroundPlane& plane, const Eigen::Vector2f& camera_xy, std::vector<CellRecord>& cells,
+                             FrameCounters& counters);
   float fitSlopeDeg(int cell, grid::CellIndex index);
 
   GeometryConfig config_;
@@ -141,6 +143,9 @@ class GeometryFrameProcessor {
   std::vector<BinnedPoint> binned_;  // grouped by cell through offset_
   std::vector<Eigen::Vector3f> sample_;  // RANSAC scratch
   std::vector<float> floor_;             // per window cell: floor height above the plane, NaN if none
+  std::vector<std::int32_t> record_of_;  // per window cell: index into the frame's records, -1 if none
+  std::vector<std::uint8_t> hole_;       // per window cell: 1 negative-obstacle candidate, 2 visited
+  std::vector<int> group_;               // scratch: one 8-connected group of candidates
   std::vector<float> heights_;           // scratch: one cell's point heights
   std::vector<std::pair<int, int>> step_offsets_;  // window offsets of the neighbours within step_radius_m
 };

@@ -68,9 +68,9 @@ std::map<int, int> flaggedColumns(const GeometryFrameOutput& out) {
 
 TEST(NegativeObstacles, TheDitchsFloorAndLowerWallsAreFlaggedItsRimsAreNot) {
   const auto out = run(ditchCloud(true));
-  // Cells 13..16 span x 2.6..3.4, where the floor (10th percentile) is at
-  // least 0.25 m down; cells 12 and 17 (x 2.4..2.6, 3.4..3.6) reach at most
-  // 0.25 m down, so their floors are just above that.
+  // Cells 13..16 span x 2.6..3.4, where the floor (the median height) is
+  // at least 0.25 m down; cells 12 and 17 (x 2.4..2.6, 3.4..3.6) reach at
+  // most 0.25 m down, so their floors are well above that.
   const std::map<int, int> expected{{13, 6}, {14, 6}, {15, 6}, {16, 6}};
   EXPECT_EQ(flaggedColumns(out), expected);
   EXPECT_EQ(out.counters.negative_obstacles, 24u);
@@ -139,6 +139,53 @@ TEST(NegativeObstacles, AStrayLowPointOrAFewPointsMakeNoFloor) {
   }
 }
 
+TEST(NegativeObstacles, ACellStereoSmearedDownIsNotAHole) {
+  // What SGBM makes of a cell at an obstacle's edge 4-5 m out: its points
+  // spread from 0.4 m below flat ground to 0.2 m above it. A low quantile
+  // would call it 0.3 m deep; its median is at ground level.
+  Points points;
+  for (float x : lattice(1.0f, 3.0f)) {
+    for (float y : lattice(-0.6f, 0.6f)) {
+      const bool smeared = x > 2.0f && x < 2.2f && y > 0.0f && y < 0.2f;
+      const float i = std::round((x - 2.01f) / 0.02f) * 10.0f + std::round((y - 0.01f) / 0.02f);  // 0..99
+      points.emplace_back(x, y, smeared ? -0.4f + 0.6f * i / 99.0f : 0.0f);
+    }
+  }
+  const auto out = run(points);
+  EXPECT_EQ(out.counters.negative_obstacles, 0u);
+  GeometryConfig low_quantile;
+  low_quantile.negative_obstacle.floor_quantile = 0.1;
+  low_quantile.negative_obstacle.min_cells = 1;
+  EXPECT_EQ(run(points, low_quantile).counters.negative_obstacles, 1u) << "the 10th percentile is fooled";
+}
+
+TEST(NegativeObstacles, ALoneDeepCellIsNotAHole) {
+  // One cell's points coherently 0.6 m down among flat ground: a wrong
+  // stereo blob, not a ditch, which spans cells.
+  Points points;
+  for (float x : lattice(1.0f, 3.0f)) {
+    for (float y : lattice(-0.6f, 0.6f)) {
+      points.emplace_back(x, y, x > 2.0f && x < 2.2f && y > 0.0f && y < 0.2f ? -0.6f : 0.0f);
+    }
+  }
+  EXPECT_EQ(run(points).counters.negative_obstacles, 0u);
+  GeometryConfig single;
+  single.negative_obstacle.min_cells = 1;
+  EXPECT_EQ(run(points, single).counters.negative_obstacles, 1u);
+}
+
+TEST(NegativeObstacles, OnlyWithinMaxRange) {
+  // The same ditch 1.6 m farther: its flagged cells 4.2-5.0 m from the
+  // camera, beyond the 4 m where stereo's vertical error stays well under
+  // its depth (its far rim still inside the 5.5 m grid).
+  Points points;
+  for (const auto& p : ditchCloud(true)) points.emplace_back(p.x() + 1.6f, p.y(), p.z());
+  EXPECT_EQ(run(points).counters.negative_obstacles, 0u);
+  GeometryConfig far;
+  far.negative_obstacle.max_range_m = 6.0;
+  EXPECT_EQ(run(points, far).counters.negative_obstacles, 24u);
+}
+
 TEST(NegativeObstacles, CanBeTurnedOff) {
   GeometryConfig config;
   config.negative_obstacle.enabled = false;
@@ -155,6 +202,9 @@ TEST(NegativeObstacles, ConfigErrorsNameTheField) {
   c = {};
   c.negative_obstacle.floor_quantile = 1.5;
   EXPECT_EQ(c.validate().error().message.rfind("negative_obstacle.floor_quantile", 0), 0u);
+  c = {};
+  c.negative_obstacle.min_cells = 0;
+  EXPECT_EQ(c.validate().error().message, "negative_obstacle.min_cells: must be >= 1");
   c = {};
   c.negative_obstacle.step_radius_m = NAN;
   EXPECT_EQ(c.validate().error().message.rfind("negative_obstacle.step_radius_m", 0), 0u);

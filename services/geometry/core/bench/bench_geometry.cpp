@@ -9,6 +9,7 @@
 // as the RBF-SVM itself vs its look-up table (trained on the cells of half
 // the frames, labelled lethal / not by the simulator's ground truth, tested
 // on the other half).
+// negative_obstacles_ms is the step-down pass (GeometryConfig::negative_obstacle).
 // Output: key=value lines; times are medians over frames x repetitions [ms]
 // of the thread's CPU time (the machine is shared: wall time also counts
 // other processes' turns on the core), step_wall_ms beside it. step_cpu_ms
@@ -25,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -233,8 +235,9 @@ int main(int argc, char** argv) {
     }
     geometry::GeometryFrameOutput out;
     std::vector<LabelledCells> labelled(frames.size());
-    std::vector<double> bin, trace, cell, voxel, wall, cpu;
-    double points = 0.0, binned = 0.0, cells = 0.0, density = 0.0, rho = 0.0, confident = 0.0;
+    std::vector<double> bin, trace, cell, voxel, negative, wall, cpu;
+    double points = 0.0, binned = 0.0, cells = 0.0, density = 0.0, rho = 0.0, confident = 0.0, holes = 0.0;
+    double true_holes = 0.0, solid_holes = 0.0;  // flagged cells in a true dip / on a solid
     double flat_density = 0.0, flat_cells = 0.0, tall_density = 0.0, tall_cells = 0.0;
     std::size_t cell_samples = 0;
     for (int r = 0; r < reps; ++r) {
@@ -251,10 +254,27 @@ int main(int argc, char** argv) {
         trace.push_back(out.timings.trace_ms);
         cell.push_back(out.timings.cell_features_ms);
         voxel.push_back(out.timings.voxel_features_ms);
+        negative.push_back(out.timings.negative_obstacles_ms);
         if (r == 0) {
           points += out.counters.points_in;
           binned += out.counters.points_binned;
           cells += static_cast<double>(out.cells.size());
+          holes += out.counters.negative_obstacles;
+          for (const geometry::CellRecord& c : out.cells) {
+            if (!c.negative_obstacle) continue;
+            // Truth: the ground at the cell centre lies >= 0.15 m below the
+            // highest ground 0.6 m round it (a dip), or the cell holds a solid.
+            const Eigen::Vector2d center = grid::cellCenter(c.cell, config.resolution_m);
+            const Eigen::Vector3d m = f.T_map_odom * Eigen::Vector3d(center.x(), center.y(), 0.0);
+            const auto& world = simulator->world();
+            double rim = -1e9;
+            for (int k = 0; k < 8; ++k) {
+              const double a = k * std::numbers::pi / 4.0;
+              rim = std::max(rim, world.groundHeight(m.x() + 0.6 * std::cos(a), m.y() + 0.6 * std::sin(a)));
+            }
+            if (rim - world.groundHeight(m.x(), m.y()) >= 0.15) true_holes += 1.0;
+            else if (world.groundTruth(m.x(), m.y()).cost >= grid::kCostLethal) solid_holes += 1.0;
+          }
           for (const geometry::CellRecord& c : out.cells) {
             density += c.features[geometry::kDensity];
             rho += c.voxel_features[geometry::kRhoMax];
@@ -285,11 +305,14 @@ int main(int argc, char** argv) {
     const double step = median(cpu);
     std::printf("pass_through=%s points=%.0f binned=%.0f cells=%.0f mean_density=%.3f flat_cell_density=%.3f "
                 "tall_cell_density=%.3f mean_rho_max=%.3f confident_cells_pct=%.1f bin_ms=%.2f trace_ms=%.2f "
-                "cell_features_ms=%.2f voxel_features_ms=%.2f step_wall_ms=%.2f step_cpu_ms=%.2f step_hz=%.1f "
-                "target_ms=15 within_target=%d\n",
+                "cell_features_ms=%.2f voxel_features_ms=%.2f negative_obstacles_ms=%.2f negative_obstacle_cells=%.1f "
+                "negative_obstacle_true_dip_pct=%.1f negative_obstacle_on_solid_pct=%.1f "
+                "step_wall_ms=%.2f step_cpu_ms=%.2f step_hz=%.1f target_ms=15 within_target=%d\n",
                 variant.name, points / n, binned / n, cells / n, density * per_cell,
                 flat_density / std::max(1.0, flat_cells), tall_density / std::max(1.0, tall_cells), rho * per_cell,
-                100.0 * confident * per_cell, median(bin), median(trace), median(cell), median(voxel), median(wall),
+                100.0 * confident * per_cell, median(bin), median(trace), median(cell), median(voxel), median(negative),
+                holes / n, 100.0 * true_holes / std::max(1.0, holes), 100.0 * solid_holes / std::max(1.0, holes),
+                median(wall),
                 step, 1000.0 / step, step <= 15.0 ? 1 : 0);
     if (variant.rule == geometry::PassThroughRule::kBelowCellTop) {
       if (int rc = benchVoxelClassifier(labelled); rc != 0) return rc;
