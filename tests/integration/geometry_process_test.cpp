@@ -1,7 +1,7 @@
 // farsight-geometry as a real process over loopback DDS. The test plays the
 // stereo head and the robot: it publishes the camera's transform, the pose
 // estimate, a ground plane and clouds of flat ground with a 0.5 m box on it,
-// and checks the cells it gets back; that a bumper hit on a box the
+// and checks the cells it gets back (and that a ditch's floor is lethal); that a bumper hit on a box the
 // classifier under-rates lowers the threshold so the box is lethal in the
 // next frame, and that the threshold survives a restart; and, with `farsight
 // label`, that the cells on the bus can be captured and labelled by hand.
@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <numbers>
 
 #include "common/bus/messages.hpp"
 #include "common/bus/reader.hpp"
@@ -97,13 +98,14 @@ class GeometryProcessTest : public ::testing::Test {
     ASSERT_TRUE(test::publishLevelCamera(tf_, plane_, kCameraHeightM, base_link_, optical_frame_));
   }
   // One frame at `stamp_s` with the robot at the origin of map; the cells it gives.
-  std::vector<geometry::ClassifiedCell> frame(double stamp_s) {
+  std::vector<geometry::ClassifiedCell> frame(double stamp_s) { return frameOf(stamp_s, scene()); }
+  std::vector<geometry::ClassifiedCell> frameOf(double stamp_s, const std::vector<convert::ColoredPoint>& points) {
     msg::PoseStamped pose{};
     pose.header.stamp = runtime::toTime(stamp_s);
     pose.header.frame_id = bus::borrow(map_);
     pose.pose = convert::toMsg(Eigen::Isometry3d::Identity());
     EXPECT_TRUE(pose_.write(pose).ok());
-    convert::OutgoingCloud cloud(scene(), "base_link", runtime::toTime(stamp_s));
+    convert::OutgoingCloud cloud(points, "base_link", runtime::toTime(stamp_s));
     std::vector<geometry::ClassifiedCell> cells;
     // The pose may reach the service after the cloud: send the cloud until cells come back.
     EXPECT_TRUE(test::waitUntil([&] {
@@ -232,6 +234,36 @@ TEST_F(GeometryProcessTest, ClassifiesTheBoxAndLearnsFromABumperHit) {
     return restored && restored->bumper_hits == 1;
   }, seconds(20)));
   EXPECT_FLOAT_EQ(restored->threshold, lowered->threshold);
+}
+
+// A ditch 3 m ahead (the simulator's profile: 1.6 m wide, 0.5 m deep) looks
+// like flat ground to the MLP; its floor comes back lethal, at cost 255.
+TEST_F(GeometryProcessTest, ADitchsFloorIsLethal) {
+  start();
+  std::vector<convert::ColoredPoint> points;
+  for (double x = 1.0; x < 5.0; x += 0.04) {
+    const double d = std::abs(x - 3.0);
+    const double z = d < 0.8 ? -0.25 * (1.0 + std::cos(std::numbers::pi * d / 0.8)) : 0.0;
+    for (double y = -1.5; y < 1.5; y += 0.04) {
+      points.push_back({Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), 90, 110, 60});
+    }
+  }
+  const std::vector<geometry::ClassifiedCell> cells = frameOf(1.0, points);
+  int floor_cells = 0, lethal_floor = 0, ground_cells = 0, lethal_ground = 0;
+  for (const auto& c : cells) {
+    const double x = grid::cellCenter(c.record.cell, 0.2).x();
+    if (std::abs(x - 3.0) < 0.2) {
+      ++floor_cells;
+      if (c.lethal && c.cost == 255) ++lethal_floor;
+    } else if (x < 2.0 || x > 4.0) {
+      ++ground_cells;
+      if (c.lethal) ++lethal_ground;
+    }
+  }
+  ASSERT_GT(floor_cells, 10);
+  EXPECT_EQ(lethal_floor, floor_cells);
+  ASSERT_GT(ground_cells, 50);
+  EXPECT_EQ(lethal_ground, 0);
 }
 
 TEST_F(GeometryProcessTest, CellsOnTheBusAreCapturedAndLabelledByHand) {
