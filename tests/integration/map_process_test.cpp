@@ -184,7 +184,7 @@ TEST_F(MapProcessTest, AppliesAFramesInputsInFrameSourcesOrderWhateverTheArrival
 TEST_F(MapProcessTest, ABumperHitMarksItsContactLethalForGood) {
   start();
   ASSERT_TRUE(bumper_.waitForReaders(1, seconds(30))) << "farsight-map never subscribed to the bumper";
-  (void)frame(2);  // the robot at (0, 0) at t = 2 s
+  ASSERT_TRUE(pose_.waitForReaders(1, seconds(30)));
   const auto hit = [&](double stamp_s) {
     msg::BumperEvent e{};
     e.header.stamp = runtime::toTime(stamp_s);
@@ -194,9 +194,24 @@ TEST_F(MapProcessTest, ABumperHitMarksItsContactLethalForGood) {
     e.contact_point.y = 0.05;
     EXPECT_TRUE(bumper_.write(e).ok());
   };
-  hit(2.0);
-  hit(100.0);  // no pose then
-  std::this_thread::sleep_for(milliseconds(300));
+  // First, a hit the map has no pose for. (The reader's warnings are rate
+  // limited per topic, so this must be the first one.)
+  hit(100.0);
+  EXPECT_TRUE(test::waitUntil([&] { return map_->log().find("no pose estimate at the hit's stamp 100") != std::string::npos; },
+                              seconds(10))) << map_->log();
+  (void)frame(2);  // the robot at (0, 0) at t = 2 s
+  // The pose is best effort and may reach the map after the hit: hit until it is placed.
+  EXPECT_TRUE(test::waitUntil([&] {
+    msg::PoseStamped pose{};
+    pose.header.stamp = runtime::toTime(2.0);
+    pose.header.frame_id = bus::borrow(map_frame_);
+    pose.pose = convert::toMsg(Eigen::Isometry3d::Identity());
+    (void)pose_.write(pose);
+    std::this_thread::sleep_for(milliseconds(50));
+    hit(2.0);
+    std::this_thread::sleep_for(milliseconds(100));
+    return map_->log().find("bumper hit at (0.45, 0.05)") != std::string::npos;
+  }, seconds(20))) << map_->log();
   const Grid g = frame(3);
   EXPECT_EQ(g.at(0.45, 0.05), 100) << "the contact";
   EXPECT_EQ(g.at(0.65, 0.05), 100) << "0.2 m from the contact";
@@ -217,9 +232,6 @@ TEST_F(MapProcessTest, ABumperHitMarksItsContactLethalForGood) {
                                               runtime::toTime(4.0), "geometry:left", storage);
   const Grid later = frameOf(4, Eigen::Isometry3d::Identity(), {&m});
   EXPECT_EQ(later.at(0.45, 0.05), 100);
-  const std::string log = map_->log();
-  EXPECT_NE(log.find("bumper hit at (0.45, 0.05)"), std::string::npos) << log;
-  EXPECT_NE(log.find("no pose estimate at the hit's stamp 100"), std::string::npos) << log;
 }
 
 TEST_F(MapProcessTest, RestoresTheNewestSnapshotAfterSigkill) {

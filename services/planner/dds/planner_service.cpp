@@ -124,13 +124,14 @@ Status PlannerService::activate(runtime::ServiceContext& context) {
   plan_writer_ = std::make_unique<bus::Writer<msg::Path>>(p, topics::kPlan, state);
 
   auto& d = context.dispatcher();
-  // Within one wake-up: goal and pose before the map, so a map update plans
-  // with the pose that came with it; the frame check of a pose that arrives
-  // before the very first map is skipped.
+  // Within one wake-up: goal, pose and bumper before the map, so a map update
+  // plans with the pose that came with it and answers a hit that came with it
+  // by backing up; the frame check of a pose that arrives before the very
+  // first map is skipped.
   d.subscribe(*goal_reader_, [this](const msg::PoseStamped& m) { onGoal(m); });
   d.subscribe(*pose_reader_, [this](const msg::PoseStamped& m) { onPose(m); });
-  d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
   d.subscribe(*bumper_reader_, [this](const msg::BumperEvent& m) { onBumper(m); });
+  d.subscribe(*costmap_reader_, [this](const msg::Costmap& m) { onCostmap(m); });
   const char* algorithm = toString(config_.navigator.planner.algorithm);
   if (config_.plan_on == PlanTrigger::kTimer) {
     d.every(periodOf(config_.replan_rate_hz), "replan", [this] { replan(monotonicSeconds(), pose_stamp_); });
