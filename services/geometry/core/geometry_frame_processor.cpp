@@ -399,10 +399,7 @@ void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, con
     const auto cu = static_cast<std::size_t>(c);
     if (count_[cu] == 0) continue;
     record_of_[cu] = r;
-    CellRecord& record = cells[static_cast<std::size_t>(r++)];
-    record.floor_m = 0.0f;
-    record.step_down_m = 0.0f;
-    record.negative_obstacle = false;
+    CellRecord& record = cells[static_cast<std::size_t>(r++)];  // new this frame: floor_m, step_down_m are 0
     if (count_[cu] < static_cast<std::uint32_t>(config.min_points)) continue;
     heights_.clear();
     for (std::uint32_t i = offset_[cu]; i < offset_[cu + 1]; ++i) heights_.push_back(plane.heightAbove(binned_[i].p_odom));
@@ -431,11 +428,13 @@ void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, con
     }
     CellRecord& record = cells[static_cast<std::size_t>(record_of_[cu])];
     record.step_down_m = step;
+    if (own > -min_depth || step < min_step) continue;
     const Eigen::Vector2d centre = grid::cellCenter(record.cell, config_.resolution_m);
-    const double range2 = (centre - camera_xy.cast<double>()).squaredNorm();
-    if (own <= -min_depth && step >= min_step && range2 <= max_range2) hole_[cu] = 1;
+    if ((centre - camera_xy.cast<double>()).squaredNorm() <= max_range2) hole_[cu] = 1;
   }
-  // 3. Groups of fewer than min_cells 8-connected candidates are dropped.
+  // 3. Groups of fewer than min_cells 8-connected candidates are dropped
+  // (a breadth-first fill in the window's own buffers: process() does not
+  // allocate once warm, which cv::connectedComponents would).
   for (int c = 0; c < n * n; ++c) {
     if (hole_[static_cast<std::size_t>(c)] != 1) continue;
     group_.clear();
@@ -456,12 +455,11 @@ void GeometryFrameProcessor::findNegativeObstacles(const GroundPlane& plane, con
         }
       }
     }
-    const bool kept = static_cast<int>(group_.size()) >= config.min_cells;
+    if (static_cast<int>(group_.size()) < config.min_cells) continue;
     for (int member : group_) {
-      if (!kept) continue;
       cells[static_cast<std::size_t>(record_of_[static_cast<std::size_t>(member)])].negative_obstacle = true;
-      ++counters.negative_obstacles;
     }
+    counters.negative_obstacles += static_cast<std::uint32_t>(group_.size());
   }
 }
 

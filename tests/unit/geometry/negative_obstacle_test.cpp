@@ -26,6 +26,19 @@ std::vector<float> lattice(float from, float to) {
   return v;
 }
 
+// A surface z(x, y) on the lattice over x in [x0, x1), y in [-0.6, 0.6).
+template <typename Height>
+Points surface(float x0, float x1, Height z) {
+  Points points;
+  for (float x : lattice(x0, x1)) {
+    for (float y : lattice(-0.6f, 0.6f)) points.emplace_back(x, y, z(x, y));
+  }
+  return points;
+}
+
+// The cell x in [2.0, 2.2), y in [0, 0.2).
+bool inCell10(float x, float y) { return x > 2.0f && x < 2.2f && y > 0.0f && y < 0.2f; }
+
 GeometryFrameOutput run(const Points& points, const GeometryConfig& config = {}) {
   auto processor = GeometryFrameProcessor::create(config);
   EXPECT_TRUE(processor.ok());
@@ -47,13 +60,10 @@ float ditchHeight(float x) {
 }
 
 Points ditchCloud(bool near_wall_visible) {
-  Points points;
-  for (float x : lattice(1.0f, 5.0f)) {
-    // The near wall falls away from a camera 1 m high at x = 0 more steeply
-    // than its rays: the stretch from the rim to the floor is not seen.
-    if (!near_wall_visible && x > 2.2f && x < 2.9f) continue;
-    for (float y : lattice(-0.6f, 0.6f)) points.emplace_back(x, y, ditchHeight(x));
-  }
+  Points points = surface(1.0f, 5.0f, [](float x, float) { return ditchHeight(x); });
+  // The near wall falls away from a camera 1 m high at x = 0 more steeply
+  // than its rays: the stretch from the rim to the floor is not seen.
+  if (!near_wall_visible) std::erase_if(points, [](const Eigen::Vector3f& p) { return p.x() > 2.2f && p.x() < 2.9f; });
   return points;
 }
 
@@ -100,11 +110,7 @@ TEST(NegativeObstacles, TheDitchIsFlaggedWithItsNearWallHidden) {
 TEST(NegativeObstacles, GroundBesideABoxIsNotAHole) {
   // A neighbour's floor counts from ground level at most: the ground in
   // front of a 0.5 m box is not 0.5 m "below" the box's top.
-  Points points;
-  for (float x : lattice(1.0f, 5.0f)) {
-    for (float y : lattice(-0.6f, 0.6f)) points.emplace_back(x, y, x > 3.0f && x < 3.6f ? 0.5f : 0.0f);
-  }
-  const auto out = run(points);
+  const auto out = run(surface(1.0f, 5.0f, [](float x, float) { return x > 3.0f && x < 3.6f ? 0.5f : 0.0f; }));
   EXPECT_EQ(out.counters.negative_obstacles, 0u);
   for (const CellRecord& r : out.cells) EXPECT_FLOAT_EQ(r.step_down_m, 0.0f);
 }
@@ -112,20 +118,13 @@ TEST(NegativeObstacles, GroundBesideABoxIsNotAHole) {
 TEST(NegativeObstacles, GroundBelowAWrongPlaneIsNotAHole) {
   // The stereo plane is 0.3 m too high: every floor is 0.3 m "down", but no
   // cell is lower than its neighbours.
-  Points points;
-  for (float x : lattice(1.0f, 5.0f)) {
-    for (float y : lattice(-0.6f, 0.6f)) points.emplace_back(x, y, -0.3f);
-  }
-  const auto out = run(points);
+  const auto out = run(surface(1.0f, 5.0f, [](float, float) { return -0.3f; }));
   EXPECT_EQ(out.counters.negative_obstacles, 0u);
   for (const CellRecord& r : out.cells) EXPECT_NEAR(r.floor_m, -0.3f, 1e-5f);
 }
 
 TEST(NegativeObstacles, AStrayLowPointOrAFewPointsMakeNoFloor) {
-  Points points;
-  for (float x : lattice(1.0f, 3.0f)) {
-    for (float y : lattice(-0.6f, 0.6f)) points.emplace_back(x, y, 0.0f);
-  }
+  Points points = surface(1.0f, 3.0f, [](float, float) { return 0.0f; });
   points.emplace_back(2.05f, 0.05f, -0.6f);  // a stereo mismatch in a cell of 100 ground points
   // Two points deep in a cell of their own (x 3.2..3.4): too few for a floor.
   points.emplace_back(3.25f, 0.05f, -0.6f);
@@ -143,14 +142,10 @@ TEST(NegativeObstacles, ACellStereoSmearedDownIsNotAHole) {
   // What SGBM makes of a cell at an obstacle's edge 4-5 m out: its points
   // spread from 0.4 m below flat ground to 0.2 m above it. A low quantile
   // would call it 0.3 m deep; its median is at ground level.
-  Points points;
-  for (float x : lattice(1.0f, 3.0f)) {
-    for (float y : lattice(-0.6f, 0.6f)) {
-      const bool smeared = x > 2.0f && x < 2.2f && y > 0.0f && y < 0.2f;
-      const float i = std::round((x - 2.01f) / 0.02f) * 10.0f + std::round((y - 0.01f) / 0.02f);  // 0..99
-      points.emplace_back(x, y, smeared ? -0.4f + 0.6f * i / 99.0f : 0.0f);
-    }
-  }
+  const Points points = surface(1.0f, 3.0f, [](float x, float y) {
+    const float i = std::round((x - 2.01f) / 0.02f) * 10.0f + std::round((y - 0.01f) / 0.02f);  // 0..99 in the cell
+    return inCell10(x, y) ? -0.4f + 0.6f * i / 99.0f : 0.0f;
+  });
   const auto out = run(points);
   EXPECT_EQ(out.counters.negative_obstacles, 0u);
   GeometryConfig low_quantile;
@@ -162,12 +157,7 @@ TEST(NegativeObstacles, ACellStereoSmearedDownIsNotAHole) {
 TEST(NegativeObstacles, ALoneDeepCellIsNotAHole) {
   // One cell's points coherently 0.6 m down among flat ground: a wrong
   // stereo blob, not a ditch, which spans cells.
-  Points points;
-  for (float x : lattice(1.0f, 3.0f)) {
-    for (float y : lattice(-0.6f, 0.6f)) {
-      points.emplace_back(x, y, x > 2.0f && x < 2.2f && y > 0.0f && y < 0.2f ? -0.6f : 0.0f);
-    }
-  }
+  const Points points = surface(1.0f, 3.0f, [](float x, float y) { return inCell10(x, y) ? -0.6f : 0.0f; });
   EXPECT_EQ(run(points).counters.negative_obstacles, 0u);
   GeometryConfig single;
   single.negative_obstacle.min_cells = 1;
