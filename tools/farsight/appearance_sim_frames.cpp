@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "tools/farsight/pixel_truth.hpp"
+
 namespace farsight::cli {
 
 namespace {
@@ -118,30 +120,12 @@ Result<SimFrame> SimFrameSource::next() {
   fitter_.fitIfMissing(f);
   labeler_.apply(f);
 
-  // Ground truth: the first surface along each pixel's ray.
-  out.truth = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0));
-  out.truth_depth_m = cv::Mat(cam.height, cam.width, CV_32FC1, cv::Scalar(kNaN));
-  const sim::World& world = simulator_.world();
   const Eigen::Isometry3d T_map_camera = simulator_.truePose().T_map_base * cam.T_base_camera;
+  PixelTruth truth = pixelTruth(simulator_.world(), cam, T_map_camera);
+  out.truth = std::move(truth.cls);
+  out.truth_depth_m = std::move(truth.depth_m);
   out.T_map_odom = T_map_camera * f.T_odom_camera.inverse();
   out.robot_map = simulator_.truePose().T_map_base.translation().head<2>();
-  for (int v = 0; v < cam.height; ++v) {
-    for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector3d ray = cam.pixelRay(u, v);
-      const sim::RayHit hit = world.castRay(T_map_camera.translation(), T_map_camera.linear() * ray, 400.0);
-      if (hit.kind == sim::RayHit::Kind::Sky) continue;
-      appearance::HeightClass cls = appearance::HeightClass::kTraversable;
-      if (hit.kind == sim::RayHit::Kind::Object) {
-        // Solid objects block the robot; a canopy overhead is neither ground nor obstacle at its pixel.
-        if (!world.primitives()[static_cast<std::size_t>(hit.primitive)].solid) continue;
-        cls = appearance::HeightClass::kObstacle;
-      } else if (world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost >= appearance::kTraversableBelow) {
-        cls = appearance::HeightClass::kObstacle;
-      }
-      out.truth.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(cls);
-      out.truth_depth_m.at<float>(v, u) = static_cast<float>(hit.t * ray.z());
-    }
-  }
   drive();
   return out;
 }

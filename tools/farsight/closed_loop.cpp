@@ -16,12 +16,14 @@
 #include "common/bus/topics.hpp"
 #include "common/bus/writer.hpp"
 #include "common/config/overlay.hpp"
+#include "common/convert/image.hpp"
 #include "common/convert/pose.hpp"
 #include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "tools/farsight/local_system.hpp"
+#include "tools/farsight/pixel_score.hpp"
 #include "tools/farsight/trap_watch.hpp"
 
 namespace farsight::cli {
@@ -133,6 +135,15 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   const bus::ReaderOptions grids{bus::QosOptions{bus::QosProfile::kSensor, 16}};
   bus::Reader<msg::CostGrid> stereo_grid(participant, topics::kGeometryLocalCostmap, grids);
   bus::Reader<msg::CostGrid> appearance_grid(participant, topics::kAppearanceGrid, grids);
+  // The simulator's heads, in its default head order and names.
+  const std::vector<std::string> head_names{"left", "right"};
+  std::vector<std::unique_ptr<bus::Reader<msg::Image>>> cost_images;
+  if (all) {
+    for (const auto& head : head_names) {
+      cost_images.push_back(std::make_unique<bus::Reader<msg::Image>>(participant, topics::appearanceCostImage(head),
+                                                                      bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kSensor, 8}}));
+    }
+  }
   // The simulator holds its first frame until the step writer below exists.
   // Create it only once every service is up, so that frame 0 reaches them
   // all (a frame lost while they were still starting was answered late, and
@@ -152,6 +163,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   ClosedLoopResult result;
   const TrapWatch trap(*scenario, world_sim->world(), 0.2);
   LayerScore stereo_score(world_sim->world(), kScoreBandsM), appearance_score(world_sim->world(), kScoreBandsM);
+  std::vector<appearance::RangeBand> pixel_bands;
+  for (std::size_t i = 1; i < kScoreBandsM.size(); ++i) pixel_bands.push_back({kScoreBandsM[i - 1], kScoreBandsM[i]});
+  sim::CameraRigConfig rig;
+  rig.width = config.width;
+  rig.height = config.height;
+  PixelScore pixel_score(world_sim->world(), sim::makeHeadModels(rig), pixel_bands, kPixelScoreStride);
   Eigen::Vector2d xy = scenario->start_map;
   msg::Twist last_cmd{};
   const auto wall_start = Clock::now();
@@ -177,6 +194,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     const double t = frame->sim_time_s;
     truth.take([&](const msg::PoseStamped& p) {
       if (auto T = convert::fromMsg(p.pose)) {
+        pixel_score.addTruthPose(runtime::toSeconds(p.header.stamp), *T);
         const Eigen::Vector2d next = T->translation().head<2>();
         result.path_length_m += (next - xy).norm();
         xy = next;
@@ -185,6 +203,11 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     bumper.take([&](const msg::BumperEvent&) { ++result.bumper_hits; });
     stereo_grid.take([&](const msg::CostGrid& g) { stereo_score.add(g, xy); });
     appearance_grid.take([&](const msg::CostGrid& g) { appearance_score.add(g, xy); });
+    for (std::size_t head = 0; head < cost_images.size(); ++head) {
+      cost_images[head]->take([&](const msg::Image& m) {
+        if (auto view = convert::imageView(m)) pixel_score.add(static_cast<int>(head), runtime::toSeconds(m.header.stamp), *view);
+      });
+    }
     result.path_map.push_back(xy);
     ++result.frames;
     if (world_sim->world().groundTruth(xy.x(), xy.y()).cost >= grid::kCostLethal) ++result.lethal_ground_frames;
@@ -241,6 +264,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   if (all) (void)appearance_score.writeVerdictPng(path(config.out_dir, "appearance-verdicts.png"));
   result.stereo_score = stereo_score.bands();
   result.appearance_score = appearance_score.bands();
+  result.appearance_pixel_score = pixel_score.bands();
   system.stopAll();
   return result;
 }

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "common/core/result.hpp"
+#include "services/appearance/core/evaluation.hpp"
 #include "tools/farsight/layer_score.hpp"
 
 namespace farsight::cli {
@@ -64,9 +65,14 @@ struct ClosedLoopResult {
   // The stereo (geometry local costmap) and appearance layers against the
   // world's truth, bands kScoreBandsM from the robot (LayerScore).
   std::vector<LayerScore::Band> stereo_score, appearance_score;
+  // The appearance service's cost images against the truth per pixel, bands
+  // kScoreBandsM of depth (PixelScore): the learner's error before placement.
+  std::vector<appearance::BandStats> appearance_pixel_score;
 };
 
 inline const std::vector<double> kScoreBandsM{0.0, 12.0, 25.0, 40.0};
+// Every kPixelScoreStride-th pixel of a cost image in u and v is scored.
+inline constexpr int kPixelScoreStride = 2;
 
 // Errors: the scenario cannot be loaded or the services do not come up
 // (the message points at the logs).

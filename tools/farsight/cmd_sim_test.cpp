@@ -13,6 +13,7 @@
 #include "services/sim/core/world.hpp"
 #include "tools/farsight/closed_loop.hpp"
 #include "tools/farsight/local_system.hpp"
+#include "tools/farsight/pixel_score.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/truth_route.hpp"
 
@@ -62,6 +63,7 @@ void addSimTestCommand(CLI::App& app) {
     double time_sum = 0, length_sum = 0, wall_sum = 0;
     std::optional<double> first_marked;
     std::vector<LayerScore::Band> stereo_score, appearance_score;
+    std::vector<appearance::BandStats> appearance_pixels;
     const auto accumulate = [](std::vector<LayerScore::Band>& total, const std::vector<LayerScore::Band>& run) {
       if (total.empty()) total = run;
       else for (std::size_t i = 0; i < total.size() && i < run.size(); ++i) total[i] += run[i];
@@ -91,6 +93,8 @@ void addSimTestCommand(CLI::App& app) {
       wall_sum += r->wall_s;
       accumulate(stereo_score, r->stereo_score);
       accumulate(appearance_score, r->appearance_score);
+      if (appearance_pixels.empty()) appearance_pixels = r->appearance_pixel_score;
+      else for (std::size_t i = 0; i < appearance_pixels.size() && i < r->appearance_pixel_score.size(); ++i) appearance_pixels[i].add(r->appearance_pixel_score[i]);
       marked_runs += r->trap_marked_range_m ? 1 : 0;
       if (r->trap_marked_range_m && (!first_marked || *r->trap_marked_range_m < *first_marked)) {
         first_marked = r->trap_marked_range_m;  // the worst (shortest) range over the runs
@@ -111,7 +115,10 @@ void addSimTestCommand(CLI::App& app) {
                 config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,
                 bumps, bumps / n, lethal_ground_runs, late, wall_sum / n);
     std::printf("%s", bandKeyValues("stereo", stereo_score).c_str());
-    if (config.layers == LayerSet::kAll) std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
+    if (config.layers == LayerSet::kAll) {
+      std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
+      std::printf("%s", pixelBandKeyValues("appearance_pixels", appearance_pixels).c_str());
+    }
     if (config.scenario == "culdesac") {
       std::printf("entered_culdesac=%d\nculdesac_detected_runs=%d\nculdesac_detected_m=%.1f\n", entered, marked_runs,
                   first_marked.value_or(-1.0));

@@ -1,0 +1,30 @@
+#pragma once
+// Per-pixel ground truth of a simulated camera: the first surface along each
+// pixel's ray, by ray casting into the world. The truth both appearance
+// evaluations score pixels against (`farsight eval appearance --sim` offline,
+// `farsight sim-test` on the live service's cost images).
+//
+// A pixel is an obstacle when its ray hits a solid object, or ground whose
+// truth cost is not traversable on the appearance scale (a ditch, a steep
+// slope); traversable when it hits other ground; unlabelled when it sees the
+// sky or a canopy (neither ground nor obstacle at its pixel).
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "services/sim/core/camera.hpp"
+#include "services/sim/core/world.hpp"
+
+namespace farsight::cli {
+
+struct PixelTruth {
+  cv::Mat cls;      // CV_8U appearance::HeightClass, kNone where unlabelled
+  cv::Mat depth_m;  // CV_32F depth along the optical axis of the surface hit, NaN where unlabelled
+};
+
+// Every stride-th pixel in u and v is cast (stride 1: every pixel); the
+// others stay unlabelled, which is how a scorer subsamples a frame cheaply.
+PixelTruth pixelTruth(const sim::World& world, const sim::CameraModel& camera, const Eigen::Isometry3d& T_map_camera,
+                      int stride = 1);
+
+}  // namespace farsight::cli
