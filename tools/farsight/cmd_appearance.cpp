@@ -601,7 +601,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
     int width = 640, height = 480;
     std::string labels = "height";
-    bool compare_h = false, timeline = false;
+    bool compare_h = false, timeline = false, place_truth = false;
     TimelineOptions timeline_options;
     ConfigOptions config;
   };
@@ -628,6 +628,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_flag("--compare-h", a->compare_h,
                "H Table II: mean absolute difference of h's and h-direct's cost (predicted before learning each "
                "frame) from the geometric cost of the near range's cells (default learners: h h-direct)");
+  ec->add_flag("--place-truth", a->place_truth,
+               "with --sim: also place the truth's own pixels (obstacle 255, traversable 25) as the service places "
+               "costs (placed_band lines of learner=truth-pixels): the error the placement alone adds");
   ec->add_flag("--timeline", a->timeline, "per second: each learner's target-band balanced error, time to useful predictions");
   ec->add_option("--change-at", a->timeline_options.change_at_s,
                  "with --timeline: time [s from the run's start] of a change (e.g. the scenario's lighting) to measure recovery from");
@@ -677,6 +680,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       if (h_learners.empty()) fail("--compare-h: no h learner among --learner");
       comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m, geometry->model());
     }
+    // --place-truth: a perfect per-pixel classifier, placed like the learners' costs.
+    std::optional<LearnerScore> truth_pixels;
+    if (a->place_truth) {
+      if (!sim) fail("--place-truth needs --sim (the placed cells are scored against the simulator's world)");
+      truth_pixels.emplace("truth-pixels", nullptr, appearance::BandedScore(*bands));
+    }
     const appearance::RangeBand target_band{target_min, target_max};
     double cells_ms = 0.0;
     int cell_pixels = 0, frames_seen = 0;
@@ -696,6 +705,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       }
       ++frames_seen;
       if (comparison) comparison->add(cells_frame);
+      if (truth_pixels && sim_frame) {
+        cv::Mat perfect(truth.size(), CV_8UC1, cv::Scalar(appearance::kNoPrediction));
+        perfect.setTo(25, truth == static_cast<std::uint8_t>(appearance::HeightClass::kTraversable));
+        perfect.setTo(255, truth == static_cast<std::uint8_t>(appearance::HeightClass::kObstacle));
+        scorePlaced(*truth_pixels, frame, perfect, *sim_frame, placement);
+      }
       for (LearnerScore& s : scores) {
         const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : frame, truth, truth_depth, a->dump_dir, index);
         if (sim_frame) scorePlaced(s, frame, predicted, *sim_frame, placement);
@@ -720,10 +735,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       options.near_range_m = near;
       auto frames = SimFrameSource::create(*scenario, options);
       if (!frames) fail(frames.error().message);
-      for (LearnerScore& s : scores) {
+      const auto score_placed = [&](LearnerScore& s) {
         for (const appearance::RangeBand& b : *bands) s.placed.emplace_back((*frames)->world(), std::vector<double>{b.min_m, b.max_m});
         s.placed.emplace_back((*frames)->world(), std::vector<double>{target_min, target_max});
-      }
+      };
+      for (LearnerScore& s : scores) score_placed(s);
+      if (truth_pixels) score_placed(*truth_pixels);
       const int count = std::max(1, static_cast<int>(std::lround(a->seconds * a->rate_hz)));
       for (int i = 0; i < count; ++i) {
         auto f = (*frames)->next();
@@ -761,6 +778,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     }
     printScores(scores, source, target_min, target_max);
     for (const LearnerScore& s : scores) printPlaced(s, source, a->dump_dir);
+    if (truth_pixels) printPlaced(*truth_pixels, source, a->dump_dir);
     if (comparison) comparison->print(source);
     if (a->timeline) printTimeline(scores, source, a->timeline_options);
   });

@@ -20,6 +20,8 @@ Status PlacementConfig::validate() const {
   if (!(cell_size_m > 0.0 && cell_size_m <= 10.0)) return makeError("placement.cell_size_m: must be within (0, 10]");
   if (!(max_point_range_m >= 0.0)) return makeError("placement.max_point_range_m: must be >= 0");
   if (!(obstacle_depth_m >= 0.0 && obstacle_depth_m <= 10.0)) return makeError("placement.obstacle_depth_m: must be within [0, 10]");
+  if (!(max_face_spread_m >= 0.0)) return makeError("placement.max_face_spread_m: must be >= 0");
+  if (face_window_px < 0) return makeError("placement.face_window_px: must be >= 0");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
   }
@@ -35,6 +37,8 @@ void PlacementConfig::read(const config::ConfigReader& p) {
   p.read("upright_obstacles", upright_obstacles);
   p.readInRange("max_point_range_m", max_point_range_m, 0.0, 1000.0);
   p.readInRange("obstacle_depth_m", obstacle_depth_m, 0.0, 10.0);
+  p.readInRange("max_face_spread_m", max_face_spread_m, 0.0, 1000.0);
+  p.readInRange("face_window_px", face_window_px, 0, 100);
   p.readInRange("max_gap_px", max_gap_px, 0, 100);
   p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
 }
@@ -96,6 +100,12 @@ cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m) {
 }
 
 namespace {
+// One column's group of high costs, bottom-up (rows first_row >= r >= last_row).
+struct HighGroup {
+  int first_row = 0, last_row = 0;
+  double distance_m = -1.0;  // where the group stands (horizontal distance), < 0: unknown
+};
+
 // placePixels with the frame's rangeMask already made (rasteriseCosts needs it for the trimming too).
 cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, const cv::Mat& ranged,
                            const PlacementConfig& config) {
@@ -106,40 +116,91 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
   const Eigen::Vector3d& up = frame.ground.normal;
   // Distance from the camera parallel to the ground plane.
   const auto horizontal = [&up](const Eigen::Vector3d& p) { return (p - up.dot(p) * up).norm(); };
+  const auto point_of = [&pts](int r, int c) {
+    const cv::Vec3f q = pts.at<cv::Vec3f>(r, c);
+    return Eigen::Vector3d(q[0], q[1], q[2]);
+  };
+  const auto ray_of = [&frame](int r, int c) {
+    return Eigen::Vector3d((c - frame.camera.cx) / frame.camera.fx, (r - frame.camera.cy) / frame.camera.fy, 1.0);
+  };
+  const auto put = [&placed](int r, int c, const Eigen::Vector3d& p) {
+    placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  };
+  std::vector<HighGroup> groups;
+  std::vector<double> distances;
   for (int c = 0; c < cost.cols; ++c) {
-    // Bottom-up, as the trimming scans: a group of high costs starts at its
-    // foot and tolerates gaps of at most max_gap_px other pixels.
-    double foot_distance = -1.0;  // >= 0 while inside a group whose foot was placed (plain double: gcc 12 misreads optional here)
-    bool in_group = false;
+    // Pass 1, bottom-up as the trimming scans: the column's groups of high
+    // costs (gaps of at most max_gap_px other pixels) and where each stands:
+    // the median horizontal distance of the ranged high pixels in its rows
+    // within face_window_px columns either side (an edge column alone may
+    // hold only the ground's depths), else the ground intersection of its
+    // lowest pixel that meets the ground (its foot).
+    groups.clear();
     int gap = 0;
+    bool in_group = false;
     for (int r = cost.rows - 1; r >= 0; --r) {
       const std::uint8_t k = cost.at<std::uint8_t>(r, c);
       const bool high = k != kNoPrediction && k >= config.high_cost;
       if (high) {
+        if (!in_group) groups.push_back({r, r, -1.0});
+        in_group = true;
         gap = 0;
+        groups.back().last_row = r;
       } else if (in_group && ++gap > config.max_gap_px) {
         in_group = false;
-        foot_distance = -1.0;
       }
-      if (k == kNoPrediction) continue;
-      if (has_points && ranged.at<std::uint8_t>(r, c) != 0) {
-        const cv::Vec3f q = pts.at<cv::Vec3f>(r, c);
-        placed.at<cv::Vec3f>(r, c) = q;
-        if (high && foot_distance < 0.0) foot_distance = horizontal(Eigen::Vector3d(q[0], q[1], q[2]));
-        in_group = in_group || high;
-        continue;
+    }
+    for (HighGroup& g : groups) {
+      distances.clear();
+      double foot_m = -1.0;
+      for (int r = g.first_row; r >= g.last_row; --r) {
+        for (int cc = std::max(0, c - config.face_window_px); cc <= std::min(cost.cols - 1, c + config.face_window_px); ++cc) {
+          const std::uint8_t k = cost.at<std::uint8_t>(r, cc);
+          if (k == kNoPrediction || k < config.high_cost) continue;
+          if (has_points && ranged.at<std::uint8_t>(r, cc) != 0) {
+            distances.push_back(horizontal(point_of(r, cc)));
+          } else if (foot_m < 0.0 && cc == c) {
+            if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) foot_m = horizontal(*p);
+          }
+        }
       }
-      std::optional<Eigen::Vector3d> p;
-      if (high && config.upright_obstacles && foot_distance >= 0.0) {
-        const Eigen::Vector3d ray((c - frame.camera.cx) / frame.camera.fx, (r - frame.camera.cy) / frame.camera.fy, 1.0);
-        const double h = horizontal(ray);
-        if (h > 0.0) p = ray * (foot_distance / h);
+      if (!distances.empty()) {
+        auto mid = distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2);
+        std::nth_element(distances.begin(), mid, distances.end());
+        g.distance_m = *mid;
       } else {
-        p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg);
-        if (high && foot_distance < 0.0 && p) foot_distance = horizontal(*p);
-        in_group = in_group || high;
+        g.distance_m = foot_m;
       }
-      if (p) placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(p->z()));
+    }
+    // Pass 2: every predicted pixel's position.
+    std::size_t next_group = 0;
+    for (int r = cost.rows - 1; r >= 0; --r) {
+      const std::uint8_t k = cost.at<std::uint8_t>(r, c);
+      if (k == kNoPrediction) continue;
+      while (next_group < groups.size() && groups[next_group].last_row > r) ++next_group;
+      const bool high = k >= config.high_cost;
+      const HighGroup* group =
+          high && next_group < groups.size() && groups[next_group].first_row >= r ? &groups[next_group] : nullptr;
+      const bool has_point = has_points && ranged.at<std::uint8_t>(r, c) != 0;
+      const bool upright = config.upright_obstacles && group != nullptr && group->distance_m >= 0.0;
+      if (has_point) {
+        const Eigen::Vector3d q = point_of(r, c);
+        // A high pixel's point far from where its group stands is not on the
+        // obstacle's face: stereo gives an obstacle's edge pixels the depth
+        // of the ground beside or behind it, which would smear the obstacle
+        // along the ray.
+        if (!upright || std::abs(horizontal(q) - group->distance_m) <= config.max_face_spread_m) {
+          put(r, c, q);
+          continue;
+        }
+      }
+      if (upright) {
+        const Eigen::Vector3d ray = ray_of(r, c);
+        const double h = horizontal(ray);
+        if (h > 0.0) put(r, c, ray * (group->distance_m / h));
+      } else if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) {
+        put(r, c, *p);
+      }
     }
   }
   return placed;

@@ -8,9 +8,10 @@
 //      bottom-up, and only the first group of high costs is kept; later high
 //      costs of ground-projected pixels are the tops of vertical objects
 //      projected far behind them, so they are dropped;
-//   3a. a group of high costs is an obstacle standing on its lowest pixel
-//      (its foot), so its ground-projected pixels are placed upright at the
-//      foot's horizontal distance, not along the ground behind it. Without
+//   3a. a group of high costs is an obstacle standing where its ranged
+//      pixels say (their median), or else on its lowest pixel (its foot), so
+//      its ground-projected pixels, and ranged ones far from that distance,
+//      are placed upright there, not along the ground behind it. Without
 //      this a bush taller than the camera, seen beyond stereo range, smears
 //      its face from its foot out to max_range_m (in the closed loop: 79 %
 //      of the traversable cells at 25-40 m flagged, culdesac);
@@ -64,12 +65,26 @@ struct PlacementConfig {
   // drove into the cul-de-sac (1 of 10 when every stereo point was kept and
   // smeared obstacles metres deep).
   double obstacle_depth_m = 1.0;
+  // With upright_obstacles, a high pixel's own point counts only within this
+  // horizontal distance [m] of where its column's group stands: the median
+  // distance of the group's ranged high pixels, over its rows and
+  // face_window_px columns either side. Farther, the pixel stands upright
+  // there like an unranged one. SGBM gives an obstacle's edge pixels the
+  // depth of the ground beside or behind it, which placed obstacles as
+  // streaks metres long along the ray. Measured with a perfect classifier
+  // (`farsight eval appearance --sim open_field --width 320 --height 240
+  // --rate 5 --seconds 20 --place-truth`, placed 12-25 m false alarm / miss):
+  // every point kept 36.1 / 4.2 %; 1 m spread, one column 27.9 / 6.9 %;
+  // +-2 columns 25.9 / 8.3 %; +-3 25.7 / 8.4 %; +-5 columns 25.8 / 8.6 %.
+  double max_face_spread_m = 1.0;
+  int face_window_px = 3;
   enum class Aggregate { kMean, kMax };
   Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
 
   Status validate() const;  // names the bad field
   // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
-  // upright_obstacles, max_point_range_m, obstacle_depth_m, max_gap_px, aggregate: max | mean);
+  // upright_obstacles, max_point_range_m, obstacle_depth_m, max_face_spread_m,
+  // face_window_px, max_gap_px, aggregate: max | mean);
   // out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
 };
@@ -90,10 +105,11 @@ cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint
 cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m);
 
 // Camera-frame position of every predicted pixel (CV_32FC3, NaN where none):
-// its point when it has range (rangeMask); else, for a pixel of a high-cost group (same
-// grouping as the trimming) when upright_obstacles, the point on its ray at
-// the horizontal distance of the group's foot (the group's lowest unranged
-// pixel that meets the ground); else the ground intersection.
+// its point when it has range (rangeMask), unless it is a high pixel whose
+// point lies more than max_face_spread_m from where its group stands (step
+// 3a, same grouping as the trimming, with upright_obstacles); for such a
+// pixel and for an unranged one of a group, the point on its ray at the
+// group's horizontal distance; else the ground intersection.
 cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config);
 
 struct CostCell {

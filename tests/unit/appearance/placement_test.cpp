@@ -118,6 +118,62 @@ TEST(Placement, AHighGroupStandsUprightOnItsFoot) {
   EXPECT_NEAR(horizontal(two.at<cv::Vec3f>(40, 40)), horizontal(two.at<cv::Vec3f>(73, 40)), 1e-4);
 }
 
+TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
+  // A rock's face in columns 38-42, rows 60-75, measured at 8 m; stereo gave
+  // the top two rows the depth of the ground behind it (14 m) and the whole
+  // edge column 42 that depth too, as SGBM does at a depth edge.
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.ground = test::levelGround(1.0);
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nan("")));
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  const auto on_ray = [&f](int r, int c, double z) {
+    return cv::Vec3f(static_cast<float>((c - f.camera.cx) / f.camera.fx * z),
+                     static_cast<float>((r - f.camera.cy) / f.camera.fy * z), static_cast<float>(z));
+  };
+  for (int c = 38; c <= 42; ++c) {
+    for (int r = 60; r <= 75; ++r) {
+      cost.at<std::uint8_t>(r, c) = 255;
+      const bool background = r <= 61 || c == 42;
+      f.points_camera.at<cv::Vec3f>(r, c) = on_ray(r, c, background ? 14.0 : 8.0 + 0.02 * (r - 60));
+    }
+  }
+  const auto horizontal = [](const cv::Vec3f& p) { return std::hypot(p[0], p[2]); };
+  PlacementConfig config;
+  const cv::Mat placed = placePixels(f, cost, config);
+  // Points within max_face_spread_m of the group's median stay where they are.
+  EXPECT_NEAR(placed.at<cv::Vec3f>(70, 40)[2], on_ray(70, 40, 8.2)[2], 1e-5);
+  // The top rows stand upright at the median's distance, on their own rays.
+  const double median_h = horizontal(placed.at<cv::Vec3f>(61, 40));
+  EXPECT_NEAR(median_h, horizontal(on_ray(68, 40, 8.16)), 0.1);
+  EXPECT_NEAR(placed.at<cv::Vec3f>(61, 40)[1], (61 - 59.5) / 200.0 * placed.at<cv::Vec3f>(61, 40)[2], 1e-5);
+  // The edge column's own points are all 14 m; its neighbours within
+  // face_window_px put its group at 8 m.
+  EXPECT_NEAR(horizontal(placed.at<cv::Vec3f>(70, 42)), median_h, 0.2);
+  // A window of 0: the edge column is on its own and stays at 14 m.
+  config.face_window_px = 0;
+  EXPECT_NEAR(placePixels(f, cost, config).at<cv::Vec3f>(70, 42)[2], 14.0, 1e-4);
+  // Every point kept, as before the rule: the top rows at 14 m.
+  config.face_window_px = 3;
+  config.max_face_spread_m = 1000.0;
+  EXPECT_NEAR(placePixels(f, cost, config).at<cv::Vec3f>(61, 40)[2], 14.0, 1e-4);
+  // Without upright obstacles every point is kept too.
+  config.max_face_spread_m = 1.0;
+  config.upright_obstacles = false;
+  EXPECT_NEAR(placePixels(f, cost, config).at<cv::Vec3f>(61, 40)[2], 14.0, 1e-4);
+  // A low-cost pixel keeps its point wherever it is.
+  config.upright_obstacles = true;
+  cost.at<std::uint8_t>(61, 40) = 25;
+  EXPECT_NEAR(placePixels(f, cost, config).at<cv::Vec3f>(61, 40)[2], 14.0, 1e-4);
+  // Bad values are named.
+  config.face_window_px = -1;
+  EXPECT_NE(config.validate().error().message.find("face_window_px"), std::string::npos);
+  config.face_window_px = 3;
+  config.max_face_spread_m = -1.0;
+  EXPECT_NE(config.validate().error().message.find("max_face_spread_m"), std::string::npos);
+}
+
 TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
   AppearanceFrame f;
   f.camera = test::smallCamera();
