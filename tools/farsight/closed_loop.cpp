@@ -22,9 +22,11 @@
 #include "common/runtime/clock.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
+#include "services/sim/core/snapshot.hpp"
 #include "tools/farsight/local_system.hpp"
 #include "tools/farsight/pixel_score.hpp"
 #include "tools/farsight/trap_watch.hpp"
+#include "tools/farsight/truth_route.hpp"
 
 namespace farsight::cli {
 namespace {
@@ -258,6 +260,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     for (std::size_t i = 0; i < result.path_map.size(); ++i) {
       csv << i << ',' << result.path_map[i].x() << ',' << result.path_map[i].y() << '\n';
     }
+  }
+  // The true path beside the truth route, on the world's truth.
+  {
+    auto route = planTruthRoute(*scenario, world_sim->world(), planner::NavigatorConfig{});
+    (void)sim::writeGroundTruthMap(world_sim->world(), path(config.out_dir, "path.png"),
+                                   route ? route->points_map : std::vector<Eigen::Vector2d>{}, result.path_map);
   }
   // Where each layer was right and wrong, for the user to look at (a layer that scored nothing writes none).
   (void)stereo_score.writeVerdictPng(path(config.out_dir, "stereo-verdicts.png"));

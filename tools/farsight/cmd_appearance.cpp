@@ -21,6 +21,7 @@
 
 #include "common/config/config_reader.hpp"
 #include "common/grid/cell_index.hpp"
+#include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/evaluation.hpp"
 #include "services/appearance/core/frame_io.hpp"
 #include "services/appearance/core/ground_fit.hpp"
@@ -121,6 +122,10 @@ std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, c
 // The H learners learn from the near range's cells (features and geometric
 // cost), the others from the near-range height labels unless --labels geometry.
 bool learnsFromCells(const AppearanceLearner& learner) {
+  if (const auto* combined = dynamic_cast<const appearance::CombinedLearner*>(&learner)) {
+    return std::any_of(combined->members().begin(), combined->members().end(),
+                       [](const auto& m) { return learnsFromCells(*m); });
+  }
   return dynamic_cast<const appearance::HistogramLearner*>(&learner) != nullptr;
 }
 

@@ -24,6 +24,7 @@ farsight_add_library(appearance_core
     histogram_learner.cpp
     near_range_geometry.cpp
     learner_factory.cpp
+    combined_learner.cpp
   PUBLIC_DEPS
     farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS

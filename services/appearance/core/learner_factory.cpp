@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "common/learn/model_io.hpp"
+#include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 
@@ -134,6 +135,27 @@ std::vector<std::string> appearanceLearnerNames() {
 
 Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,
                                                                  const config::ConfigReader& section) {
+  if (name.find('+') != std::string_view::npos) {
+    // "h+n-rbf": each member from its own sub-section, `combine` the rule.
+    CombinedLearner::Rule rule = CombinedLearner::Rule::kMin;
+    section.readChoice("combine", rule, {{"min", CombinedLearner::Rule::kMin}, {"mean", CombinedLearner::Rule::kMean}});
+    std::vector<std::unique_ptr<AppearanceLearner>> members;
+    std::string_view rest = name;
+    while (true) {
+      const auto plus = rest.find('+');
+      const std::string_view member = rest.substr(0, plus);
+      if (member.empty()) return makeError("appearance learner '" + std::string(name) + "': an empty member name");
+      for (const auto& m : members) {
+        if (m->name() == member) return makeError("appearance learner '" + std::string(name) + "': '" + std::string(member) + "' twice");
+      }
+      auto made = makeAppearanceLearner(member, section.section(std::string(member)));
+      if (!made) return made.error();
+      members.push_back(std::move(*made));
+      if (plus == std::string_view::npos) break;
+      rest = rest.substr(plus + 1);
+    }
+    return std::unique_ptr<AppearanceLearner>(std::make_unique<CombinedLearner>(std::move(members), rule));
+  }
   for (const Entry& e : registry()) {
     if (e.name == name) return e.make(section);
   }

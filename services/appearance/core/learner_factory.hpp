@@ -22,7 +22,11 @@ std::vector<std::string> appearanceLearnerNames();
 
 // `section` holds the learner's own keys (those of its Config; absent keys
 // keep their defaults), e.g. the `j-kmeans:` mapping of a service file.
-// Errors: an unknown name (the message lists the known ones) or a value that
+// Names joined by '+' ("h+n-rbf") make a CombinedLearner: each member is
+// built from the sub-section of its name (`h+n-rbf: {combine: min, h: {...},
+// n-rbf: {...}}`), `combine` is min (default) or mean.
+// Errors: an unknown name (the message lists the known ones), a member named
+// twice or empty, or a value that
 // fails validation (named by its key). Type errors and unknown keys are
 // recorded in the reader: call ConfigReader::finish() after building.
 Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,

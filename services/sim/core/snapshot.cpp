@@ -9,7 +9,7 @@
 namespace farsight::sim {
 
 cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per_cell,
-                             const std::vector<Eigen::Vector2d>& route) {
+                             const std::vector<Eigen::Vector2d>& route, const std::vector<Eigen::Vector2d>& driven) {
   const Scenario& sc = world.scenario();
   const Eigen::Vector2d size = sc.bounds_max_map - sc.bounds_min_map;
   const int w = static_cast<int>(std::ceil(size.x() / resolution_m));
@@ -50,6 +50,9 @@ cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per
   for (std::size_t i = 1; i < route.size(); ++i) {
     cv::line(big, toPx(route[i - 1]), toPx(route[i]), cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
   }
+  for (std::size_t i = 1; i < driven.size(); ++i) {
+    cv::line(big, toPx(driven[i - 1]), toPx(driven[i]), cv::Scalar(255, 255, 0), 2, cv::LINE_AA);
+  }
   const cv::Point start = toPx(sc.start_map);
   const double yaw = sc.start_yaw_deg * 3.14159265358979323846 / 180.0;
   cv::circle(big, start, 8, cv::Scalar(255, 80, 0), cv::FILLED);
@@ -75,14 +78,20 @@ Status writeSnapshot(const Scenario& scenario, const std::string& out_dir, const
   } catch (const cv::Exception& e) {
     return makeError(left_path + ": " + e.what());
   }
+  return writeGroundTruthMap(sim->world(), out_dir + "/" + scenario.name + "_ground_truth.png", route);
+}
+
+Status writeGroundTruthMap(const World& world, const std::string& path, const std::vector<Eigen::Vector2d>& route,
+                           const std::vector<Eigen::Vector2d>& driven) {
+  const Scenario& scenario = world.scenario();
   const Eigen::Vector2d size = scenario.bounds_max_map - scenario.bounds_min_map;
   const double res = std::max(0.2, std::max(size.x(), size.y()) / 600.0);
-  const cv::Mat map = renderGroundTruthMap(sim->world(), res, std::max(1, static_cast<int>(std::lround(1200.0 / (std::max(size.x(), size.y()) / res)))), route);
-  const std::string gt_path = out_dir + "/" + scenario.name + "_ground_truth.png";
+  const int px_per_cell = std::max(1, static_cast<int>(std::lround(1200.0 / (std::max(size.x(), size.y()) / res))));
+  const cv::Mat map = renderGroundTruthMap(world, res, px_per_cell, route, driven);
   try {
-    if (!cv::imwrite(gt_path, map)) return makeError(gt_path + ": cannot write");
+    if (!cv::imwrite(path, map)) return makeError(path + ": cannot write");
   } catch (const cv::Exception& e) {
-    return makeError(gt_path + ": " + e.what());
+    return makeError(path + ": " + e.what());
   }
   return okStatus();
 }

@@ -24,8 +24,14 @@ namespace farsight::sim {
 Status writeSnapshot(const Scenario& scenario, const std::string& out_dir,
                      const std::vector<Eigen::Vector2d>& route = {});
 
-// The coloured top-down map (BGR, north = +y up), scaled to ~px_per_m.
+// The coloured top-down map (BGR, north = +y up), scaled to ~px_per_m, with
+// `route` in white and `driven` (e.g. the path a robot drove) in cyan.
 cv::Mat renderGroundTruthMap(const World& world, double resolution_m, int px_per_cell,
-                             const std::vector<Eigen::Vector2d>& route = {});
+                             const std::vector<Eigen::Vector2d>& route = {},
+                             const std::vector<Eigen::Vector2d>& driven = {});
+
+// renderGroundTruthMap at the resolution and scale writeSnapshot uses, written to path.
+Status writeGroundTruthMap(const World& world, const std::string& path, const std::vector<Eigen::Vector2d>& route,
+                           const std::vector<Eigen::Vector2d>& driven = {});
 
 }  // namespace farsight::sim

@@ -8,6 +8,7 @@ farsight_add_test(appearance_core_test
     evaluation_test.cpp
     j_learners_test.cpp
     h_learner_test.cpp
+    combined_learner_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)

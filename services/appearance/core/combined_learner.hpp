@@ -1,0 +1,42 @@
+#pragma once
+// Several appearance learners judging one image together (issue #7: "the
+// default learner (or combination)"). Every member learns from every frame;
+// a pixel's cost combines the members that predict it:
+//   min  - the lowest cost: a pixel is not traversable only when every
+//          member that judges it says so. Each learner's false alarms come
+//          from different causes (H's colour bins, N's windows and
+//          propagated labels), so agreement removes most of them, and what
+//          one member cannot judge the others still do;
+//   mean - the rounded mean cost.
+// A pixel no member predicts stays kNoPrediction. Built by
+// makeAppearanceLearner("h+n-rbf") (learner_factory.hpp). Not thread safe.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "services/appearance/core/appearance_learner.hpp"
+
+namespace farsight::appearance {
+
+class CombinedLearner final : public AppearanceLearner {
+ public:
+  enum class Rule { kMin, kMean };
+  // Two or more members; name is their names joined by '+'.
+  CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule);
+
+  std::string_view name() const override { return name_; }
+  void learn(const AppearanceFrame& frame) override;
+  cv::Mat predict(const AppearanceFrame& frame) override;
+  void reset() override;
+
+  const std::vector<std::unique_ptr<AppearanceLearner>>& members() const { return members_; }
+  Rule rule() const { return rule_; }
+
+ private:
+  std::vector<std::unique_ptr<AppearanceLearner>> members_;
+  Rule rule_;
+  std::string name_;
+};
+
+}  // namespace farsight::appearance
