@@ -173,9 +173,11 @@ class AppearanceProcessTest : public ::testing::Test {
     scene_ = renderScene();
     disparity_ = disparityOf(scene_);
   }
-  void start() {
+  // learner: the service's `learner`; empty: its default.
+  void start(const std::string& learner = "h") {
     const std::string config = dir_ + "/appearance.yaml";
-    std::ofstream(config) << "heads: [left]\nlearner: h\nnear_range_m: " << kNearRangeM
+    std::ofstream(config) << "heads: [left]\n" << (learner.empty() ? "" : "learner: " + learner + "\n")
+                          << "near_range_m: " << kNearRangeM
                           << "\nplacement: {max_range_m: 40, obstacle_depth_m: " << kObstacleDepthM
                           << "}\nruntime: {health_period_ms: 200}\n";
     appearance_ = std::make_unique<test::ChildProcess>(
@@ -376,7 +378,8 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
 }
 
 TEST_F(AppearanceProcessTest, MalformedInputIsLoggedAndLaterFramesAreAnswered) {
-  start();
+  start("");  // the default learner, h+n-rbf: bad input must not reach either member
+  EXPECT_TRUE(logged("appearance learner 'h+n-rbf'", [] {}));
   ASSERT_TRUE(answered(1.0));
 
   // A disparity image of half the size: the frame is refused, named in the log.

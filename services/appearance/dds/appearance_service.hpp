@@ -8,8 +8,10 @@
 //
 // Config (YAML, every key optional):
 //   heads: [left, right]
-//   learner: h                    h | j-kmeans | j-mog | n-rbf | n-cnn
-//   <learner name>: {...}         that learner's own keys
+//   learner: h+n-rbf              h | h-direct | j-kmeans | j-mog | n-rbf | n-cnn, or names
+//                                 joined by '+' (CombinedLearner: high where all that predict say so)
+//   <learner name>: {...}         that learner's own keys; a combination's members' keys nest
+//                                 under it: h+n-rbf: {combine: min, h: {...}, n-rbf: {...}}
 //   near_range_m: 12              stereo labels only this close
 //   placement: {max_range_m: 40, max_point_range_m: 20, obstacle_depth_m: 1, aggregate: max, ...}
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
@@ -39,7 +41,7 @@ namespace farsight::appearance {
 
 struct AppearanceServiceConfig {
   std::vector<std::string> heads{"left", "right"};
-  std::string learner = "h";
+  std::string learner = "h+n-rbf";  // why: services/appearance/core/README.md, "Default learner"
   double near_range_m = 12.0;
   PlacementConfig placement;
   int max_pending_frames = 8;
