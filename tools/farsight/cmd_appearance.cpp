@@ -535,7 +535,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   // ---- farsight predict appearance -------------------------------------------------
   struct PredictArgs {
     std::string image, depth, calib, out, sequence, labels_out;
-    std::string learner = "j-mog";
+    std::string learner{appearance::kDefaultAppearanceLearner};
     double near_range_m = 12.0;
     ConfigOptions config;
   };
@@ -680,7 +680,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     if (a->compare_h) {
       std::vector<LearnerScore*> h_learners;
       for (LearnerScore& s : scores) {
-        if (learnsFromCells(*s.learner)) h_learners.push_back(&s);
+        if (dynamic_cast<const appearance::HistogramLearner*>(s.learner.get()) != nullptr) h_learners.push_back(&s);
       }
       if (h_learners.empty()) fail("--compare-h: no h learner among --learner");
       comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m, geometry->model());

@@ -130,6 +130,9 @@ MogLearnerConfig readMogLearnerConfig(const config::ConfigReader& s) {
 std::vector<std::string> appearanceLearnerNames() {
   std::vector<std::string> names;
   for (const Entry& e : registry()) names.emplace_back(e.name);
+#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
+  names.emplace_back(kDefaultAppearanceLearner);
+#endif
   return names;
 }
 

@@ -17,7 +17,12 @@
 
 namespace farsight::appearance {
 
-// The names makeAppearanceLearner accepts, in report order.
+// The service's default learner (why: README.md, "Default learner"): H's
+// colour-predicted geometry and N's pyramid with RBF features, combined.
+inline constexpr std::string_view kDefaultAppearanceLearner = "h+n-rbf";
+
+// The single learners makeAppearanceLearner accepts, in report order, and
+// last the default combination (when this build has its members).
 std::vector<std::string> appearanceLearnerNames();
 
 // `section` holds the learner's own keys (those of its Config; absent keys

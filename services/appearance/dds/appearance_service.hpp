@@ -35,13 +35,14 @@
 #include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/placement.hpp"
 
 namespace farsight::appearance {
 
 struct AppearanceServiceConfig {
   std::vector<std::string> heads{"left", "right"};
-  std::string learner = "h+n-rbf";  // why: services/appearance/core/README.md, "Default learner"
+  std::string learner{kDefaultAppearanceLearner};
   double near_range_m = 12.0;
   PlacementConfig placement;
   int max_pending_frames = 8;
