@@ -1,9 +1,10 @@
-# farsight::sim_test_scoring - scores against the simulator's truth (LayerScore,
-# PixelScore and pixelTruth, TrapWatch, the truth route), kept apart to be
+# farsight::sim_test_scoring - the harness's uses of the simulator's truth:
+# scores against it (LayerScore, PixelScore and pixelTruth, TrapWatch, the
+# truth route) and the far-field oracle built from it, kept apart to be
 # unit-tested.
 farsight_add_library(sim_test_scoring
-  SOURCES layer_score.cpp pixel_score.cpp pixel_truth.cpp trap_watch.cpp truth_route.cpp
-  PUBLIC_DEPS farsight::sim_core farsight::bus farsight::grid farsight::planner_core farsight::appearance_core
+  SOURCES far_field_oracle.cpp layer_score.cpp pixel_score.cpp pixel_truth.cpp trap_watch.cpp truth_route.cpp
+  PUBLIC_DEPS farsight::sim_core farsight::bus farsight::convert farsight::grid farsight::planner_core farsight::appearance_core
   PRIVATE_DEPS opencv_imgcodecs)
 
 # farsight::map_plan_check - planning on a saved map as farsight-planner

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -23,6 +24,7 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "services/sim/core/snapshot.hpp"
+#include "tools/farsight/far_field_oracle.hpp"
 #include "tools/farsight/local_system.hpp"
 #include "tools/farsight/pixel_score.hpp"
 #include "tools/farsight/trap_watch.hpp"
@@ -61,6 +63,22 @@ class StopSignals {
   sigset_t set_{}, previous_{};
 };
 
+// The simulator stamps each pose with its own physics step's time, which
+// may fall a step either side of a frame's; a pose this close is the frame's.
+constexpr double kPoseMatchS = 0.02;
+
+// The pose nearest stamp_s within kPoseMatchS, once one at or after it (to
+// rounding) has arrived: an earlier one may still be followed by a nearer one.
+std::optional<Eigen::Isometry3d> poseAt(const std::map<double, Eigen::Isometry3d>& poses, double stamp_s) {
+  constexpr double kRoundingS = 1e-6;
+  const auto after = poses.lower_bound(stamp_s - kRoundingS);
+  if (after == poses.end()) return std::nullopt;
+  auto best = after;
+  if (after != poses.begin() && stamp_s - std::prev(after)->first < after->first - stamp_s) best = std::prev(after);
+  if (std::abs(best->first - stamp_s) > kPoseMatchS) return std::nullopt;
+  return best->second;
+}
+
 }  // namespace
 
 Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
@@ -71,7 +89,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   auto world_sim = sim::Simulator::create(*scenario);  // truth for the trap's walls
   if (!world_sim) return world_sim.error();
   std::filesystem::create_directories(config.out_dir);
+  // The far field comes from farsight-appearance (all) or the oracle; the
+  // map is configured the same for both, the oracle's grids named as the
+  // service's heads.
   const bool all = config.layers == LayerSet::kAll;
+  const bool oracle = config.layers == LayerSet::kOracle;
+  const bool far_field = all || oracle;
 
   // Every service's configuration, written where the user can read it.
   const std::string sim_yaml = path(config.out_dir, "sim.yaml");
@@ -100,9 +123,9 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   std::ostringstream map_base;
   // The bumper's hits count in both: the stereo-only baseline is geometry
   // without appearance, not a robot that forgets what it ran into.
-  map_base << "layers_enabled: " << (all ? "[stereo, appearance, bumper]" : "[stereo, bumper]") << "\n"
+  map_base << "layers_enabled: " << (far_field ? "[stereo, appearance, bumper]" : "[stereo, bumper]") << "\n"
            << "frame_sources: "
-           << (all ? "[geometry:left, geometry:right, appearance:left, appearance:right]" : "[geometry:left, geometry:right]")
+           << (far_field ? "[geometry:left, geometry:right, appearance:left, appearance:right]" : "[geometry:left, geometry:right]")
            << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
   auto map_yaml = write_config("map.yaml", map_base.str(), config.map_yaml, "--map-yaml");
   if (!map_yaml) return map_yaml.error();
@@ -128,6 +151,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   const bus::ReaderOptions deep{bus::QosOptions{bus::QosProfile::kSensor, 64}};
   bus::Reader<msg::SimStep> tick(participant, topics::kSimTick, bus::ReaderOptions{event});
   bus::Reader<msg::PoseStamped> truth(participant, topics::kGroundTruthPose, deep);
+  bus::Reader<msg::PoseStamped> estimate(participant, topics::kPose, deep);
   bus::Reader<msg::BumperEvent> bumper(participant, topics::kBumper, bus::ReaderOptions{event});
   bus::Reader<msg::Path> plan(participant, topics::kPlan, deep);
   bus::Reader<msg::Twist> cmd_vel(participant, topics::kCmdVel, deep);
@@ -139,6 +163,11 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   bus::Reader<msg::CostGrid> appearance_grid(participant, topics::kAppearanceGrid, grids);
   // The simulator's heads, in its default head order and names.
   const std::vector<std::string> head_names{"left", "right"};
+  std::unique_ptr<bus::Writer<msg::CostGrid>> oracle_grid;
+  if (oracle) {
+    oracle_grid = std::make_unique<bus::Writer<msg::CostGrid>>(participant, topics::kAppearanceGrid,
+                                                               bus::QosOptions{bus::QosProfile::kSensor, 8});
+  }
   std::vector<std::unique_ptr<bus::Reader<msg::Image>>> cost_images;
   if (all) {
     for (const auto& head : head_names) {
@@ -152,7 +181,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   // the run took another course): each service's writer has matched the
   // harness, and a moment more lets them discover one another.
   const auto up = [](auto& reader) { return reader.waitForWriters(1, std::chrono::seconds(60)); };
-  if (!up(tick) || !up(plan) || !up(cmd_vel) || !up(costmap) || !up(stereo_grid) || (all && !up(appearance_grid))) {
+  if (!up(tick) || !up(plan) || !up(cmd_vel) || !up(costmap) || !up(stereo_grid) || (all && !up(appearance_grid)) ||
+      (oracle && !oracle_grid->waitForReaders(2, std::chrono::seconds(60)))) {
     return makeError("the services did not come up within 60 s; see " + system.logDir());
   }
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -170,7 +200,24 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   sim::CameraRigConfig rig;
   rig.width = config.width;
   rig.height = config.height;
-  PixelScore pixel_score(world_sim->world(), sim::makeHeadModels(rig), pixel_bands, kPixelScoreStride);
+  const std::vector<sim::CameraModel> heads = sim::makeHeadModels(rig);
+  PixelScore pixel_score(world_sim->world(), heads, pixel_bands, kPixelScoreStride);
+  // The true and estimated poses by stamp, the last few seconds (the
+  // oracle places each frame by them; the true path is integrated in order).
+  std::map<double, Eigen::Isometry3d> truth_at, estimate_at;
+  double last_truth_s = -1.0;
+  const auto take_into = [](bus::Reader<msg::PoseStamped>& reader, std::map<double, Eigen::Isometry3d>& poses) {
+    reader.take([&](const msg::PoseStamped& p) {
+      if (auto T = convert::fromMsg(p.pose)) poses[runtime::toSeconds(p.header.stamp)] = *T;
+    });
+  };
+  const auto take_truth = [&] { take_into(truth, truth_at); };
+  const auto take_estimate = [&] { take_into(estimate, estimate_at); };
+  const auto forget_before = [&](double stamp_s) {
+    truth_at.erase(truth_at.begin(), truth_at.lower_bound(std::min(stamp_s, last_truth_s)));
+    estimate_at.erase(estimate_at.begin(), estimate_at.lower_bound(stamp_s));
+  };
+  convert::CostGridStorage oracle_storage;
   Eigen::Vector2d xy = scenario->start_map;
   msg::Twist last_cmd{};
   const auto wall_start = Clock::now();
@@ -194,14 +241,42 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
       break;
     }
     const double t = frame->sim_time_s;
-    truth.take([&](const msg::PoseStamped& p) {
-      if (auto T = convert::fromMsg(p.pose)) {
-        pixel_score.addTruthPose(runtime::toSeconds(p.header.stamp), *T);
-        const Eigen::Vector2d next = T->translation().head<2>();
-        result.path_length_m += (next - xy).norm();
-        xy = next;
+    if (oracle) {
+      // Its grids are this frame's appearance input: the map waits for them.
+      // The simulator wrote the frame's poses before its tick; wait until
+      // both are here, then answer for each head.
+      const auto poses_deadline = Clock::now() + std::chrono::seconds(10);
+      std::optional<Eigen::Isometry3d> T_truth, T_estimate;
+      while (true) {
+        take_truth();
+        take_estimate();
+        T_truth = poseAt(truth_at, t);
+        T_estimate = poseAt(estimate_at, t);
+        if ((T_truth && T_estimate) || Clock::now() >= poses_deadline) break;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
       }
-    });
+      if (!T_truth || !T_estimate) {
+        return makeError("oracle: no true and estimated pose within " + std::to_string(kPoseMatchS) +
+                         " s of the frame's stamp " + std::to_string(t) + " s (newest: true " +
+                         (truth_at.empty() ? std::string("none") : std::to_string(truth_at.rbegin()->first)) + ", estimated " +
+                         (estimate_at.empty() ? std::string("none") : std::to_string(estimate_at.rbegin()->first)) + ")");
+      }
+      for (std::size_t head = 0; head < heads.size(); ++head) {
+        const auto cells = farFieldOracleCells(world_sim->world(), heads[head], *T_truth, *T_estimate, {});
+        (void)oracle_grid->write(convert::toCostGridMsg(cells, FarFieldOracleConfig{}.cell_size_m, runtime::toTime(t), "map",
+                                                        "appearance", "appearance:" + head_names[head], false,
+                                                        oracle_storage));
+      }
+    }
+    take_truth();
+    for (auto it = truth_at.upper_bound(last_truth_s); it != truth_at.end(); ++it) {
+      last_truth_s = it->first;
+      pixel_score.addTruthPose(it->first, it->second);
+      const Eigen::Vector2d next = it->second.translation().head<2>();
+      result.path_length_m += (next - xy).norm();
+      xy = next;
+    }
+    forget_before(t - 5.0);
     bumper.take([&](const msg::BumperEvent&) { ++result.bumper_hits; });
     stereo_grid.take([&](const msg::CostGrid& g) { stereo_score.add(g, xy); });
     appearance_grid.take([&](const msg::CostGrid& g) { appearance_score.add(g, xy); });
@@ -269,7 +344,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   }
   // Where each layer was right and wrong, for the user to look at (a layer that scored nothing writes none).
   (void)stereo_score.writeVerdictPng(path(config.out_dir, "stereo-verdicts.png"));
-  if (all) (void)appearance_score.writeVerdictPng(path(config.out_dir, "appearance-verdicts.png"));
+  if (far_field) (void)appearance_score.writeVerdictPng(path(config.out_dir, "appearance-verdicts.png"));
   result.stereo_score = stereo_score.bands();
   result.appearance_score = appearance_score.bands();
   result.appearance_pixel_score = pixel_score.bands();

@@ -9,6 +9,9 @@
 // and the cmd_vel published with it), then lets the simulator advance under
 // that cmd_vel. So a run is as fast as the machine allows and gives the same
 // answer twice. Truth (pose, bumper) comes from the simulator's topics.
+// With layers = oracle the harness itself stands in for farsight-appearance:
+// each frame it publishes, per head, what a perfect camera-based learner
+// would (far_field_oracle.hpp), the upper bound of the far field.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -22,7 +25,9 @@
 
 namespace farsight::cli {
 
-enum class LayerSet { kStereo, kAll };  // --layers stereo: the geometry-only baseline
+// --layers stereo: the geometry-only baseline; all: with farsight-appearance;
+// oracle: with the far-field oracle in its place.
+enum class LayerSet { kStereo, kAll, kOracle };
 
 struct ClosedLoopConfig {
   std::string scenario = "open_field";

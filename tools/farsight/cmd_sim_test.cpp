@@ -2,7 +2,8 @@
 // whole system on one scenario (runs differ by the simulator's noise seed),
 // one line per run, then totals as key=value. --layers stereo is the
 // geometry-only baseline the full system is compared against (H §III.E,
-// N Table II).
+// N Table II); --layers oracle puts a perfect far field in the appearance
+// service's place (far_field_oracle.hpp), the most any learner could add.
 
 
 #include <cstdio>
@@ -31,9 +32,10 @@ void addSimTestCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->config.scenario, "Bundled scenario name or scenario YAML file")
       ->capture_default_str();
   cmd->add_option("--runs", args->runs, "Runs (noise seeds 0..N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
-  cmd->add_option("--layers", args->layers, "stereo (geometry only) or all")
+  cmd->add_option("--layers", args->layers,
+                  "stereo (geometry only), all, or oracle (a perfect far field instead of farsight-appearance)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"stereo", "all"}));
+      ->check(CLI::IsMember({"stereo", "all", "oracle"}));
   cmd->add_option("--max-time", args->config.max_sim_s, "Sim seconds per run at most")->capture_default_str();
   cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
   cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");
@@ -52,7 +54,7 @@ void addSimTestCommand(CLI::App& app) {
   cmd->add_option("-d,--domain", args->domain, kDomainHelp)->check(CLI::Range(0, 232));
   cmd->callback([args] {
     ClosedLoopConfig config = args->config;
-    config.layers = args->layers == "stereo" ? LayerSet::kStereo : LayerSet::kAll;
+    config.layers = args->layers == "stereo" ? LayerSet::kStereo : args->layers == "oracle" ? LayerSet::kOracle : LayerSet::kAll;
     auto domain = chooseDomain(args->domain);
     if (!domain) {
       std::fprintf(stderr, "farsight sim-test: %s\n", domain.error().message.c_str());
@@ -115,8 +117,8 @@ void addSimTestCommand(CLI::App& app) {
                 config.scenario.c_str(), args->layers.c_str(), args->runs, reached, time_sum / n, length_sum / n,
                 bumps, bumps / n, lethal_ground_runs, late, wall_sum / n);
     std::printf("%s", bandKeyValues("stereo", stereo_score).c_str());
+    if (config.layers != LayerSet::kStereo) std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
     if (config.layers == LayerSet::kAll) {
-      std::printf("%s", bandKeyValues("appearance", appearance_score).c_str());
       std::printf("%s", pixelBandKeyValues("appearance_pixels", appearance_pixels).c_str());
     }
     if (config.scenario == "culdesac") {

@@ -4,9 +4,23 @@
 #include <limits>
 
 #include "services/appearance/core/appearance_learner.hpp"
-#include "services/appearance/core/near_range_labeler.hpp"
 
 namespace farsight::cli {
+
+std::optional<RayTruth> truthAlongRay(const sim::World& world, const Eigen::Vector3d& origin_map,
+                                      const Eigen::Vector3d& direction_map, double max_range_m) {
+  const sim::RayHit hit = world.castRay(origin_map, direction_map, max_range_m);
+  if (hit.kind == sim::RayHit::Kind::Sky) return std::nullopt;
+  RayTruth out{appearance::HeightClass::kTraversable, hit.point_map, hit.t};
+  if (hit.kind == sim::RayHit::Kind::Object) {
+    if (!world.primitives()[static_cast<std::size_t>(hit.primitive)].solid) return std::nullopt;
+    out.cls = appearance::HeightClass::kObstacle;
+    out.solid = true;
+  } else if (world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost >= appearance::kTraversableBelow) {
+    out.cls = appearance::HeightClass::kObstacle;
+  }
+  return out;
+}
 
 PixelTruth pixelTruth(const sim::World& world, const sim::CameraModel& camera, const Eigen::Isometry3d& T_map_camera,
                       int stride) {
@@ -16,17 +30,10 @@ PixelTruth pixelTruth(const sim::World& world, const sim::CameraModel& camera, c
   for (int v = 0; v < camera.height; v += stride) {
     for (int u = 0; u < camera.width; u += stride) {
       const Eigen::Vector3d ray = camera.pixelRay(u, v);
-      const sim::RayHit hit = world.castRay(T_map_camera.translation(), T_map_camera.linear() * ray, 400.0);
-      if (hit.kind == sim::RayHit::Kind::Sky) continue;
-      auto cls = appearance::HeightClass::kTraversable;
-      if (hit.kind == sim::RayHit::Kind::Object) {
-        if (!world.primitives()[static_cast<std::size_t>(hit.primitive)].solid) continue;
-        cls = appearance::HeightClass::kObstacle;
-      } else if (world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost >= appearance::kTraversableBelow) {
-        cls = appearance::HeightClass::kObstacle;
-      }
-      out.cls.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(cls);
-      out.depth_m.at<float>(v, u) = static_cast<float>(hit.t * ray.z());
+      const auto truth = truthAlongRay(world, T_map_camera.translation(), T_map_camera.linear() * ray);
+      if (!truth) continue;
+      out.cls.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(truth->cls);
+      out.depth_m.at<float>(v, u) = static_cast<float>(truth->range_m * ray.z());
     }
   }
   return out;

@@ -9,9 +9,12 @@
 // slope); traversable when it hits other ground; unlabelled when it sees the
 // sky or a canopy (neither ground nor obstacle at its pixel).
 
+#include <optional>
+
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "services/appearance/core/near_range_labeler.hpp"
 #include "services/sim/core/camera.hpp"
 #include "services/sim/core/world.hpp"
 
@@ -21,6 +24,17 @@ struct PixelTruth {
   cv::Mat cls;      // CV_8U appearance::HeightClass, kNone where unlabelled
   cv::Mat depth_m;  // CV_32F depth along the optical axis of the surface hit, NaN where unlabelled
 };
+
+// The first surface along one ray (origin and unit direction in map), as
+// pixelTruth labels a pixel by it: nullopt for the sky or a canopy.
+struct RayTruth {
+  appearance::HeightClass cls = appearance::HeightClass::kTraversable;
+  Eigen::Vector3d point_map = Eigen::Vector3d::Zero();
+  double range_m = 0.0;  // along the ray
+  bool solid = false;    // a solid object's surface, not the ground
+};
+std::optional<RayTruth> truthAlongRay(const sim::World& world, const Eigen::Vector3d& origin_map,
+                                      const Eigen::Vector3d& direction_map, double max_range_m = 400.0);
 
 // Every stride-th pixel in u and v is cast (stride 1: every pixel); the
 // others stay unlabelled, which is how a scorer subsamples a frame cheaply.

@@ -1,0 +1,48 @@
+#include "tools/farsight/far_field_oracle.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "common/grid/cost.hpp"
+#include "tools/farsight/pixel_truth.hpp"
+
+namespace farsight::cli {
+
+std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, const sim::CameraModel& head,
+                                                   const Eigen::Isometry3d& T_map_base_truth,
+                                                   const Eigen::Isometry3d& T_map_base_estimate,
+                                                   const FarFieldOracleConfig& config) {
+  const int stride = std::max(1, config.stride);
+  const Eigen::Isometry3d T_map_camera = T_map_base_truth * head.T_base_camera;
+  // Truth map -> where the robot believes it is: the hit in base_link, then the estimate.
+  const Eigen::Isometry3d T_estimate_truth = T_map_base_estimate * T_map_base_truth.inverse();
+  const Eigen::Vector2d camera_xy = T_map_camera.translation().head<2>();
+  const double max_range_sq = config.max_range_m * config.max_range_m;
+  // A ray that climbs 1 m while reaching max_range_m still ends there; past
+  // that its hit is out of range anyway.
+  const double max_ray_m = 1.5 * config.max_range_m + 5.0;
+  std::unordered_map<grid::CellIndex, std::uint8_t, grid::CellIndexHash> cost_of;
+  for (int v = 0; v < head.height; v += stride) {
+    for (int u = 0; u < head.width; u += stride) {
+      const auto hit = truthAlongRay(world, T_map_camera.translation(), T_map_camera.linear() * head.pixelRay(u, v), max_ray_m);
+      if (!hit || (hit->point_map.head<2>() - camera_xy).squaredNorm() > max_range_sq) continue;
+      const std::uint8_t truth =
+          hit->solid ? grid::kCostLethal : world.groundTruth(hit->point_map.x(), hit->point_map.y()).cost;
+      const Eigen::Vector3d placed = T_estimate_truth * hit->point_map;
+      std::uint8_t& cell = cost_of[grid::cellOf(placed.x(), placed.y(), config.cell_size_m)];
+      cell = std::max(cell, truth);
+    }
+  }
+  std::vector<convert::GridCell> cells;
+  cells.reserve(cost_of.size());
+  for (const auto& [index, cost] : cost_of) {
+    const bool lethal = cost >= grid::kCostLethal;
+    cells.push_back({index, lethal ? cost : std::min<std::uint8_t>(cost, grid::kCostLethal - 1), 0, lethal});
+  }
+  std::sort(cells.begin(), cells.end(), [](const convert::GridCell& a, const convert::GridCell& b) {
+    return a.index.iy != b.index.iy ? a.index.iy < b.index.iy : a.index.ix < b.index.ix;
+  });
+  return cells;
+}
+
+}  // namespace farsight::cli

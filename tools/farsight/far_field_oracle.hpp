@@ -1,0 +1,43 @@
+#pragma once
+// The far-field oracle: what a perfect camera-based appearance layer would
+// send the map, for the closed loop's upper bound (`farsight sim-test
+// --layers oracle`, standing in for farsight-appearance). Every stride-th
+// pixel of a head is cast into the world at the true pose (pixelTruth's
+// truthAlongRay); the first surface it meets within max_range_m, ground or
+// a solid, gives its cell the world's truth cost there (objects lethal).
+// What the camera cannot see (behind a bush, beyond a crest, the sky) gets
+// no cell, as for a real learner; a perfect classifier with perfect range
+// sees nothing more. Each hit is placed with the robot's pose *estimate*,
+// as the live service places its pixels, so the oracle differs from the
+// service only in what it knows, not in where the map puts it.
+//
+// The speed-up the oracle gives over `--layers stereo` is the most any
+// far-field learner can give on that course with this planner; the truth
+// route (truth_route.hpp) bounds it further by the world itself, unseen.
+// Stateless; thread safe.
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "common/convert/cost_grid.hpp"
+#include "services/sim/core/camera.hpp"
+#include "services/sim/core/world.hpp"
+
+namespace farsight::cli {
+
+struct FarFieldOracleConfig {
+  int stride = 1;             // every stride-th pixel in u and v
+  double max_range_m = 40.0;  // horizontal distance from the camera (the appearance service's max_range_m)
+  double cell_size_m = 0.2;   // the appearance grid's resolution
+};
+
+// The cells one head sees from T_map_base_truth, placed by
+// T_map_base_estimate, sorted by (iy, ix): the highest truth cost of the
+// hits in each cell, lethal (cost 255) on solids and lethal ground; others
+// capped at 254 as the live service caps them.
+std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, const sim::CameraModel& head,
+                                                   const Eigen::Isometry3d& T_map_base_truth,
+                                                   const Eigen::Isometry3d& T_map_base_estimate,
+                                                   const FarFieldOracleConfig& config);
+
+}  // namespace farsight::cli
