@@ -21,6 +21,7 @@
 #include "common/convert/pose.hpp"
 #include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
+#include "services/sim/core/noise.hpp"
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "services/sim/core/snapshot.hpp"
@@ -262,8 +263,11 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
                          (estimate_at.empty() ? std::string("none") : std::to_string(estimate_at.rbegin()->first)) + ")");
       }
       for (std::size_t head = 0; head < heads.size(); ++head) {
-        const auto cells = farFieldOracleCells(world_sim->world(), heads[head], *T_truth, *T_estimate, {});
-        (void)oracle_grid->write(convert::toCostGridMsg(cells, FarFieldOracleConfig{}.cell_size_m, runtime::toTime(t), "map",
+        FarFieldOracleConfig oracle_config;
+        oracle_config.disparity_noise_px = config.oracle_disparity_noise_px;
+        oracle_config.noise_seed = sim::hashCombine(sim::hashCombine(config.run_seed, frame->step), head);
+        const auto cells = farFieldOracleCells(world_sim->world(), heads[head], *T_truth, *T_estimate, oracle_config);
+        (void)oracle_grid->write(convert::toCostGridMsg(cells, oracle_config.cell_size_m, runtime::toTime(t), "map",
                                                         "appearance", "appearance:" + head_names[head], false,
                                                         oracle_storage));
       }

@@ -48,6 +48,7 @@ struct ClosedLoopConfig {
   std::string map_yaml;
   std::string planner_yaml;
   std::string service_log_level;    // every service's --log-level; empty: their default (info)
+  double oracle_disparity_noise_px = 0.0;  // layers = oracle: FarFieldOracleConfig::disparity_noise_px
 };
 
 struct ClosedLoopResult {

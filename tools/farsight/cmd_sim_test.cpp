@@ -36,6 +36,10 @@ void addSimTestCommand(CLI::App& app) {
                   "stereo (geometry only), all, or oracle (a perfect far field instead of farsight-appearance)")
       ->capture_default_str()
       ->check(CLI::IsMember({"stereo", "all", "oracle"}));
+  cmd->add_option("--oracle-disparity-noise", args->config.oracle_disparity_noise_px,
+                  "With --layers oracle: a stereo-like range error, disparity sigma [px] (0: exact range)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   cmd->add_option("--max-time", args->config.max_sim_s, "Sim seconds per run at most")->capture_default_str();
   cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
   cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");

@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "common/grid/cost.hpp"
+#include "services/sim/core/noise.hpp"
 #include "tools/farsight/pixel_truth.hpp"
 
 namespace farsight::cli {
@@ -21,6 +22,8 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
   // A ray that climbs 1 m while reaching max_range_m still ends there; past
   // that its hit is out of range anyway.
   const double max_ray_m = 1.5 * config.max_range_m + 5.0;
+  const double focal_baseline = head.fx * head.baseline_m;
+  sim::Rng noise(config.noise_seed);
   std::unordered_map<grid::CellIndex, std::uint8_t, grid::CellIndexHash> cost_of;
   for (int v = 0; v < head.height; v += stride) {
     for (int u = 0; u < head.width; u += stride) {
@@ -28,7 +31,15 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
       if (!hit || (hit->point_map.head<2>() - camera_xy).squaredNorm() > max_range_sq) continue;
       const std::uint8_t truth =
           hit->solid ? grid::kCostLethal : world.groundTruth(hit->point_map.x(), hit->point_map.y()).cost;
-      const Eigen::Vector3d placed = T_estimate_truth * hit->point_map;
+      Eigen::Vector3d seen = hit->point_map;
+      if (config.disparity_noise_px > 0.0) {
+        const Eigen::Vector3d ray = seen - T_map_camera.translation();
+        const double z = (T_map_camera.inverse() * seen).z();  // depth along the optical axis
+        const double disparity = focal_baseline / z + config.disparity_noise_px * noise.normal();
+        if (!(z > 0.0) || disparity <= 0.0) continue;
+        seen = T_map_camera.translation() + ray * (focal_baseline / disparity / z);
+      }
+      const Eigen::Vector3d placed = T_estimate_truth * seen;
       std::uint8_t& cell = cost_of[grid::cellOf(placed.x(), placed.y(), config.cell_size_m)];
       cell = std::max(cell, truth);
     }

@@ -15,6 +15,7 @@
 // far-field learner can give on that course with this planner; the truth
 // route (truth_route.hpp) bounds it further by the world itself, unseen.
 // Stateless; thread safe.
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -29,6 +30,14 @@ struct FarFieldOracleConfig {
   int stride = 1;             // every stride-th pixel in u and v
   double max_range_m = 40.0;  // horizontal distance from the camera (the appearance service's max_range_m)
   double cell_size_m = 0.2;   // the appearance grid's resolution
+  // A stereo-like range error, to ask how much of it the far field
+  // tolerates: each hit moves along its ray to the depth a disparity error
+  // drawn from N(0, disparity_noise_px) gives (z' = fB / (fB / z + e), the
+  // head's f and baseline; a disparity at or below zero drops the hit).
+  // Independent per pixel, seeded by noise_seed; real SGBM errors are
+  // correlated along edges. 0: exact range.
+  double disparity_noise_px = 0.0;
+  std::uint64_t noise_seed = 0;
 };
 
 // The cells one head sees from T_map_base_truth, placed by

@@ -86,5 +86,29 @@ TEST_F(FarFieldOracleTest, MaxRangeLimitsWhatIsSent) {
   EXPECT_LT(cs.size(), cells(T_start_, config_).size());
 }
 
+TEST_F(FarFieldOracleTest, DisparityNoiseSpreadsTheFarWallAlongTheRaysAndRepeatsWithItsSeed) {
+  const auto wall_depth_m = [&](const std::vector<convert::GridCell>& cs) {
+    double lo = 1e9, hi = -1e9;
+    for (const auto& c : cs) {
+      const Eigen::Vector2d p = centre(c, config_.cell_size_m);
+      if (!c.lethal || p.x() < 20.0 || std::abs(p.y()) > 4.0) continue;
+      lo = std::min(lo, p.x());
+      hi = std::max(hi, p.x());
+    }
+    return hi - lo;
+  };
+  FarFieldOracleConfig noisy = config_;
+  noisy.disparity_noise_px = 0.25;  // at 30 m (1 px of disparity) about 8 m of depth
+  noisy.noise_seed = 7;
+  const auto exact = cells(T_start_, config_), a = cells(T_start_, noisy), b = cells(T_start_, noisy);
+  EXPECT_LT(wall_depth_m(exact), 3.0);  // the bales' own depth
+  EXPECT_GT(wall_depth_m(a), 6.0);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].index, b[i].index);
+    ASSERT_EQ(a[i].cost, b[i].cost);
+  }
+}
+
 }  // namespace
 }  // namespace farsight::cli
