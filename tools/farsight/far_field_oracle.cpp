@@ -38,6 +38,9 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
         const double disparity = focal_baseline / z + config.disparity_noise_px * noise.normal();
         if (!(z > 0.0) || disparity <= 0.0) continue;
         seen = T_map_camera.translation() + ray * (focal_baseline / disparity / z);
+        // A disparity near zero throws the hit arbitrarily far: keep only
+        // what lands within range, as the service keeps only its range.
+        if ((seen.head<2>() - camera_xy).squaredNorm() > max_range_sq) continue;
       }
       const Eigen::Vector3d placed = T_estimate_truth * seen;
       std::uint8_t& cell = cost_of[grid::cellOf(placed.x(), placed.y(), config.cell_size_m)];

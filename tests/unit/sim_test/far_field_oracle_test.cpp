@@ -103,6 +103,12 @@ TEST_F(FarFieldOracleTest, DisparityNoiseSpreadsTheFarWallAlongTheRaysAndRepeats
   const auto exact = cells(T_start_, config_), a = cells(T_start_, noisy), b = cells(T_start_, noisy);
   EXPECT_LT(wall_depth_m(exact), 3.0);  // the bales' own depth
   EXPECT_GT(wall_depth_m(a), 6.0);
+  // Hits thrown far by a disparity near zero are dropped, not sent 1000s of metres off.
+  FarFieldOracleConfig very_noisy = noisy;
+  very_noisy.disparity_noise_px = 2.0;
+  for (const auto& c : cells(T_start_, very_noisy)) {
+    ASSERT_LE((centre(c, config_.cell_size_m) - scenario_.start_map).norm(), config_.max_range_m + 1.0);
+  }
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].index, b[i].index);
