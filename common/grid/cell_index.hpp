@@ -33,6 +33,9 @@ inline Eigen::Vector2d cellCenter(CellIndex c, double resolution_m) {
   return {(c.ix + 0.5) * resolution_m, (c.iy + 0.5) * resolution_m};
 }
 
+// Row-major order (iy, then ix): how cell lists are sorted for the wire.
+inline bool rowMajorLess(CellIndex a, CellIndex b) { return a.iy != b.iy ? a.iy < b.iy : a.ix < b.ix; }
+
 struct CellIndexHash {
   std::size_t operator()(CellIndex c) const noexcept {
     // Two 32-bit halves into one 64-bit key, then a multiplicative mix.

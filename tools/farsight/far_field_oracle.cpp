@@ -15,6 +15,7 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
                                                    const FarFieldOracleConfig& config) {
   const int stride = std::max(1, config.stride);
   const Eigen::Isometry3d T_map_camera = T_map_base_truth * head.T_base_camera;
+  const Eigen::Isometry3d T_camera_map = T_map_camera.inverse();
   // Truth map -> where the robot believes it is: the hit in base_link, then the estimate.
   const Eigen::Isometry3d T_estimate_truth = T_map_base_estimate * T_map_base_truth.inverse();
   const Eigen::Vector2d camera_xy = T_map_camera.translation().head<2>();
@@ -29,12 +30,10 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
     for (int u = 0; u < head.width; u += stride) {
       const auto hit = truthAlongRay(world, T_map_camera.translation(), T_map_camera.linear() * head.pixelRay(u, v), max_ray_m);
       if (!hit || (hit->point_map.head<2>() - camera_xy).squaredNorm() > max_range_sq) continue;
-      const std::uint8_t truth =
-          hit->solid ? grid::kCostLethal : world.groundTruth(hit->point_map.x(), hit->point_map.y()).cost;
       Eigen::Vector3d seen = hit->point_map;
       if (config.disparity_noise_px > 0.0) {
         const Eigen::Vector3d ray = seen - T_map_camera.translation();
-        const double z = (T_map_camera.inverse() * seen).z();  // depth along the optical axis
+        const double z = (T_camera_map * seen).z();  // depth along the optical axis
         const double disparity = focal_baseline / z + config.disparity_noise_px * noise.normal();
         if (!(z > 0.0) || disparity <= 0.0) continue;
         seen = T_map_camera.translation() + ray * (focal_baseline / disparity / z);
@@ -44,18 +43,16 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
       }
       const Eigen::Vector3d placed = T_estimate_truth * seen;
       std::uint8_t& cell = cost_of[grid::cellOf(placed.x(), placed.y(), config.cell_size_m)];
-      cell = std::max(cell, truth);
+      cell = std::max(cell, hit->cost);
     }
   }
   std::vector<convert::GridCell> cells;
   cells.reserve(cost_of.size());
   for (const auto& [index, cost] : cost_of) {
-    const bool lethal = cost >= grid::kCostLethal;
-    cells.push_back({index, lethal ? cost : std::min<std::uint8_t>(cost, grid::kCostLethal - 1), 0, lethal});
+    cells.push_back({index, cost, 0, cost >= grid::kCostLethal});  // 255 is the only lethal cost, as the service sends it
   }
-  std::sort(cells.begin(), cells.end(), [](const convert::GridCell& a, const convert::GridCell& b) {
-    return a.index.iy != b.index.iy ? a.index.iy < b.index.iy : a.index.ix < b.index.ix;
-  });
+  std::sort(cells.begin(), cells.end(),
+            [](const convert::GridCell& a, const convert::GridCell& b) { return grid::rowMajorLess(a.index, b.index); });
   return cells;
 }
 

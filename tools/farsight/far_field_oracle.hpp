@@ -42,8 +42,8 @@ struct FarFieldOracleConfig {
 
 // The cells one head sees from T_map_base_truth, placed by
 // T_map_base_estimate, sorted by (iy, ix): the highest truth cost of the
-// hits in each cell, lethal (cost 255) on solids and lethal ground; others
-// capped at 254 as the live service caps them.
+// hits in each cell, flagged lethal where it is 255 (solids, lethal ground),
+// as the live service flags its cells.
 std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, const sim::CameraModel& head,
                                                    const Eigen::Isometry3d& T_map_base_truth,
                                                    const Eigen::Isometry3d& T_map_base_estimate,

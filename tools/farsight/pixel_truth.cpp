@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/grid/cost.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
 
 namespace farsight::cli {
@@ -11,14 +12,13 @@ std::optional<RayTruth> truthAlongRay(const sim::World& world, const Eigen::Vect
                                       const Eigen::Vector3d& direction_map, double max_range_m) {
   const sim::RayHit hit = world.castRay(origin_map, direction_map, max_range_m);
   if (hit.kind == sim::RayHit::Kind::Sky) return std::nullopt;
-  RayTruth out{appearance::HeightClass::kTraversable, hit.point_map, hit.t};
+  RayTruth out{appearance::HeightClass::kTraversable, hit.point_map, hit.t, grid::kCostLethal};
   if (hit.kind == sim::RayHit::Kind::Object) {
     if (!world.primitives()[static_cast<std::size_t>(hit.primitive)].solid) return std::nullopt;
-    out.cls = appearance::HeightClass::kObstacle;
-    out.solid = true;
-  } else if (world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost >= appearance::kTraversableBelow) {
-    out.cls = appearance::HeightClass::kObstacle;
+  } else {
+    out.cost = world.groundTruth(hit.point_map.x(), hit.point_map.y()).cost;
   }
+  if (out.cost >= appearance::kTraversableBelow) out.cls = appearance::HeightClass::kObstacle;
   return out;
 }
 

@@ -9,6 +9,7 @@
 // slope); traversable when it hits other ground; unlabelled when it sees the
 // sky or a canopy (neither ground nor obstacle at its pixel).
 
+#include <cstdint>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -31,7 +32,7 @@ struct RayTruth {
   appearance::HeightClass cls = appearance::HeightClass::kTraversable;
   Eigen::Vector3d point_map = Eigen::Vector3d::Zero();
   double range_m = 0.0;  // along the ray
-  bool solid = false;    // a solid object's surface, not the ground
+  std::uint8_t cost = 0;  // the world's truth cost there (H scale): lethal on a solid, the ground's otherwise
 };
 std::optional<RayTruth> truthAlongRay(const sim::World& world, const Eigen::Vector3d& origin_map,
                                       const Eigen::Vector3d& direction_map, double max_range_m = 400.0);

@@ -268,7 +268,7 @@ Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const
     out.push_back({index, static_cast<std::uint8_t>(std::clamp(value, 1.0, 255.0)), a.count});
   }
   std::sort(out.begin(), out.end(), [](const CostCell& a, const CostCell& b) {
-    return a.index.iy != b.index.iy ? a.index.iy < b.index.iy : a.index.ix < b.index.ix;
+    return grid::rowMajorLess(a.index, b.index);
   });
   return out;
 }

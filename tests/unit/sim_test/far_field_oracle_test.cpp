@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
 #include "tests/unit/sim_test/culdesac_world_fixture.hpp"
 #include "tools/farsight/far_field_oracle.hpp"
@@ -13,36 +14,24 @@
 namespace farsight::cli {
 namespace {
 
-class FarFieldOracleTest : public test::CuldesacWorldTest {
+class FarFieldOracleTest : public test::CuldesacCamerasTest {
  protected:
-  void SetUp() override {
-    CuldesacWorldTest::SetUp();
-    heads_ = sim::makeHeadModels(sim::CameraRigConfig{});
-    T_start_.translation() = Eigen::Vector3d(scenario_.start_map.x(), scenario_.start_map.y(), 0.0);
-  }
   std::vector<convert::GridCell> cells(const Eigen::Isometry3d& estimate, const FarFieldOracleConfig& config) const {
     std::vector<convert::GridCell> all;
     for (const auto& head : heads_) {
       auto c = farFieldOracleCells(*world_, head, T_start_, estimate, config);
-      EXPECT_TRUE(std::is_sorted(c.begin(), c.end(), [](const auto& a, const auto& b) {
-        return a.index.iy != b.index.iy ? a.index.iy < b.index.iy : a.index.ix < b.index.ix;
-      }));
+      EXPECT_TRUE(std::is_sorted(c.begin(), c.end(), [](const auto& a, const auto& b) { return grid::rowMajorLess(a.index, b.index); }));
       all.insert(all.end(), c.begin(), c.end());
     }
     return all;
   }
-  static Eigen::Vector2d centre(const convert::GridCell& c, double cell_m) {
-    return {(c.index.ix + 0.5) * cell_m, (c.index.iy + 0.5) * cell_m};
-  }
-  std::vector<sim::CameraModel> heads_;
-  Eigen::Isometry3d T_start_ = Eigen::Isometry3d::Identity();
   FarFieldOracleConfig config_{2, 40.0, 0.2};
 };
 
 TEST_F(FarFieldOracleTest, SeesTheBackWallLethalAndTheGroundLowButNothingBehindTheWall) {
   int wall = 0, ground_near = 0, behind_wall = 0, beyond_range = 0;
   for (const auto& c : cells(T_start_, config_)) {
-    const Eigen::Vector2d p = centre(c, config_.cell_size_m);
+    const Eigen::Vector2d p = grid::cellCenter(c.index, config_.cell_size_m);
     EXPECT_EQ(c.lethal, c.cost == grid::kCostLethal);
     if (p.x() > 30.0 && p.x() < 32.0 && std::abs(p.y()) < 4.0 && c.lethal) ++wall;
     if (p.x() > 1.5 && p.x() < 4.0 && std::abs(p.y()) < 1.0) {
@@ -69,7 +58,7 @@ TEST_F(FarFieldOracleTest, CellsArePlacedByThePoseEstimate) {
               0.01 * static_cast<double>(truth_placed.size()));
   const auto farthest_lethal_x = [&](const std::vector<convert::GridCell>& cs) {
     double x = -1e9;
-    for (const auto& c : cs) if (c.lethal) x = std::max(x, centre(c, config_.cell_size_m).x());
+    for (const auto& c : cs) if (c.lethal) x = std::max(x, grid::cellCenter(c.index, config_.cell_size_m).x());
     return x;
   };
   EXPECT_NEAR(farthest_lethal_x(estimate_placed) - farthest_lethal_x(truth_placed), 1.0, 0.21);
@@ -81,7 +70,7 @@ TEST_F(FarFieldOracleTest, MaxRangeLimitsWhatIsSent) {
   ASSERT_FALSE(cs.empty());
   for (const auto& c : cs) {
     // Cell centres lie within half a diagonal of the hit they hold.
-    EXPECT_LE((centre(c, near.cell_size_m) - scenario_.start_map).norm(), near.max_range_m + 0.5);
+    EXPECT_LE((grid::cellCenter(c.index, near.cell_size_m) - scenario_.start_map).norm(), near.max_range_m + 0.5);
   }
   EXPECT_LT(cs.size(), cells(T_start_, config_).size());
 }
@@ -90,7 +79,7 @@ TEST_F(FarFieldOracleTest, DisparityNoiseSpreadsTheFarWallAlongTheRaysAndRepeats
   const auto wall_depth_m = [&](const std::vector<convert::GridCell>& cs) {
     double lo = 1e9, hi = -1e9;
     for (const auto& c : cs) {
-      const Eigen::Vector2d p = centre(c, config_.cell_size_m);
+      const Eigen::Vector2d p = grid::cellCenter(c.index, config_.cell_size_m);
       if (!c.lethal || p.x() < 20.0 || std::abs(p.y()) > 4.0) continue;
       lo = std::min(lo, p.x());
       hi = std::max(hi, p.x());
@@ -107,7 +96,7 @@ TEST_F(FarFieldOracleTest, DisparityNoiseSpreadsTheFarWallAlongTheRaysAndRepeats
   FarFieldOracleConfig very_noisy = noisy;
   very_noisy.disparity_noise_px = 2.0;
   for (const auto& c : cells(T_start_, very_noisy)) {
-    ASSERT_LE((centre(c, config_.cell_size_m) - scenario_.start_map).norm(), config_.max_range_m + 1.0);
+    ASSERT_LE((grid::cellCenter(c.index, config_.cell_size_m) - scenario_.start_map).norm(), config_.max_range_m + 1.0);
   }
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -13,15 +13,10 @@ namespace {
 
 using appearance::HeightClass;
 
-class PixelScoreTest : public test::CuldesacWorldTest {
+class PixelScoreTest : public test::CuldesacCamerasTest {
  protected:
-  void SetUp() override {
-    CuldesacWorldTest::SetUp();
-    heads_ = sim::makeHeadModels(sim::CameraRigConfig{});
-    T_map_base_.translation() = Eigen::Vector3d(scenario_.start_map.x(), scenario_.start_map.y(), 0.0);
-  }
   PixelTruth truth(int head, int stride = 1) const {
-    return pixelTruth(*world_, heads_.at(static_cast<std::size_t>(head)), T_map_base_ * heads_.at(static_cast<std::size_t>(head)).T_base_camera, stride);
+    return pixelTruth(*world_, heads_.at(static_cast<std::size_t>(head)), T_start_ * heads_.at(static_cast<std::size_t>(head)).T_base_camera, stride);
   }
   // A cost image that says what the truth says: 255 on obstacles, 25 on
   // traversable ground, no prediction elsewhere.
@@ -31,8 +26,6 @@ class PixelScoreTest : public test::CuldesacWorldTest {
     cost.setTo(25, t.cls == static_cast<std::uint8_t>(HeightClass::kTraversable));
     return cost;
   }
-  std::vector<sim::CameraModel> heads_;
-  Eigen::Isometry3d T_map_base_ = Eigen::Isometry3d::Identity();
   const std::vector<appearance::RangeBand> bands_{{0.0, 12.0}, {12.0, 25.0}, {25.0, 40.0}};
 };
 
@@ -72,8 +65,8 @@ TEST_F(PixelScoreTest, StrideCastsEveryNthPixelOnly) {
 
 TEST_F(PixelScoreTest, APerfectImageScoresNoErrorAndAllHighIsAllFalseAlarm) {
   PixelScore perfect(*world_, heads_, bands_, 1), all_high(*world_, heads_, bands_, 1);
-  perfect.addTruthPose(1.0, T_map_base_);
-  all_high.addTruthPose(1.0, T_map_base_);
+  perfect.addTruthPose(1.0, T_start_);
+  all_high.addTruthPose(1.0, T_start_);
   for (int head = 0; head < 2; ++head) {
     perfect.add(head, 1.0, perfectCost(truth(head)));
     all_high.add(head, 1.0, cv::Mat(240, 320, CV_8UC1, cv::Scalar(200)));
@@ -99,7 +92,7 @@ TEST_F(PixelScoreTest, APerfectImageScoresNoErrorAndAllHighIsAllFalseAlarm) {
 
 TEST_F(PixelScoreTest, ImagesWithoutTheirTruePoseOrOfTheWrongSizeAreSkipped) {
   PixelScore score(*world_, heads_, bands_, 4);
-  score.addTruthPose(1.0, T_map_base_);
+  score.addTruthPose(1.0, T_start_);
   score.add(0, 1.2, cv::Mat(240, 320, CV_8UC1, cv::Scalar(25)));  // no truth at 1.2 s
   score.add(0, 1.0, cv::Mat(120, 160, CV_8UC1, cv::Scalar(25)));  // wrong size
   score.add(0, 1.0, cv::Mat(240, 320, CV_16UC1, cv::Scalar(25)));  // wrong type
@@ -110,7 +103,7 @@ TEST_F(PixelScoreTest, ImagesWithoutTheirTruePoseOrOfTheWrongSizeAreSkipped) {
   EXPECT_EQ(score.scored(), 1);
   EXPECT_GT(score.bands()[0].traversable_predicted, 0);
   // Poses older than 30 s before the newest are forgotten.
-  score.addTruthPose(40.0, T_map_base_);
+  score.addTruthPose(40.0, T_start_);
   score.add(0, 1.0, cv::Mat(240, 320, CV_8UC1, cv::Scalar(25)));
   EXPECT_EQ(score.skipped(), 5);
 }
