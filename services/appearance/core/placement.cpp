@@ -22,6 +22,7 @@ Status PlacementConfig::validate() const {
   if (!(obstacle_depth_m >= 0.0 && obstacle_depth_m <= 10.0)) return makeError("placement.obstacle_depth_m: must be within [0, 10]");
   if (!(max_face_spread_m >= 0.0)) return makeError("placement.max_face_spread_m: must be >= 0");
   if (face_window_px < 0) return makeError("placement.face_window_px: must be >= 0");
+  if (!(overhead_clearance_m >= 0.0)) return makeError("placement.overhead_clearance_m: must be >= 0");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
   }
@@ -39,6 +40,7 @@ void PlacementConfig::read(const config::ConfigReader& p) {
   p.readInRange("obstacle_depth_m", obstacle_depth_m, 0.0, 10.0);
   p.readInRange("max_face_spread_m", max_face_spread_m, 0.0, 1000.0);
   p.readInRange("face_window_px", face_window_px, 0, 100);
+  p.readInRange("overhead_clearance_m", overhead_clearance_m, 0.0, 100.0);
   p.readInRange("max_gap_px", max_gap_px, 0, 100);
   p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
 }
@@ -123,7 +125,11 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
   const auto ray_of = [&frame](int r, int c) {
     return Eigen::Vector3d((c - frame.camera.cx) / frame.camera.fx, (r - frame.camera.cy) / frame.camera.fy, 1.0);
   };
-  const auto put = [&placed](int r, int c, const Eigen::Vector3d& p) {
+  // A pixel placed higher above the ground than the robot needs to pass is
+  // overhead (a canopy over a track): nothing the robot meets, so no cell.
+  const bool clip_overhead = frame.ground.valid && config.overhead_clearance_m > 0.0;
+  const auto put = [&](int r, int c, const Eigen::Vector3d& p) {
+    if (clip_overhead && frame.ground.heightOf(p) > config.overhead_clearance_m) return;
     placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   };
   std::vector<HighGroup> groups;

@@ -78,13 +78,19 @@ struct PlacementConfig {
   // +-2 columns 25.9 / 8.3 %; +-3 25.7 / 8.4 %; +-5 columns 25.8 / 8.6 %.
   double max_face_spread_m = 1.0;
   int face_window_px = 3;
+  // Pixels placed more than this above the ground plane [m] are dropped:
+  // the robot (1.0 m tall) passes under them. Canopies overhang
+  // forest_path's track from 2.2 m up, and their pixels, placed where their
+  // points or their group stand, marked the track under them as high cost.
+  // 2.0 m: farsight-geometry's voxel columns end there too. 0: keep all.
+  double overhead_clearance_m = 2.0;
   enum class Aggregate { kMean, kMax };
   Aggregate aggregate = Aggregate::kMax;  // how pixels in one cell combine (max: obstacles are not averaged away)
 
   Status validate() const;  // names the bad field
   // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
   // upright_obstacles, max_point_range_m, obstacle_depth_m, max_face_spread_m,
-  // face_window_px, max_gap_px, aggregate: max | mean);
+  // face_window_px, overhead_clearance_m, max_gap_px, aggregate: max | mean);
   // out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
 };

@@ -90,6 +90,7 @@ TEST(Placement, AHighGroupStandsUprightOnItsFoot) {
   const double foot_z = 1.0 * 200.0 / (80.0 - 59.5);
   const auto horizontal = [](const cv::Vec3f& p) { return std::hypot(p[0], p[2]); };
   PlacementConfig config;
+  config.overhead_clearance_m = 0.0;  // every row of the face, however high (OverheadPixelsAreDropped)
   const cv::Mat upright = placePixels(f, cost, config);
   const double foot_h = horizontal(upright.at<cv::Vec3f>(80, 40));
   EXPECT_NEAR(upright.at<cv::Vec3f>(80, 40)[2], foot_z, 1e-4);
@@ -172,6 +173,75 @@ TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
   config.face_window_px = 3;
   config.max_face_spread_m = -1.0;
   EXPECT_NE(config.validate().error().message.find("max_face_spread_m"), std::string::npos);
+}
+
+TEST(Placement, OverheadPixelsAreDropped) {
+  // forest_path's canopies overhang its track from 2.2 m up. Level camera
+  // 1 m up; 10 m ahead, column 60 sees the canopy (rows 16-35: 3.2 m down
+  // to 2.2 m above the ground) over the track, the sky, then the ground;
+  // column 100 sees a trunk from its foot (row 79) up into the same canopy.
+  // Every high pixel has its stereo point at 10 m.
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.ground = test::levelGround(1.0);
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nan("")));
+  Eigen::Matrix3d R;  // camera optical frame -> odom (x forward, y left, z up), camera at (0, 0, 1)
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  f.T_odom_camera.linear() = R;
+  f.T_odom_camera.translation() = Eigen::Vector3d(0, 0, 1);
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  const auto at_10m = [&f](int r, int c) {
+    return cv::Vec3f(static_cast<float>((c - f.camera.cx) / f.camera.fx * 10.0),
+                     static_cast<float>((r - f.camera.cy) / f.camera.fy * 10.0), 10.0f);
+  };
+  for (int r = 16; r <= 35; ++r) {
+    cost.at<std::uint8_t>(r, 60) = 255;
+    f.points_camera.at<cv::Vec3f>(r, 60) = at_10m(r, 60);
+  }
+  for (int r = 60; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 60) = 25;
+  for (int r = 16; r <= 79; ++r) {
+    cost.at<std::uint8_t>(r, 100) = 255;
+    f.points_camera.at<cv::Vec3f>(r, 100) = at_10m(r, 100);
+  }
+  const auto height = [&f](const cv::Vec3f& p) { return f.ground.heightOf(Eigen::Vector3d(p[0], p[1], p[2])); };
+  PlacementConfig config;  // overhead_clearance_m 2 by default
+  const cv::Mat placed = placePixels(f, cost, config);
+  for (int r = 16; r <= 35; ++r) EXPECT_FALSE(std::isfinite(placed.at<cv::Vec3f>(r, 60)[2])) << "canopy row " << r;
+  EXPECT_NEAR(placed.at<cv::Vec3f>(100, 60)[1], 1.0, 1e-5) << "the ground under it stays";
+  // The trunk up to 2 m above the ground (rows 40-79) stays where stereo put it; above that it is dropped.
+  for (int r = 16; r <= 79; ++r) {
+    const cv::Vec3f p = placed.at<cv::Vec3f>(r, 100);
+    const double h = height(at_10m(r, 100));
+    if (h <= 2.0) {
+      ASSERT_TRUE(std::isfinite(p[2])) << "trunk row " << r;
+      EXPECT_NEAR(p[2], 10.0, 1e-5);
+    } else {
+      EXPECT_FALSE(std::isfinite(p[2])) << "row " << r << " at " << h << " m";
+    }
+  }
+  // In the grid: the track under the canopy has only its ground's low cost;
+  // the trunk's cell is high.
+  config.cell_size_m = 0.5;
+  const auto high_cells_near = [&](double y_odom) {
+    auto cells = rasteriseCosts(f, cost, config);
+    EXPECT_TRUE(cells.ok());
+    int high = 0;
+    for (const CostCell& c : *cells) {
+      const double y = (c.index.iy + 0.5) * config.cell_size_m;
+      if (c.cost >= config.high_cost && std::abs(y - y_odom) < 0.5) ++high;
+    }
+    return high;
+  };
+  const double canopy_y = -(60 - 79.5) / 200.0 * 10.0, trunk_y = -(100 - 79.5) / 200.0 * 10.0;
+  EXPECT_EQ(high_cells_near(canopy_y), 0);
+  EXPECT_GT(high_cells_near(trunk_y), 0);
+  // 0 keeps every pixel: the canopy marks the track.
+  config.overhead_clearance_m = 0.0;
+  EXPECT_NEAR(placePixels(f, cost, config).at<cv::Vec3f>(20, 60)[2], 10.0, 1e-5);
+  EXPECT_GT(high_cells_near(canopy_y), 0);
+  config.overhead_clearance_m = -1.0;
+  EXPECT_NE(config.validate().error().message.find("overhead_clearance_m"), std::string::npos);
 }
 
 TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
