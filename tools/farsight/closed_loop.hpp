@@ -49,6 +49,7 @@ struct ClosedLoopConfig {
   std::string planner_yaml;
   std::string service_log_level;    // every service's --log-level; empty: their default (info)
   double oracle_disparity_noise_px = 0.0;  // layers = oracle: FarFieldOracleConfig::disparity_noise_px
+  double oracle_max_range_m = 40.0;        // layers = oracle: FarFieldOracleConfig::max_range_m
 };
 
 struct ClosedLoopResult {

@@ -40,6 +40,10 @@ void addSimTestCommand(CLI::App& app) {
                   "With --layers oracle: a stereo-like range error, disparity sigma [px] (0: exact range)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 10.0));
+  cmd->add_option("--oracle-max-range", args->config.oracle_max_range_m,
+                  "With --layers oracle: its cells reach this far from the camera [m] (the service's max_range_m is 40)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--max-time", args->config.max_sim_s, "Sim seconds per run at most")->capture_default_str();
   cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
   cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");
