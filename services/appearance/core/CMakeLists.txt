@@ -17,6 +17,7 @@ farsight_add_library(appearance_core
     near_range_labeler.cpp
     evaluation.cpp
     placement.cpp
+    cell_fusion.cpp
     chromaticity.cpp
     colour_models.cpp
     kmeans_learner.cpp

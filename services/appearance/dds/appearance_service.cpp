@@ -39,8 +39,10 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("max_near_false_alarm_pct", max_near_false_alarm_pct, 0.0, 100.0);
   c.readInRange("near_min_pixels", near_min_pixels, 1, 10'000'000);
   placement.read(c.section("placement"));
+  fusion.read(c.section("fusion"));
   if (heads.empty()) c.fail("heads", "at least one head is needed");
   if (Status s = placement.validate(); !s) c.fail("placement", s.error().message);
+  if (Status s = fusion.validate(); !s) c.fail("fusion", s.error().message);
 }
 
 void AppearanceService::configure(const runtime::ConfigReader& config) {
@@ -51,6 +53,7 @@ void AppearanceService::configure(const runtime::ConfigReader& config) {
     return;
   }
   learner_ = std::move(*learner);
+  fusion_ = CellFusion(config_.fusion);
 }
 
 Status AppearanceService::activate(runtime::ServiceContext& context) {
@@ -252,7 +255,7 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   if (farFieldTrusted(head, frame, cost)) {
     auto placed = rasteriseCosts(frame, cost, config_.placement);
     if (!placed) throw std::runtime_error(placed.error().message);
-    placed_cells = std::move(*placed);
+    placed_cells = fusion_.fuse(*placed, frame.T_odom_camera.translation().head<2>(), config_.placement.cell_size_m, stamp_s);
   }
   std::vector<convert::GridCell> grid_cells;
   grid_cells.reserve(placed_cells.size());

@@ -15,6 +15,9 @@
 //   near_range_m: 12              stereo labels only this close
 //   placement: {max_range_m: 40, max_point_range_m: 20, obstacle_depth_m: 1, aggregate: max, ...}
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
+//   fusion: {enabled: false, reference_range_m: 10, max_weight: 10, forget_after_s: 60}
+//                                 enabled: each published cell's cost is the range-weighted vote of its
+//                                 views (CellFusion), not the latest view's alone
 //   max_pending_frames: 8
 //   lethal_from_geometry: false   flag cells lethal at farsight-geometry's lethal threshold (H)
 //   lethal_from_cost: 255         the threshold otherwise, and until geometry publishes one;
@@ -35,6 +38,7 @@
 #include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/cell_fusion.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/placement.hpp"
 
@@ -45,6 +49,7 @@ struct AppearanceServiceConfig {
   std::string learner{kDefaultAppearanceLearner};
   double near_range_m = 12.0;
   PlacementConfig placement;
+  CellFusionConfig fusion;
   int max_pending_frames = 8;
   // The map and a Nav2 planner only refuse to cross lethal cells: anything
   // cheaper is a price, and a thin wall of cost-230 cells is cheaper than a
@@ -108,6 +113,7 @@ class AppearanceService final : public runtime::Service {
 
   AppearanceServiceConfig config_;
   std::unique_ptr<AppearanceLearner> learner_;
+  CellFusion fusion_;  // every head's cells, in the service's one grid
   std::vector<std::unique_ptr<Head>> heads_;
   std::map<double, std::map<std::string, HeadInput>> pending_;  // stamp -> head -> input
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;

@@ -9,6 +9,7 @@ farsight_add_test(appearance_core_test
     j_learners_test.cpp
     h_learner_test.cpp
     combined_learner_test.cpp
+    cell_fusion_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)
