@@ -266,6 +266,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
         FarFieldOracleConfig oracle_config;
         oracle_config.disparity_noise_px = config.oracle_disparity_noise_px;
         oracle_config.max_range_m = config.oracle_max_range_m;
+        oracle_config.surfaces = config.oracle_surfaces;
         oracle_config.noise_seed = sim::hashCombine(sim::hashCombine(config.run_seed, frame->step), head);
         const auto cells = farFieldOracleCells(world_sim->world(), heads[head], *T_truth, *T_estimate, oracle_config);
         (void)oracle_grid->write(convert::toCostGridMsg(cells, oracle_config.cell_size_m, runtime::toTime(t), "map",

@@ -21,6 +21,7 @@
 
 #include "common/core/result.hpp"
 #include "services/appearance/core/evaluation.hpp"
+#include "tools/farsight/far_field_oracle.hpp"
 #include "tools/farsight/layer_score.hpp"
 
 namespace farsight::cli {
@@ -50,6 +51,7 @@ struct ClosedLoopConfig {
   std::string service_log_level;    // every service's --log-level; empty: their default (info)
   double oracle_disparity_noise_px = 0.0;  // layers = oracle: FarFieldOracleConfig::disparity_noise_px
   double oracle_max_range_m = 40.0;        // layers = oracle: FarFieldOracleConfig::max_range_m
+  FarFieldOracleConfig::Surfaces oracle_surfaces = FarFieldOracleConfig::Surfaces::kAll;
 };
 
 struct ClosedLoopResult {

@@ -25,6 +25,7 @@ void addSimTestCommand(CLI::App& app) {
     ClosedLoopConfig config;
     int runs = 1;
     std::string layers = "all";
+    std::string oracle_surfaces = "all";
     std::optional<int> domain;
   };
   auto args = std::make_shared<Args>();
@@ -44,6 +45,10 @@ void addSimTestCommand(CLI::App& app) {
                   "With --layers oracle: its cells reach this far from the camera [m] (the service's max_range_m is 40)")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--oracle-surfaces", args->oracle_surfaces,
+                  "With --layers oracle: which hits become cells: all, obstacles (solids, lethal ground) or ground")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"all", "obstacles", "ground"}));
   cmd->add_option("--max-time", args->config.max_sim_s, "Sim seconds per run at most")->capture_default_str();
   cmd->add_option("--out", args->config.out_dir, "Folder for configs and logs")->capture_default_str();
   cmd->add_option("--model", args->config.model_path, "Geometry model file (default: the shipped one)");
@@ -63,6 +68,10 @@ void addSimTestCommand(CLI::App& app) {
   cmd->callback([args] {
     ClosedLoopConfig config = args->config;
     config.layers = args->layers == "stereo" ? LayerSet::kStereo : args->layers == "oracle" ? LayerSet::kOracle : LayerSet::kAll;
+    using Surfaces = FarFieldOracleConfig::Surfaces;
+    config.oracle_surfaces = args->oracle_surfaces == "obstacles" ? Surfaces::kObstacles
+                             : args->oracle_surfaces == "ground"  ? Surfaces::kGround
+                                                                   : Surfaces::kAll;
     auto domain = chooseDomain(args->domain);
     if (!domain) {
       std::fprintf(stderr, "farsight sim-test: %s\n", domain.error().message.c_str());

@@ -30,6 +30,10 @@ std::vector<convert::GridCell> farFieldOracleCells(const sim::World& world, cons
     for (int u = 0; u < head.width; u += stride) {
       const auto hit = truthAlongRay(world, T_map_camera.translation(), T_map_camera.linear() * head.pixelRay(u, v), max_ray_m);
       if (!hit || (hit->point_map.head<2>() - camera_xy).squaredNorm() > max_range_sq) continue;
+      if (config.surfaces != FarFieldOracleConfig::Surfaces::kAll &&
+          (config.surfaces == FarFieldOracleConfig::Surfaces::kObstacles) != (hit->cls == appearance::HeightClass::kObstacle)) {
+        continue;
+      }
       Eigen::Vector3d seen = hit->point_map;
       if (config.disparity_noise_px > 0.0) {
         const Eigen::Vector3d ray = seen - T_map_camera.translation();

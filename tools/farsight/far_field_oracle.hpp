@@ -38,6 +38,10 @@ struct FarFieldOracleConfig {
   // correlated along edges. 0: exact range.
   double disparity_noise_px = 0.0;
   std::uint64_t noise_seed = 0;
+  // Which hits become cells, to ask what part of the far field the planner
+  // uses: everything, only solids (obstacle faces), or only the ground.
+  enum class Surfaces { kAll, kObstacles, kGround };
+  Surfaces surfaces = Surfaces::kAll;
 };
 
 // The cells one head sees from T_map_base_truth, placed by

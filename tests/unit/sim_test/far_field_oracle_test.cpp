@@ -75,6 +75,20 @@ TEST_F(FarFieldOracleTest, MaxRangeLimitsWhatIsSent) {
   EXPECT_LT(cs.size(), cells(T_start_, config_).size());
 }
 
+TEST_F(FarFieldOracleTest, SurfacesSplitTheCellsIntoObstacleFacesAndGround) {
+  FarFieldOracleConfig obstacles = config_, ground = config_;
+  obstacles.surfaces = FarFieldOracleConfig::Surfaces::kObstacles;
+  ground.surfaces = FarFieldOracleConfig::Surfaces::kGround;
+  const auto all = cells(T_start_, config_), faces = cells(T_start_, obstacles), floor = cells(T_start_, ground);
+  ASSERT_GT(faces.size(), 20u);
+  ASSERT_GT(floor.size(), 20u);
+  for (const auto& c : faces) EXPECT_GE(c.cost, 128) << "only what is not traversable";
+  for (const auto& c : floor) EXPECT_LT(c.cost, 128) << "only traversable ground";
+  // Between them, every cell of the whole field (a cell holding both keeps one in each).
+  EXPECT_GE(faces.size() + floor.size(), all.size());
+  EXPECT_LT(faces.size(), all.size());
+}
+
 TEST_F(FarFieldOracleTest, DisparityNoiseSpreadsTheFarWallAlongTheRaysAndRepeatsWithItsSeed) {
   const auto wall_depth_m = [&](const std::vector<convert::GridCell>& cs) {
     double lo = 1e9, hi = -1e9;
