@@ -19,11 +19,10 @@ void CellFusionConfig::read(const config::ConfigReader& f) {
   f.readInRange("forget_after_s", forget_after_s, 0.1, 1e6);
 }
 
-std::vector<CostCell> CellFusion::fuse(const std::vector<CostCell>& cells, const Eigen::Vector2d& camera_xy,
-                                       double cell_size_m, double stamp_s) {
+std::vector<CostCell> CellFusion::fuse(std::vector<CostCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
+                                       double stamp_s) {
   if (!config_.enabled) return cells;
-  std::vector<CostCell> out = cells;
-  for (CostCell& c : out) {
+  for (CostCell& c : cells) {
     const double r = (grid::cellCenter(c.index, cell_size_m) - camera_xy).norm();
     const double w = r <= config_.reference_range_m ? 1.0 : std::pow(config_.reference_range_m / r, 2);
     Fused& f = cells_[c.index];
@@ -40,7 +39,7 @@ std::vector<CostCell> CellFusion::fuse(const std::vector<CostCell>& cells, const
     c.cost = static_cast<std::uint8_t>(std::clamp(std::round(verdict.mean), 1.0, 255.0));
   }
   forget(stamp_s);
-  return out;
+  return cells;
 }
 
 void CellFusion::forget(double now_s) {

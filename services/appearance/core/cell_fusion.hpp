@@ -64,8 +64,9 @@ class CellFusion {
   // Folds one frame's cells (placed by a camera at camera_xy, in the cells'
   // frame, at stamp_s) into the store and returns them in the same order
   // with their fused costs (rounded, 1-255). With fusion disabled, returns
-  // them unchanged.
-  std::vector<CostCell> fuse(const std::vector<CostCell>& cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
+  // them unchanged. Taken by value: a caller that moves its cells in pays
+  // no copy.
+  std::vector<CostCell> fuse(std::vector<CostCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
                              double stamp_s);
 
   std::size_t size() const { return cells_.size(); }  // cells held

@@ -255,7 +255,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   if (farFieldTrusted(head, frame, cost)) {
     auto placed = rasteriseCosts(frame, cost, config_.placement);
     if (!placed) throw std::runtime_error(placed.error().message);
-    placed_cells = fusion_.fuse(*placed, frame.T_odom_camera.translation().head<2>(), config_.placement.cell_size_m, stamp_s);
+    placed_cells =
+        fusion_.fuse(std::move(*placed), frame.T_odom_camera.translation().head<2>(), config_.placement.cell_size_m, stamp_s);
   }
   std::vector<convert::GridCell> grid_cells;
   grid_cells.reserve(placed_cells.size());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "services/appearance/core/placement.hpp"
@@ -11,6 +12,31 @@
 
 namespace farsight::appearance {
 namespace {
+
+// The small test camera 1 m above level ground, a black image and, with
+// points, a point image with no stereo point yet (NaN everywhere).
+AppearanceFrame levelFrame(bool with_points) {
+  AppearanceFrame f;
+  f.camera = test::smallCamera();
+  f.ground = test::levelGround(1.0);
+  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  if (with_points) f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nan("")));
+  return f;
+}
+
+// The point at depth z (along the optical axis) on pixel (r, c)'s ray.
+cv::Vec3f onRay(const PinholeCamera& camera, int r, int c, double z) {
+  return cv::Vec3f(static_cast<float>((c - camera.cx) / camera.fx * z), static_cast<float>((r - camera.cy) / camera.fy * z),
+                   static_cast<float>(z));
+}
+
+// Camera optical frame (x right, y down, z forward) -> odom (x forward, y left, z up), the camera at `at`.
+Eigen::Isometry3d odomFromOptical(const Eigen::Vector3d& at) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = at;
+  return T;
+}
 
 TEST(IntersectGround, LevelCameraClosedForm) {
   const PinholeCamera cam = test::smallCamera();
@@ -81,10 +107,7 @@ TEST(Placement, AHighGroupStandsUprightOnItsFoot) {
   // is ground (25) below row 80 and high (255) from row 80 up to row 30,
   // through the horizon at row 59.5. Its foot, row 80, is 1 * 200 / 20.5 =
   // 9.76 m ahead.
-  AppearanceFrame f;
-  f.camera = test::smallCamera();
-  f.ground = test::levelGround(1.0);
-  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
+  const AppearanceFrame f = levelFrame(false);
   cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
   for (int r = 30; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = r <= 80 ? 255 : 25;
   const double foot_z = 1.0 * 200.0 / (80.0 - 59.5);
@@ -123,16 +146,9 @@ TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
   // A rock's face in columns 38-42, rows 60-75, measured at 8 m; stereo gave
   // the top two rows the depth of the ground behind it (14 m) and the whole
   // edge column 42 that depth too, as SGBM does at a depth edge.
-  AppearanceFrame f;
-  f.camera = test::smallCamera();
-  f.ground = test::levelGround(1.0);
-  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
-  f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nan("")));
+  AppearanceFrame f = levelFrame(true);
   cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
-  const auto on_ray = [&f](int r, int c, double z) {
-    return cv::Vec3f(static_cast<float>((c - f.camera.cx) / f.camera.fx * z),
-                     static_cast<float>((r - f.camera.cy) / f.camera.fy * z), static_cast<float>(z));
-  };
+  const auto on_ray = [&f](int r, int c, double z) { return onRay(f.camera, r, c, z); };
   for (int c = 38; c <= 42; ++c) {
     for (int r = 60; r <= 75; ++r) {
       cost.at<std::uint8_t>(r, c) = 255;
@@ -181,20 +197,10 @@ TEST(Placement, OverheadPixelsAreDropped) {
   // to 2.2 m above the ground) over the track, the sky, then the ground;
   // column 100 sees a trunk from its foot (row 79) up into the same canopy.
   // Every high pixel has its stereo point at 10 m.
-  AppearanceFrame f;
-  f.camera = test::smallCamera();
-  f.ground = test::levelGround(1.0);
-  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
-  f.points_camera = cv::Mat(f.camera.height, f.camera.width, CV_32FC3, cv::Scalar::all(std::nan("")));
-  Eigen::Matrix3d R;  // camera optical frame -> odom (x forward, y left, z up), camera at (0, 0, 1)
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  f.T_odom_camera.linear() = R;
-  f.T_odom_camera.translation() = Eigen::Vector3d(0, 0, 1);
+  AppearanceFrame f = levelFrame(true);
+  f.T_odom_camera = odomFromOptical(Eigen::Vector3d(0, 0, 1));
   cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
-  const auto at_10m = [&f](int r, int c) {
-    return cv::Vec3f(static_cast<float>((c - f.camera.cx) / f.camera.fx * 10.0),
-                     static_cast<float>((r - f.camera.cy) / f.camera.fy * 10.0), 10.0f);
-  };
+  const auto at_10m = [&f](int r, int c) { return onRay(f.camera, r, c, 10.0); };
   for (int r = 16; r <= 35; ++r) {
     cost.at<std::uint8_t>(r, 60) = 255;
     f.points_camera.at<cv::Vec3f>(r, 60) = at_10m(r, 60);
@@ -245,15 +251,8 @@ TEST(Placement, OverheadPixelsAreDropped) {
 }
 
 TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
-  AppearanceFrame f;
-  f.camera = test::smallCamera();
-  f.ground = test::levelGround(1.0);
-  f.image_bgr = cv::Mat(f.camera.height, f.camera.width, CV_8UC3, cv::Scalar::all(0));
-  // Camera optical frame -> odom (x forward, y left, z up), camera at (10, 5, 1).
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  f.T_odom_camera.linear() = R;
-  f.T_odom_camera.translation() = Eigen::Vector3d(10, 5, 1);
+  AppearanceFrame f = levelFrame(false);
+  f.T_odom_camera = odomFromOptical(Eigen::Vector3d(10, 5, 1));
   cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
   // Rows 98, 99 are 38.5, 39.5 rows below the centre: z = 1 * 200 / 38.5 = 5.19 m and
   // 5.06 m ahead of x = 10; column 79 is 0.5 px left of cx: y = 5 + 0.0025 z.
