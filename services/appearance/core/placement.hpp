@@ -1,7 +1,8 @@
 #pragma once
 // Placing per-pixel appearance costs into the odom-aligned cost grid
 // (issue #7 "Into the map"; H §II.B, J §4):
-//   1. pixels with range keep their 3-D position (frame.points_camera);
+//   1. pixels with range keep their 3-D position (frame.points_camera)
+//      within max_point_range_m (0 by default: none; see there);
 //   2. the others are placed where the pixel's ray meets the ground plane,
 //      only for rays pointing below the horizon;
 //   3. cost shadows are trimmed (H §II.B): each image column is scanned
@@ -17,7 +18,7 @@
 //      of the traversable cells at 25-40 m flagged, culdesac);
 //   4. the placed costs are rasterised into cells (common/grid) within
 //      max_range_m (horizontal distance from the camera, in odom), a high
-//      cost also into the cells behind it to obstacle_depth_m.
+//      cost also into the cells behind it to obstacle_depth_m (0 by default).
 // Stateless; thread safe.
 
 #include <cstdint>
@@ -47,24 +48,37 @@ struct PlacementConfig {
   bool trim_shadows = true;
   bool upright_obstacles = true;  // step 3a; false: every unranged pixel meets the ground plane
   // Step 1 uses a pixel's own point only this far (distance from the camera)
-  // [m]; beyond it the pixel is placed as if it had none. Stereo's range
-  // error grows with the square of range (320x240 sim heads: about +-4 m at
-  // 30 m for a quarter pixel), so far points smear obstacles over the ground
-  // around them, where the ground plane and the foot do better. Measured with
-  // `farsight eval appearance --sim culdesac --width 320 --height 240 --rate 5
-  // --seconds 20` (placed_band lines, 12-40 m balanced error of the placed
-  // cells, n-cnn / h): 100 m 27.3 / 32.3 %, 25 m 22.1 / 26.6 %, 20 m
-  // 20.5 / 23.4 %, 15 m 23.8 %, 12 m 44 / 44 % (obstacles at 12-20 m are
-  // then one cell deep, and their footprint counts as missed).
-  double max_point_range_m = 20.0;
+  // [m]; beyond it the pixel is placed as if it had none: a high pixel with
+  // its group (upright on its foot), a low one where its ray meets the
+  // ground. 0 (the default): no pixel's own point is used, and every face
+  // stands on its foot. Stereo's range error grows with the square of range
+  // (320x240 sim heads: about +-1 m at 15 m and +-4 m at 30 m for a quarter
+  // pixel), and a face placed by its points lands on the ground in front of
+  // and behind the obstacle, where its foot on the ground plane does not.
+  // Within the stereo layer's own 5.5 m the map takes stereo's cells anyway
+  // (H §II.C). Measured with `farsight sim-test --layers all`, one run each,
+  // obstacle_depth_m 0: forest_path 98.2 s at 0 m, 95.2 s at 6 m, 107.2 s
+  // at 10 m (stereo alone: 156.5 s, 3 runs); open_field 123.4 s at 0 m,
+  // 142.4 s at 6 m; culdesac (3 runs) 0 of 3 entered at both, but 6 m
+  // marked the walls later (13.5 / 14.5 / 2.8 m against 14.6 / 15.2 /
+  // 15.7 m) and hit a bale once. With a perfect classifier
+  // (`farsight eval appearance --sim forest_path --width 320 --height 240
+  // --rate 5 --seconds 20 --place-truth`) the placed 12-25 m cells' false
+  // alarms are 47 % with points to 20 m and a 1 m depth, 32 % at 20 m
+  // without the depth, 7 % at 0 m without it.
+  double max_point_range_m = 0.0;
   // A camera sees an obstacle's face, not how deep it is: each high-cost
-  // pixel also marks the cells behind its point, away from the camera, to
-  // this depth [m] (0: its own cell only). Without it a far obstacle is one
-  // arc of cells that a cost-weighted planner crosses for the price of 0.2 m
-  // of high cost: on culdesac's closed loop, with points to 20 m, 2 of 3 runs
-  // drove into the cul-de-sac (1 of 10 when every stereo point was kept and
-  // smeared obstacles metres deep).
-  double obstacle_depth_m = 1.0;
+  // pixel can also mark the cells behind its point, away from the camera,
+  // to this depth [m] (0: its own cell only). Off: the depth lengthens every
+  // far obstacle along its ray, and a winding track between bushes closes
+  // (forest_path: 181.2 s with 1 m and points to 0 m, against 98.2 s
+  // without). It was on (1 m) while far faces stood on stereo's points,
+  // scattered metres along their rays, whose one-cell arcs a cost-weighted
+  // planner crossed (culdesac: 2 of 3 runs into the cul-de-sac without it);
+  // on their feet they are continuous arcs, and culdesac's walls hold with
+  // none (sim-test --runs 3: 0 of 3 entered, walls fully marked at 14.6 m
+  // or more; 15.2 m with 1 m in one run).
+  double obstacle_depth_m = 0.0;
   // With upright_obstacles, a high pixel's own point counts only within this
   // horizontal distance [m] of where its column's group stands: the median
   // distance of the group's ranged high pixels, over its rows and

@@ -13,7 +13,7 @@
 //   <learner name>: {...}         that learner's own keys; a combination's members' keys nest
 //                                 under it: h+n-rbf: {combine: min, h: {...}, n-rbf: {...}}
 //   near_range_m: 12              stereo labels only this close
-//   placement: {max_range_m: 40, max_point_range_m: 20, obstacle_depth_m: 1, aggregate: max, ...}
+//   placement: {max_range_m: 40, max_point_range_m: 0, obstacle_depth_m: 0, aggregate: max, ...}
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
 //   fusion: {enabled: false, reference_range_m: 10, max_weight: 10, forget_after_s: 60}
 //                                 enabled: each published cell's cost is the range-weighted vote of its

@@ -158,6 +158,13 @@ TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
   }
   const auto horizontal = [](const cv::Vec3f& p) { return std::hypot(p[0], p[2]); };
   PlacementConfig config;
+  // By default no pixel's own point counts (max_point_range_m 0), so the
+  // face stands upright on its foot, row 75, 1 * 200 / 15.5 = 12.9 m ahead.
+  const cv::Mat by_foot = placePixels(f, cost, config);
+  const double foot_h = horizontal(by_foot.at<cv::Vec3f>(75, 40));
+  EXPECT_NEAR(by_foot.at<cv::Vec3f>(75, 40)[2], 200.0 / 15.5, 1e-3);
+  for (int r = 60; r <= 75; ++r) EXPECT_NEAR(horizontal(by_foot.at<cv::Vec3f>(r, 40)), foot_h, 1e-4) << "row " << r;
+  config.max_point_range_m = 20.0;  // the rest: the rock's points count
   const cv::Mat placed = placePixels(f, cost, config);
   // Points within max_face_spread_m of the group's median stay where they are.
   EXPECT_NEAR(placed.at<cv::Vec3f>(70, 40)[2], on_ray(70, 40, 8.2)[2], 1e-5);
@@ -212,6 +219,7 @@ TEST(Placement, OverheadPixelsAreDropped) {
   }
   const auto height = [&f](const cv::Vec3f& p) { return f.ground.heightOf(Eigen::Vector3d(p[0], p[1], p[2])); };
   PlacementConfig config;  // overhead_clearance_m 2 by default
+  config.max_point_range_m = 20.0;  // the 10 m points count
   const cv::Mat placed = placePixels(f, cost, config);
   for (int r = 16; r <= 35; ++r) EXPECT_FALSE(std::isfinite(placed.at<cv::Vec3f>(r, 60)[2])) << "canopy row " << r;
   EXPECT_NEAR(placed.at<cv::Vec3f>(100, 60)[1], 1.0, 1e-5) << "the ground under it stays";
@@ -303,8 +311,8 @@ TEST(Rasterise, RangedPixelsKeepTheirPointAndBadInputIsAnError) {
   cost.at<std::uint8_t>(100, 10) = 255;  // no range, no plane: not placed
   PlacementConfig config;
   config.cell_size_m = 0.5;
-  config.obstacle_depth_m = 0.0;
-  auto cells = rasteriseCosts(f, cost, config);  // identity pose: odom = optical frame
+  config.max_point_range_m = 20.0;  // the 7.3 m point counts
+  auto cells = rasteriseCosts(f, cost, config);  // identity pose: odom = optical frame (no depth by default)
   ASSERT_TRUE(cells.ok());
   ASSERT_EQ(cells->size(), 1u);
   EXPECT_EQ(cells->front().index, (grid::CellIndex{4, 0}));
