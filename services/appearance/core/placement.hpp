@@ -55,8 +55,8 @@ struct PlacementConfig {
   // (320x240 sim heads: about +-1 m at 15 m and +-4 m at 30 m for a quarter
   // pixel), and a face placed by its points lands on the ground in front of
   // and behind the obstacle, where its foot on the ground plane does not.
-  // Within the stereo layer's own 5.5 m the map takes stereo's cells anyway
-  // (H §II.C). Measured with `farsight sim-test --layers all`, one run each,
+  // Within the stereo layer's own 5.5 m the map mostly takes stereo's cells
+  // anyway (H §II.C). Measured with `farsight sim-test --layers all`, one run each,
   // obstacle_depth_m 0: forest_path 98.2 s at 0 m, 95.2 s at 6 m, 107.2 s
   // at 10 m (stereo alone: 156.5 s, 3 runs); open_field 123.4 s at 0 m,
   // 142.4 s at 6 m; culdesac (3 runs) 0 of 3 entered at both, but 6 m
