@@ -91,7 +91,8 @@ cv::Mat trimCostShadows(const cv::Mat& cost, const cv::Mat& has_range, std::uint
 cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m) {
   cv::Mat mask(frame.image_bgr.size(), CV_8UC1, cv::Scalar(0));
   const cv::Mat& pts = frame.points_camera;
-  if (pts.empty() || pts.type() != CV_32FC3 || pts.size() != mask.size()) return mask;
+  // max_point_range_m 0 (the default) admits no point: no need to scan the frame.
+  if (!(max_point_range_m > 0.0) || pts.empty() || pts.type() != CV_32FC3 || pts.size() != mask.size()) return mask;
   const double max_sq = max_point_range_m * max_point_range_m;
   for (int r = 0; r < pts.rows; ++r) {
     const auto* p = pts.ptr<cv::Vec3f>(r);
