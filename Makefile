@@ -18,7 +18,7 @@ BUILD_DIR := build/$(PRESET)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test test-debug demo bench models clean
+.PHONY: deps build test test-debug demo bench models eval-held-out clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -63,6 +63,11 @@ models: deps build
 
 bench: deps build
 	tests/bench/bus_vs_ddsperf.sh $(BUILD_DIR)/bin
+
+# The N learners on each scenario with an offline model trained without it
+# (the shipped one has seen every scored scenario): key=value lines.
+eval-held-out: deps build
+	tools/eval/pyramid_held_out.sh $(BUILD_DIR)/bin build/held-out
 
 clean:
 	rm -rf build

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The N learners (n-rbf, n-cnn) scored on a scenario their offline model never
+# saw. The shipped models/pyramid_model.pb is trained on the five scenarios
+# `farsight eval appearance --sim` scores, so its default weights know the
+# test course; N's own defaults came from other logfiles. Here each scenario
+# is scored with a model trained on the other four (farsight-train-pyramid,
+# same seed and settings as `make models`), with online learning on (the
+# learner as shipped) and off (`epochs_per_frame: 0`: the defaults alone, N
+# Fig. 8's "default weights, online learning off"), and h+n-rbf (the
+# service's default learner) with the held-out n-rbf.
+# Prints the eval's key=value lines of the 12-40 m band, each prefixed with
+# `held_out=SCENARIO`, and last, per learner, the mean balanced error over
+# the scenarios.
+#
+# usage: tools/eval/pyramid_held_out.sh [BIN_DIR] [WORK_DIR] [SCENARIO ...]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+bin="${1:-$root/build/default/bin}"
+work="${2:-$root/build/held-out}"
+shift $(( $# < 2 ? $# : 2 ))
+all=(open_field forest_path culdesac tall_grass slopes)  # farsight-train-pyramid's default set
+scenarios=("$@")
+[ ${#scenarios[@]} -gt 0 ] || scenarios=("${all[@]}")
+for tool in farsight farsight-train-pyramid; do
+  [ -x "$bin/$tool" ] || { echo "$bin/$tool not built (make build)" >&2; exit 1; }
+done
+mkdir -p "$work"
+
+lines="$work/lines.txt"
+: >"$lines"
+for s in "${scenarios[@]}"; do
+  others=$(printf '%s\n' "${all[@]}" | grep -vx "$s" | paste -sd, -)
+  model="$work/pyramid_without_$s.pb"
+  if [ ! -s "$model" ]; then
+    echo "held_out=$s training=$others model=$model" >&2
+    "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model.tmp" >"$work/train_$s.log"
+    mv "$model.tmp" "$model"
+  fi
+  # The live service's resolution and rate, as the README's tables.
+  "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 \
+    --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf \
+    --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
+    --set n-rbf@offline.model_path="$model" --set n-cnn@offline.model_path="$model" \
+    --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
+    --set h+n-rbf.n-rbf.model_path="$model" 2>/dev/null |
+    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /" | tee -a "$lines"
+done
+# Mean over the scenarios of each learner's balanced error (a scenario where
+# a learner has no labelled band counts as missing, not as zero).
+awk '{
+  for (i = 1; i <= NF; ++i) { split($i, kv, "="); v[kv[1]] = kv[2] }
+  if (v["balanced_error"] != "nan") { sum[v["learner"]] += v["balanced_error"]; n[v["learner"]]++ }
+} END {
+  for (l in sum) printf "held_out=mean learner=%s band=12-40 balanced_error=%.4f scenarios=%d\n", l, sum[l] / n[l], n[l]
+}' "$lines" | sort
