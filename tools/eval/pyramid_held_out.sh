@@ -32,11 +32,9 @@ lines="$work/lines.txt"
 for s in "${scenarios[@]}"; do
   others=$(printf '%s\n' "${all[@]}" | grep -vx "$s" | paste -sd, -)
   model="$work/pyramid_without_$s.pb"
-  if [ ! -s "$model" ]; then
-    echo "held_out=$s training=$others model=$model" >&2
-    "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model.tmp" >"$work/train_$s.log"
-    mv "$model.tmp" "$model"
-  fi
+  # Trained afresh each run (30 s), so a changed trainer is never scored by a stale model.
+  echo "held_out=$s training=$others model=$model" >&2
+  "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model" >"$work/train_$s.log"
   # The live service's resolution and rate, as the README's tables.
   "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 \
     --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf \
