@@ -55,3 +55,11 @@ farsight_add_test(appearance_process_tests
   LABELS integration
   TIMEOUT 120)
 add_dependencies(appearance_process_tests farsight-appearance)
+
+# The eval command's output, without DDS (it runs the learners in-process).
+farsight_add_test(appearance_eval_tests
+  SOURCES appearance_eval_test.cpp
+  DEPS farsight::test_support
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(appearance_eval_tests farsight)

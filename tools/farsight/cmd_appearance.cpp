@@ -265,6 +265,15 @@ void dumpFrame(const std::string& dir, int index, const AppearanceFrame& frame, 
   cv::imwrite(base + "_truth.png", truth * 100);
 }
 
+// The truth's own pixels as costs on H's scale (obstacle 255, traversable 25,
+// elsewhere no prediction), where `where` is non-zero.
+cv::Mat truthCosts(const cv::Mat& truth, const cv::Mat& where) {
+  cv::Mat cost(truth.size(), CV_8UC1, cv::Scalar(appearance::kNoPrediction));
+  cost.setTo(25, (truth == static_cast<std::uint8_t>(appearance::HeightClass::kTraversable)) & where);
+  cost.setTo(255, (truth == static_cast<std::uint8_t>(appearance::HeightClass::kObstacle)) & where);
+  return cost;
+}
+
 cv::Mat learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth,
                       const std::string& dump_dir, int index) {
   const auto t0 = Clock::now();
@@ -626,9 +635,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
   ec->add_option("--labels", a->labels,
                  "supervision of the learners other than h / h-direct (which always learn from the near range's "
-                 "cells): height (the near-range height rule) or geometry (the geometry MLP's cost of each point's "
-                 "cell, as in the live service)")
-      ->check(CLI::IsMember({"height", "geometry"}))
+                 "cells): height (the near-range height rule), geometry (the geometry MLP's cost of each point's "
+                 "cell, as in the live service) or truth (with --sim: the truth itself inside the near range)")
+      ->check(CLI::IsMember({"height", "geometry", "truth"}))
       ->capture_default_str();
   ec->add_flag("--compare-h", a->compare_h,
                "H Table II: mean absolute difference of h's and h-direct's cost (predicted before learning each "
@@ -651,6 +660,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     }
     if (a->dataset.empty() == a->sim.empty()) fail("give one of --dataset or --sim");
     const bool sim = !a->sim.empty();
+    if (a->labels == "truth" && !sim) fail("--labels truth needs --sim (a dataset has no truth beyond its depth)");
     const double near = a->near_range_m > 0.0 ? a->near_range_m : (sim ? 12.0 : 20.0);
     auto bands = appearance::parseBands(!a->bands.empty() ? a->bands : (sim ? "12-25,25-40,40-70" : "20-30,30-45,45-70"));
     if (!bands) fail(bands.error().message);
@@ -698,8 +708,16 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // learn from it, H Table II's predict-then-learn comparison, the scores.
     const auto process = [&](const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth, int index,
                              const SimFrame* sim_frame) {
-      dumpFrame(a->dump_dir, index, frame, truth);
-      if (Status st = supervision.add(truth, truth_depth, frame.label_cost); !st) fail(st.error().message);
+      // --labels truth: the truth inside the near range replaces the height
+      // rule's labels (a perfect supervisor: what is left is the learner's own error).
+      AppearanceFrame truth_labelled;
+      if (a->labels == "truth") {
+        truth_labelled = frame;
+        truth_labelled.label_cost = truthCosts(truth, truth_depth < near);
+      }
+      const AppearanceFrame& labelled = a->labels == "truth" ? truth_labelled : frame;
+      dumpFrame(a->dump_dir, index, labelled, truth);
+      if (Status st = supervision.add(truth, truth_depth, labelled.label_cost); !st) fail(st.error().message);
       AppearanceFrame cells_frame;
       if (geometry) {
         const auto t0 = Clock::now();
@@ -711,13 +729,11 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       ++frames_seen;
       if (comparison) comparison->add(cells_frame);
       if (truth_pixels && sim_frame) {
-        cv::Mat perfect(truth.size(), CV_8UC1, cv::Scalar(appearance::kNoPrediction));
-        perfect.setTo(25, truth == static_cast<std::uint8_t>(appearance::HeightClass::kTraversable));
-        perfect.setTo(255, truth == static_cast<std::uint8_t>(appearance::HeightClass::kObstacle));
+        const cv::Mat perfect = truthCosts(truth, cv::Mat(truth.size(), CV_8UC1, cv::Scalar(255)));
         scorePlaced(*truth_pixels, frame, perfect, *sim_frame, placement);
       }
       for (LearnerScore& s : scores) {
-        const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : frame, truth, truth_depth, a->dump_dir, index);
+        const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : labelled, truth, truth_depth, a->dump_dir, index);
         if (sim_frame) scorePlaced(s, frame, predicted, *sim_frame, placement);
         if (a->timeline) {
           appearance::BandedScore one({target_band});
