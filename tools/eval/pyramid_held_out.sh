@@ -6,7 +6,9 @@
 # is scored with a model trained on the other four (farsight-train-pyramid,
 # same seed and settings as `make models`), with online learning on (the
 # learner as shipped) and off (`epochs_per_frame: 0`: the defaults alone, N
-# Fig. 8's "default weights, online learning off"), and h+n-rbf (the
+# Fig. 8's "default weights, online learning off"), with online learning
+# from the simulator's truth inside the near range instead of the height
+# rule (`NAME/truth-labels`: perfect near-range labels), and h+n-rbf (the
 # service's default learner) with the held-out n-rbf.
 # Prints the eval's key=value lines of the 12-40 m band, each prefixed with
 # `held_out=SCENARIO`, and last, per learner, the mean balanced error over
@@ -43,6 +45,12 @@ for s in "${scenarios[@]}"; do
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
     --set h+n-rbf.n-rbf.model_path="$model" 2>/dev/null |
     grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /" | tee -a "$lines"
+  # The same N learners taught by the truth inside the near range instead of
+  # the height rule (`--labels truth`): what the learner does with perfect labels.
+  "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 --labels truth \
+    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" 2>/dev/null |
+    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /; s/learner=\([^ ]*\)/learner=\1\/truth-labels/" |
+    tee -a "$lines"
 done
 # Mean over the scenarios of each learner's balanced error (a scenario where
 # a learner has no labelled band counts as missing, not as zero).
