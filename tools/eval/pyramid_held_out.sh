@@ -36,21 +36,23 @@ for s in "${scenarios[@]}"; do
   model="$work/pyramid_without_$s.pb"
   # Trained afresh each run (30 s), so a changed trainer is never scored by a stale model.
   echo "held_out=$s training=$others model=$model" >&2
-  "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model" >"$work/train_$s.log"
+  "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model" >"$work/train_$s.log" 2>&1 ||
+    { echo "held_out=$s: training failed, see $work/train_$s.log" >&2; exit 1; }
   # The live service's resolution and rate, as the README's tables.
   "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 \
     --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf \
     --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
     --set n-rbf@offline.model_path="$model" --set n-cnn@offline.model_path="$model" \
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
-    --set h+n-rbf.n-rbf.model_path="$model" 2>/dev/null |
-    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /" | tee -a "$lines"
+    --set h+n-rbf.n-rbf.model_path="$model" 2>"$work/eval_$s.log" |
+    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /" | tee -a "$lines" ||
+    { echo "held_out=$s: the eval failed, see $work/eval_$s.log" >&2; exit 1; }
   # The same N learners taught by the truth inside the near range instead of
   # the height rule (`--labels truth`): what the learner does with perfect labels.
   "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 --labels truth \
-    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" 2>/dev/null |
+    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" 2>"$work/eval_truth_$s.log" |
     grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /; s/learner=\([^ ]*\)/learner=\1\/truth-labels/" |
-    tee -a "$lines"
+    tee -a "$lines" || { echo "held_out=$s: the eval failed, see $work/eval_truth_$s.log" >&2; exit 1; }
 done
 # Mean over the scenarios of each learner's balanced error (a scenario where
 # a learner has no labelled band counts as missing, not as zero).
