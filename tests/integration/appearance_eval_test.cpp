@@ -1,5 +1,6 @@
 // `farsight eval appearance` as a user runs it: its key=value lines on stdout.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>

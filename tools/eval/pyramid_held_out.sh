@@ -31,6 +31,17 @@ mkdir -p "$work"
 
 lines="$work/lines.txt"
 : >"$lines"
+# scoreBand SCENARIO LEARNER_SUFFIX LOG EVAL_ARGS...: one eval at the live
+# service's resolution and rate (as the README's tables); its 12-40 m lines,
+# prefixed with the scenario and each learner name suffixed, go to stdout and
+# $lines.
+scoreBand() {
+  local s="$1" suffix="$2" log="$3"
+  shift 3
+  "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 "$@" 2>"$log" |
+    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /; s|learner=\([^ ]*\)|learner=\1$suffix|" |
+    tee -a "$lines" || { echo "held_out=$s: the eval failed, see $log" >&2; exit 1; }
+}
 for s in "${scenarios[@]}"; do
   others=$(printf '%s\n' "${all[@]}" | grep -vx "$s" | paste -sd, -)
   model="$work/pyramid_without_$s.pb"
@@ -38,21 +49,16 @@ for s in "${scenarios[@]}"; do
   echo "held_out=$s training=$others model=$model" >&2
   "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model" >"$work/train_$s.log" 2>&1 ||
     { echo "held_out=$s: training failed, see $work/train_$s.log" >&2; exit 1; }
-  # The live service's resolution and rate, as the README's tables.
-  "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 \
+  scoreBand "$s" "" "$work/eval_$s.log" \
     --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf \
     --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
     --set n-rbf@offline.model_path="$model" --set n-cnn@offline.model_path="$model" \
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
-    --set h+n-rbf.n-rbf.model_path="$model" 2>"$work/eval_$s.log" |
-    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /" | tee -a "$lines" ||
-    { echo "held_out=$s: the eval failed, see $work/eval_$s.log" >&2; exit 1; }
+    --set h+n-rbf.n-rbf.model_path="$model"
   # The same N learners taught by the truth inside the near range instead of
   # the height rule (`--labels truth`): what the learner does with perfect labels.
-  "$bin/farsight" eval appearance --sim "$s" --width 320 --height 240 --rate 5 --seconds 20 --labels truth \
-    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" 2>"$work/eval_truth_$s.log" |
-    grep ' band=12-40 ' | grep 'learner=' | sed "s/^/held_out=$s /; s/learner=\([^ ]*\)/learner=\1\/truth-labels/" |
-    tee -a "$lines" || { echo "held_out=$s: the eval failed, see $work/eval_truth_$s.log" >&2; exit 1; }
+  scoreBand "$s" /truth-labels "$work/eval_truth_$s.log" --labels truth \
+    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model"
 done
 # Mean over the scenarios of each learner's balanced error (a scenario where
 # a learner has no labelled band counts as missing, not as zero).
