@@ -56,9 +56,11 @@ for s in "${scenarios[@]}"; do
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
     --set h+n-rbf.n-rbf.model_path="$model"
   # The same N learners taught by the truth inside the near range instead of
-  # the height rule (`--labels truth`): what the learner does with perfect labels.
+  # the height rule (`--labels truth`): what the learner does with perfect
+  # labels (so none is dropped for its stereo range error either).
   scoreBand "$s" /truth-labels "$work/eval_truth_$s.log" --labels truth \
-    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model"
+    --learner n-rbf n-cnn --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
+    --set n-rbf.label_certainty.disparity_sigma_px=0 --set n-cnn.label_certainty.disparity_sigma_px=0
 done
 # Mean over the scenarios of each learner's balanced error (a scenario where
 # a learner has no labelled band counts as missing, not as zero).

@@ -96,6 +96,7 @@ Result<SimFrame> SimFrameSource::next() {
   cv::cvtColor(stereo_frame.right, right_bgr, cv::COLOR_RGB2BGR);
   f.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height};
   f.T_odom_camera = simulator_.odometry().T_odom_base * cam.T_base_camera;
+  f.stereo_baseline_m = cam.baseline_m;
 
   stereo::StereoCalibration calib;
   calib.fx_px = cam.fx;

@@ -15,6 +15,7 @@ farsight_add_library(appearance_core
     frame_io.cpp
     ground_fit.cpp
     near_range_labeler.cpp
+    label_certainty.cpp
     evaluation.cpp
     placement.cpp
     cell_fusion.cpp

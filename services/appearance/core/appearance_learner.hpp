@@ -45,6 +45,10 @@ struct AppearanceFrame {
   PinholeCamera camera;
   CameraGroundPlane ground;          // may be invalid (no plane yet)
   Eigen::Isometry3d T_odom_camera = Eigen::Isometry3d::Identity();  // camera pose in odom
+  // Baseline [m] of the stereo pair points_camera was triangulated from; 0
+  // when the depth is not from stereo (a lidar, a depth file). Sizes the
+  // range error that LabelCertaintyConfig allows for.
+  double stereo_baseline_m = 0.0;
 
   // 3-D position of each pixel in the camera frame [m] where range is known
   // (stereo or depth), NaN elsewhere. CV_32FC3.

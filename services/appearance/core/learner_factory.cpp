@@ -6,6 +6,7 @@
 #include "common/learn/model_io.hpp"
 #include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
+#include "services/appearance/core/label_certainty.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
@@ -63,12 +64,19 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
+// The N learners learn from certain labels only (label_certainty.hpp), unless
+// the section's label_certainty.disparity_sigma_px is 0.
 template <pyramid::PyramidFeatureKind kKind>
 Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section) {
   pyramid::PyramidLearnerConfig c;
   pyramid::readPyramidLearnerConfig(section, c);
   c.features = kKind;
-  return upcast(pyramid::PyramidLearner::create(c));
+  LabelCertaintyConfig certainty;
+  certainty.read(section.section("label_certainty"));
+  if (Status s = certainty.validate(); !s) return makeError("label_certainty." + s.error().message);
+  auto learner = upcast(pyramid::PyramidLearner::create(c));
+  if (!learner || !(certainty.disparity_sigma_px > 0.0)) return learner;
+  return std::unique_ptr<AppearanceLearner>(std::make_unique<CertainLabelsLearner>(std::move(*learner), certainty));
 }
 #endif
 

@@ -196,6 +196,7 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   frame.image_bgr = bgr;
   frame.camera = *head.camera;
   frame.T_odom_camera = *T_odom_base * *T_base_camera;
+  frame.stereo_baseline_m = in.baseline_m;
   if (head.ground_base && head.ground_base->valid) {
     // n_b . (R p_c + t) + d = (R^T n_b) . p_c + (n_b . t + d)
     const Eigen::Vector3d n_b(head.ground_base->normal[0], head.ground_base->normal[1], head.ground_base->normal[2]);

@@ -10,6 +10,7 @@ farsight_add_test(appearance_core_test
     h_learner_test.cpp
     combined_learner_test.cpp
     cell_fusion_test.cpp
+    label_certainty_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)
