@@ -46,7 +46,11 @@ int dropUncertainObstacleLabels(AppearanceFrame& frame, const LabelCertaintyConf
                                          : (frame.ground.normal.dot(p) > 0.0 ? std::numeric_limits<double>::infinity()
                                                                              : -std::numeric_limits<double>::infinity());
         const double h_near = heightAtDepth(p, fb / (d + config.disparity_sigma_px));
-        certain = std::min(h_far, h_near) > config.obstacle_height_m;
+        // Only a point that looks elevated can be elevated by its range
+        // error; a cell's label on a pixel whose own point is low (the
+        // ground at an obstacle's foot) came from other points.
+        const bool looks_elevated = frame.ground.heightOf(p) > config.obstacle_height_m;
+        certain = !looks_elevated || std::min(h_far, h_near) > config.obstacle_height_m;
       }
       if (!certain) {
         label[c] = 0;

@@ -13,16 +13,18 @@
 // epoch, so they turn its far ground to "not traversable" (README "The N
 // learners on courses their model never saw").
 //
-// The rule: a pixel keeps an obstacle label (label_cost >= 128) only if its
-// own point is more than obstacle_height_m above the ground plane at both
-// ends of its depth interval, the depths of disparities d + sigma_d and
-// d - sigma_d (the point moved along its ray). Near obstacles pass (their
-// interval is short); so do tall ones and anything above the horizon (a
-// rising ray only gets higher with range); a low far one and ground misplaced
-// by its range error lose the label (no label, not "traversable"). So does a
-// pixel that a cell labelled (the geometry's costs) while its own point lies
-// on the ground at the obstacle's foot, and a pixel without a point: nothing
-// says where it is. Traversable labels pass unchanged.
+// The rule: a pixel whose own point is more than obstacle_height_m above the
+// ground plane keeps its obstacle label (label_cost >= 128) only if the point
+// stays that high at both ends of its depth interval, the depths of
+// disparities d + sigma_d and d - sigma_d (the point moved along its ray).
+// Near obstacles pass (their interval is short); so do tall ones and
+// anything above the horizon (a rising ray only gets higher with range); a
+// low far one and ground misplaced by its range error lose the label (no
+// label, not "traversable"). A pixel whose point is not elevated keeps the
+// label a cell gave it (the geometry's costs label every pixel of a cell:
+// the ground at an obstacle's foot): its label rests on other points. A
+// pixel without a point loses an obstacle label: nothing says where it is.
+// Traversable labels pass unchanged.
 //
 // Applies only to points from stereo: frame.stereo_baseline_m > 0. Depth from
 // a lidar or a depth file (baseline 0) has no such error and passes unchanged,
@@ -31,8 +33,8 @@
 // CertainLabelsLearner gives the rule to a learner of classes (the N learners,
 // by the factory, alone or in a combination): it learns from the frame with
 // the uncertain obstacle labels cleared. H's learners do not get it: they
-// learn the geometry's features per colour, not a class, and measured with
-// the rule (h alone, held out) they lost on three of five courses.
+// learn the geometry's features per colour, not a class, and with the rule
+// h alone lost on two of five held-out courses (README).
 
 #include <memory>
 #include <string_view>
@@ -45,8 +47,11 @@ namespace farsight::appearance {
 
 struct LabelCertaintyConfig {
   // Disparity uncertainty [px] the label must survive; 0 disables the rule.
-  // Measured on held-out simulator courses (`make eval-held-out`): 0.5 and
-  // 1.0 px both lower the N learners' far error, 1.0 most (README).
+  // Measured on held-out simulator courses at 320x240 (README): 0.5 to 4 px
+  // all lower the N learners' mean far error, 2 px most; but with 2 px the
+  // live system's h+n-rbf marked culdesac's walls late (3 and 9.7 m in two
+  // of three sim-test runs, with the rule's first form, README); with 1 px
+  // at 13.4-19.3 m in ten, as without the rule.
   double disparity_sigma_px = 1.0;
   double obstacle_height_m = 0.3;  // the height rule's obstacle threshold (HeightRule)
   Status validate() const;         // names the bad field

@@ -19,6 +19,7 @@ namespace farsight::appearance {
 namespace {
 
 constexpr double kCameraHeightM = 1.3;
+const LabelCertaintyConfig kOnePixel{1.0, 0.3};  // the closed-form cases below assume 1 px
 
 // One pixel per point (a 1 x n image), each labelled `label`.
 AppearanceFrame frameOf(const std::vector<Eigen::Vector3d>& points_camera, std::uint8_t label, double baseline_m = 0.11) {
@@ -46,7 +47,7 @@ TEST(LabelCertainty, DropsGroundThatStereoPutHighAtTheNearRangesEdge) {
   // 0.58 m above the plane at 11.8 m (2.43 px): at d - 1 px the point is at
   // 20.0 m and 0.08 m high. The measured case: ground at 13-15 m seen at 10-12 m.
   AppearanceFrame f = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 1);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 1);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), 0);
   // A quarter pixel leaves it at 13.2 m and 0.50 m: certain enough.
   f = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal);
@@ -59,24 +60,27 @@ TEST(LabelCertainty, KeepsNearTallAndRisingObstacles) {
   // 1.2 m at 11 m: its ray barely falls (0.1 m over 11 m). 2 m at 11 m: the
   // ray rises, so the far end is higher and the near end (7.95 m, 1.81 m) decides.
   AppearanceFrame f = frameOf({pointAt(4.0, 0.5), pointAt(11.0, 1.2), pointAt(11.0, 2.0)}, grid::kCostLethal);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 0);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 0);
   EXPECT_EQ(cv::countNonZero(f.label_cost), 3);
 }
 
-TEST(LabelCertainty, APixelOnTheGroundKeepsNoObstacleLabelItsCellGaveIt) {
-  // The geometry's costs label every pixel of a lethal cell; the one whose
-  // own point is on the ground (at a rock's foot, 3 m away) is ground colour.
-  AppearanceFrame f = frameOf({pointAt(3.0, 0.02), pointAt(3.0, 0.6)}, grid::kCostLethal);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 1);
-  EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), 0);
+TEST(LabelCertainty, ACellsLabelOnAPixelThatDoesNotLookElevatedStays) {
+  // The geometry's costs label every pixel of a lethal cell; the rule judges
+  // only a pixel's own elevation, so the ground at a rock's foot (3 m away)
+  // and at the edge (11.8 m) keeps its cell's label, while the misplaced
+  // ground beside it (0.58 m high by its range error) loses it.
+  AppearanceFrame f = frameOf({pointAt(3.0, 0.02), pointAt(11.8, 0.05), pointAt(11.8, 0.58)}, grid::kCostLethal);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 1);
+  EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), grid::kCostLethal);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 1), grid::kCostLethal);
+  EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 2), 0);
 }
 
 TEST(LabelCertainty, AnIntervalReachingZeroDisparityEndsAtInfinity) {
   // 40 m is 0.72 px: d - 1 px < 0, the ray's far end is infinitely far. A
   // falling ray ends below any ground there, a rising one above any.
   AppearanceFrame f = frameOf({pointAt(40.0, 0.4), pointAt(40.0, 3.0)}, grid::kCostLethal);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 1);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 1);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), 0);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 1), grid::kCostLethal);
 }
@@ -85,25 +89,25 @@ TEST(LabelCertainty, TraversableLabelsAndPointlessObstacleLabels) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Traversable labels pass whatever their point; an obstacle label without a point cannot be placed.
   AppearanceFrame f = frameOf({pointAt(11.8, 0.58), Eigen::Vector3d(nan, nan, nan)}, grid::kCostLow);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 0);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 0);
   EXPECT_EQ(cv::countNonZero(f.label_cost), 2);
   f = frameOf({pointAt(4.0, 0.5), Eigen::Vector3d(nan, nan, nan)}, 200);
-  EXPECT_EQ(dropUncertainObstacleLabels(f, LabelCertaintyConfig{}), 1);
+  EXPECT_EQ(dropUncertainObstacleLabels(f, kOnePixel), 1);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 0), 200);
   EXPECT_EQ(f.label_cost.at<std::uint8_t>(0, 1), 0);
 }
 
 TEST(LabelCertainty, NoOpWithoutStereoOrPlaneOrSigma) {
   AppearanceFrame lidar = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal, /*baseline_m=*/0.0);
-  EXPECT_EQ(dropUncertainObstacleLabels(lidar, LabelCertaintyConfig{}), 0);
+  EXPECT_EQ(dropUncertainObstacleLabels(lidar, kOnePixel), 0);
   AppearanceFrame no_plane = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal);
   no_plane.ground.valid = false;
-  EXPECT_EQ(dropUncertainObstacleLabels(no_plane, LabelCertaintyConfig{}), 0);
+  EXPECT_EQ(dropUncertainObstacleLabels(no_plane, kOnePixel), 0);
   AppearanceFrame off = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal);
   EXPECT_EQ(dropUncertainObstacleLabels(off, LabelCertaintyConfig{0.0, 0.3}), 0);
   AppearanceFrame mismatched = frameOf({pointAt(11.8, 0.58)}, grid::kCostLethal);
   mismatched.label_cost = cv::Mat(2, 2, CV_8UC1, cv::Scalar(255));
-  EXPECT_EQ(dropUncertainObstacleLabels(mismatched, LabelCertaintyConfig{}), 0);
+  EXPECT_EQ(dropUncertainObstacleLabels(mismatched, kOnePixel), 0);
 }
 
 TEST(LabelCertainty, InvalidConfigIsNamed) {
@@ -130,7 +134,7 @@ class RecordingLearner final : public AppearanceLearner {
 TEST(CertainLabelsLearner, TeachesTheWrappedLearnerTheCertainLabelsOnly) {
   auto recording = std::make_unique<RecordingLearner>();
   RecordingLearner& inner = *recording;
-  CertainLabelsLearner learner(std::move(recording), LabelCertaintyConfig{});
+  CertainLabelsLearner learner(std::move(recording), kOnePixel);
   EXPECT_EQ(learner.name(), "recording");
   const AppearanceFrame f = frameOf({pointAt(4.0, 0.5), pointAt(11.8, 0.58)}, grid::kCostLethal);
   learner.learn(f);
@@ -155,7 +159,7 @@ TEST(CertainLabelsLearner, TheFactoryWrapsTheNLearnersUnlessSigmaIsZero) {
   const auto* certain = dynamic_cast<const CertainLabelsLearner*>(wrapped->get());
   ASSERT_NE(certain, nullptr);
   EXPECT_EQ(certain->name(), "n-rbf");
-  EXPECT_EQ(certain->config().disparity_sigma_px, 1.0);
+  EXPECT_EQ(certain->config().disparity_sigma_px, LabelCertaintyConfig{}.disparity_sigma_px);
   auto plain = makeAppearanceLearner("n-rbf", config->section("n-rbf@plain"));
   ASSERT_TRUE(plain.ok()) << plain.error().message;
   EXPECT_EQ(dynamic_cast<const CertainLabelsLearner*>(plain->get()), nullptr);
