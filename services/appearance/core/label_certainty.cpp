@@ -37,7 +37,10 @@ int dropUncertainObstacleLabels(AppearanceFrame& frame, const LabelCertaintyConf
       if (label[c] < kTraversableBelow) continue;
       const Eigen::Vector3d p(pt[c][0], pt[c][1], pt[c][2]);
       bool certain = p.allFinite() && p.z() > 0.0;
-      if (certain) {
+      // Only a point that looks elevated can be elevated by its range error;
+      // a cell's label on a pixel whose own point is low (the ground at an
+      // obstacle's foot) came from other points.
+      if (certain && frame.ground.heightOf(p) > config.obstacle_height_m) {
         const double d = fb / p.z();
         const double d_far = d - config.disparity_sigma_px;
         // A disparity interval that reaches 0 puts the far end at infinity:
@@ -46,11 +49,7 @@ int dropUncertainObstacleLabels(AppearanceFrame& frame, const LabelCertaintyConf
                                          : (frame.ground.normal.dot(p) > 0.0 ? std::numeric_limits<double>::infinity()
                                                                              : -std::numeric_limits<double>::infinity());
         const double h_near = heightAtDepth(p, fb / (d + config.disparity_sigma_px));
-        // Only a point that looks elevated can be elevated by its range
-        // error; a cell's label on a pixel whose own point is low (the
-        // ground at an obstacle's foot) came from other points.
-        const bool looks_elevated = frame.ground.heightOf(p) > config.obstacle_height_m;
-        certain = !looks_elevated || std::min(h_far, h_near) > config.obstacle_height_m;
+        certain = std::min(h_far, h_near) > config.obstacle_height_m;
       }
       if (!certain) {
         label[c] = 0;
