@@ -42,6 +42,7 @@
 #include "common/config/config_reader.hpp"
 #include "common/core/result.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/near_range_labeler.hpp"
 
 namespace farsight::appearance {
 
@@ -53,7 +54,7 @@ struct LabelCertaintyConfig {
   // of three sim-test runs, with the rule's first form, README); with 1 px
   // at 13.4-19.3 m in ten, as without the rule.
   double disparity_sigma_px = 1.0;
-  double obstacle_height_m = 0.3;  // the height rule's obstacle threshold (HeightRule)
+  double obstacle_height_m = HeightRule{}.obstacle_height_m;  // the height rule's obstacle threshold
   Status validate() const;         // names the bad field
   // Keys disparity_sigma_px, obstacle_height_m; out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
@@ -73,7 +74,6 @@ class CertainLabelsLearner final : public AppearanceLearner {
   cv::Mat predict(const AppearanceFrame& frame) override { return learner_->predict(frame); }
   void reset() override { learner_->reset(); }
 
-  const AppearanceLearner& wrapped() const { return *learner_; }
   const LabelCertaintyConfig& config() const { return config_; }
 
  private:
