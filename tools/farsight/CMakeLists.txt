@@ -1,9 +1,9 @@
 # farsight::sim_test_scoring - the harness's uses of the simulator's truth:
-# scores against it (LayerScore, PixelScore and pixelTruth, TrapWatch, the
+# scores against it (LayerScore, PixelScore and pixelTruth, StereoTruthScore, TrapWatch, the
 # truth route) and the far-field oracle built from it, kept apart to be
 # unit-tested.
 farsight_add_library(sim_test_scoring
-  SOURCES far_field_oracle.cpp layer_score.cpp pixel_score.cpp pixel_truth.cpp trap_watch.cpp truth_route.cpp
+  SOURCES far_field_oracle.cpp layer_score.cpp pixel_score.cpp pixel_truth.cpp stereo_truth_score.cpp trap_watch.cpp truth_route.cpp
   PUBLIC_DEPS farsight::sim_core farsight::bus farsight::convert farsight::grid farsight::planner_core farsight::appearance_core
   PRIVATE_DEPS opencv_imgcodecs)
 

@@ -47,6 +47,7 @@ Result<std::unique_ptr<SimFrameSource>> SimFrameSource::create(const sim::Scenar
   auto simulator = sim::Simulator::create(scenario, config);
   if (!simulator) return simulator.error();
   stereo::StereoCoreConfig stereo_config;
+  stereo_config.disparity = options.disparity;
   stereo_config.point_cloud_measured_only = true;  // as farsight-stereo
   auto head = stereo::StereoHead::create(stereo_config);
   if (!head) return head.error();

@@ -36,6 +36,7 @@ class SimFrameSource {
     double rate_hz = 2.0;   // frames per simulated second
     double speed_mps = 1.0;
     double near_range_m = 12.0;
+    stereo::StereoPipelineConfig disparity;  // the stereo service's defaults unless changed
   };
   static Result<std::unique_ptr<SimFrameSource>> create(const sim::Scenario& scenario, const Options& options);
 

@@ -1,8 +1,11 @@
-// `farsight eval stereo` (one pair -> PFM disparity) and
+// `farsight eval stereo` (one pair -> PFM disparity),
 // `farsight eval stereo-middlebury` (accuracy of the stereo pipeline against
-// plain SGBM on the Middlebury scenes in shared/data).
-// Link: farsight::stereo_core (with farsight::config), CLI11::CLI11.
+// plain SGBM on the Middlebury scenes in shared/data) and
+// `farsight eval stereo-sim` (the pipeline on simulator frames against the
+// world's truth, per band of depth, with the near-range labels built on it).
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -15,8 +18,11 @@
 #include "services/stereo/core/middlebury_eval.hpp"
 #include "services/stereo/core/pfm_io.hpp"
 #include "services/stereo/core/stereo_config.hpp"
+#include "services/sim/core/scenario.hpp"
 #include "services/stereo/core/stereo_pipeline.hpp"
+#include "tools/farsight/appearance_sim_frames.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/stereo_truth_score.hpp"
 
 namespace farsight::cli {
 
@@ -129,6 +135,54 @@ void addEvalStereoCommands(CLI::App& eval) {
     auto evaluation = stereo::evaluateMiddlebury(*scenes, *config);
     if (!evaluation) fail(evaluation.error().message);
     stereo::printEvaluation(*evaluation, std::cout);
+  });
+
+  struct SimArgs {
+    std::string scenario = "open_field";
+    double seconds = 20.0;
+    int width = 320;
+    int height = 240;
+    double rate_hz = 2.0;
+    std::string bands = "0-4,4-8,8-12,12-16,16-25";
+    PipelineOptions pipeline;
+  };
+  auto sa = std::make_shared<SimArgs>();
+  CLI::App* sim_cmd = eval.add_subcommand(
+      "stereo-sim", "stereo on simulator frames against the truth per depth band: density, disparity error, false obstacles");
+  sim_cmd->add_option("--sim", sa->scenario, "scenario name or YAML")->capture_default_str();
+  sim_cmd->add_option("--seconds", sa->seconds, "simulated seconds driven towards the goal")->capture_default_str();
+  sim_cmd->add_option("--width", sa->width, "image width [px]")->capture_default_str()->check(CLI::Range(64, 4096));
+  sim_cmd->add_option("--height", sa->height, "image height [px]")->capture_default_str()->check(CLI::Range(48, 4096));
+  sim_cmd->add_option("--rate", sa->rate_hz, "frames per simulated second")->capture_default_str();
+  sim_cmd->add_option("--bands", sa->bands, "bands of true depth MIN-MAX,... [m]")->capture_default_str();
+  addPipelineOptions(*sim_cmd, sa->pipeline);
+  sim_cmd->callback([sa] {
+    auto config = buildConfig(sa->pipeline);
+    if (!config) fail(config.error().message);
+    auto bands = appearance::parseBands(sa->bands);
+    if (!bands) fail("--bands: " + bands.error().message);
+    auto scenario = sim::loadScenarioByNameOrPath(sa->scenario);
+    if (!scenario) fail(scenario.error().message);
+    SimFrameSource::Options options;
+    options.width = sa->width;
+    options.height = sa->height;
+    options.rate_hz = sa->rate_hz;
+    options.disparity = *config;
+    auto frames = SimFrameSource::create(*scenario, options);
+    if (!frames) fail(frames.error().message);
+    std::unique_ptr<StereoTruthScore> score;
+    const int count = std::max(1, static_cast<int>(std::lround(sa->seconds * sa->rate_hz)));
+    for (int i = 0; i < count; ++i) {
+      auto f = (*frames)->next();
+      if (!f) fail(f.error().message);
+      if (!score) score = std::make_unique<StereoTruthScore>(*bands, f->frame.camera.fx * f->frame.stereo_baseline_m);
+      if (Status st = score->add(f->frame.points_camera, f->frame.label_cost, f->truth, f->truth_depth_m); !st) {
+        fail(st.error().message);
+      }
+    }
+    std::cout << "source=sim:" << scenario->name << " frames=" << count << " width=" << sa->width
+              << " height=" << sa->height << "\n"
+              << stereoTruthKeyValues(score->bands());
   });
 }
 

@@ -14,12 +14,19 @@ using Vec3 = Eigen::Vector3d;
 
 inline double clamp01(double v) { return std::clamp(v, 0.0, 1.0); }
 
-// Weight of a texture octave of feature size s [m] at a pixel footprint fp [m]:
-// 1 when the feature spans >= 3 pixels, 0 at <= 1 pixel (poor man's mip-map).
-inline double octaveWeight(double s, double fp) { return clamp01((s / fp - 1.0) * 0.5); }
+// Weight of a texture octave of feature size s [m] in a pixel's footprint, a
+// poor man's anisotropic mip-map: across the line of sight, 1 when the feature
+// spans >= 3 pixels and 0 at <= 1 pixel; along it, a pixel longer than the
+// feature averages about along/s of them, which leaves sqrt(s / along) of the
+// octave's contrast (the standard deviation of a mean of independent values).
+// Fading by the long side alone would erase the lateral texture that stereo
+// matches on ground a few metres ahead.
+inline double octaveWeight(double s, const PixelFootprint& fp) {
+  return clamp01((s / fp.across_m - 1.0) * 0.5) * std::sqrt(std::min(1.0, s / fp.along_m));
+}
 
 // Single-read variant for octaves that are not sharpened afterwards.
-inline double fadedSample1(const NoiseTable& n, double u, double v, double s, double fp) {
+inline double fadedSample1(const NoiseTable& n, double u, double v, double s, const PixelFootprint& fp) {
   const double w = octaveWeight(s, fp);
   return w <= 0.0 ? 0.5 : 0.5 + w * (n.sample(u / s, v / s) - 0.5);
 }
@@ -27,7 +34,7 @@ inline double fadedSample1(const NoiseTable& n, double u, double v, double s, do
 // An octave faded towards its mean (0.5) where it would alias. Two rotated
 // reads are averaged (and re-stretched) to hide value noise's axis-aligned
 // lattice, which otherwise shows as a maze once the texture is sharpened.
-inline double fadedSample(const NoiseTable& n, double u, double v, double s, double fp) {
+inline double fadedSample(const NoiseTable& n, double u, double v, double s, const PixelFootprint& fp) {
   const double w = octaveWeight(s, fp);
   if (w <= 0.0) return 0.5;
   const double a = n.sample(u / s, v / s);
@@ -173,7 +180,7 @@ Vec3 Renderer::sky(const Vec3& d, const Light& light) const {
   return c;
 }
 
-Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
+Vec3 Renderer::terrainAlbedo(const Vec3& p, const PixelFootprint& fp, Vec3& normal) const {
   const World& w = *world_;
   const double x = p.x();
   const double y = p.y();
@@ -261,7 +268,7 @@ Vec3 Renderer::terrainAlbedo(const Vec3& p, double fp, Vec3& normal) const {
   return c;
 }
 
-Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, double fp, Vec3& normal) const {
+Vec3 Renderer::objectAlbedo(const Primitive& prim, const Vec3& p, const PixelFootprint& fp, Vec3& normal) const {
   const World& w = *world_;
   const NoiseTable& n1 = w.noise(1);
   const NoiseTable& n2 = w.noise(2);
@@ -348,7 +355,7 @@ Vec3 Renderer::shade(const Vec3& o, const Vec3& d, double pixel_angle_rad, const
   }
   Vec3 n = hit.normal_map;
   const double cos_view = std::max(std::abs(n.dot(d)), 0.15);
-  const double fp = hit.t * pixel_angle_rad / cos_view;
+  const PixelFootprint fp{hit.t * pixel_angle_rad, hit.t * pixel_angle_rad / cos_view};
   Vec3 albedo = hit.kind == RayHit::Kind::Terrain
                     ? terrainAlbedo(hit.point_map, fp, n)
                     : objectAlbedo(w.primitives()[static_cast<std::size_t>(hit.primitive)], hit.point_map, fp, n);

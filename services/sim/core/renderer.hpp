@@ -33,6 +33,14 @@ struct RenderConfig {
   Status validate() const;
 };
 
+// A pixel's footprint on the surface it sees [m]: across the line of sight
+// and along it (stretched by 1 / cos of the viewing angle). On ground far
+// ahead the two differ several times over; stereo matches across.
+struct PixelFootprint {
+  double across_m = 0.0;
+  double along_m = 0.0;
+};
+
 class Renderer {
  public:
   Renderer(std::shared_ptr<const World> world, const RenderConfig& config);
@@ -62,8 +70,8 @@ class Renderer {
   Eigen::Vector3d shade(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double pixel_angle_rad,
                         const Light& light) const;
   Eigen::Vector3d sky(const Eigen::Vector3d& d, const Light& light) const;
-  Eigen::Vector3d terrainAlbedo(const Eigen::Vector3d& p, double footprint_m, Eigen::Vector3d& normal) const;
-  Eigen::Vector3d objectAlbedo(const Primitive& prim, const Eigen::Vector3d& p, double footprint_m,
+  Eigen::Vector3d terrainAlbedo(const Eigen::Vector3d& p, const PixelFootprint& fp, Eigen::Vector3d& normal) const;
+  Eigen::Vector3d objectAlbedo(const Primitive& prim, const Eigen::Vector3d& p, const PixelFootprint& fp,
                                Eigen::Vector3d& normal) const;
   void ensureRayTable(const CameraModel& camera);
   // Sun visibility of the ground at (x, y), bilinear in a lazily filled raster

@@ -6,7 +6,9 @@
 // match it to 2 cm; stereo_process_test checks that world more loosely).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "services/sim/core/scenario.hpp"
 #include "tools/offline/sim_stereo_run.hpp"
@@ -96,6 +98,61 @@ TEST_P(GroundPlaneOnSimFrames, MatchesTheTruePlaneWithinOneDegreeAndTwoCentimetr
     run->drive(2.0, sim::VelocityCommand{0.8, 0.3});
   }
   EXPECT_EQ(frames, 3 * run->headCount());
+}
+
+// Stereo's range on the plane's ground a few metres ahead, where the footprint
+// of a pixel is several times longer than it is wide. A renderer that faded
+// texture by the long side there left the ground without the lateral texture
+// stereo matches, and SGBM's smoothing pulled it too far: here a median 0.48 px
+// at 4-8 m, with 46 % (4-8 m) and 43 % (8-12 m) of the pixels within 10 % of
+// the true depth (now 0.09 px, 95 % and 78 %).
+TEST(StereoOnSimGround, RangeFourToTwelveMetresAheadWithinTenPercent) {
+  auto scenario = sim::parseScenario(kPlanarWorld, "planar_test");
+  ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+  auto run = offline::SimStereoRun::create(*scenario);
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  struct Band {
+    double min_m, max_m;
+    std::vector<double> errors_px;  // measured - true disparity
+    int within_10pct = 0;
+  };
+  std::vector<Band> bands{{4.0, 8.0, {}, 0}, {8.0, 12.0, {}, 0}};
+  for (int head = 0; head < run->headCount(); ++head) {
+    auto o = run->observe(head);
+    ASSERT_TRUE(o.ok()) << o.error().message;
+    const sim::CameraModel& cam = (*o)->frame.camera;
+    const Eigen::Isometry3d T_map_camera = (*o)->T_map_base_true * cam.T_base_camera;
+    const double fb = cam.fx * cam.baseline_m;
+    const cv::Mat& disparity = (*o)->stereo.disparity.disparity_px;
+    const cv::Mat& measured = (*o)->stereo.disparity.measured_mask;
+    for (int v = 0; v < disparity.rows; ++v) {
+      for (int u = 0; u < disparity.cols; ++u) {
+        const float d = disparity.at<float>(v, u);
+        if (!stereo::isValidDisparity(d) || measured.at<std::uint8_t>(v, u) == 0) continue;
+        const Eigen::Vector3d ray_camera = cam.pixelRay(u, v);
+        const sim::RayHit hit =
+            run->simulator().world().castRay(T_map_camera.translation(), T_map_camera.linear() * ray_camera, 40.0);
+        if (hit.kind != sim::RayHit::Kind::Terrain) continue;
+        const double z_true = hit.t * ray_camera.z();
+        for (Band& b : bands) {
+          if (z_true < b.min_m || z_true >= b.max_m) continue;
+          b.errors_px.push_back(d - fb / z_true);
+          if (std::abs(fb / d - z_true) <= 0.1 * z_true) ++b.within_10pct;
+        }
+      }
+    }
+  }
+  for (Band& b : bands) {
+    ASSERT_GT(b.errors_px.size(), 1000U) << b.min_m << "-" << b.max_m << " m";
+    std::nth_element(b.errors_px.begin(), b.errors_px.begin() + b.errors_px.size() / 2, b.errors_px.end());
+    const double median_px = b.errors_px[b.errors_px.size() / 2];
+    const double within = static_cast<double>(b.within_10pct) / static_cast<double>(b.errors_px.size());
+    std::cout << "band=" << b.min_m << "-" << b.max_m << " ground_px=" << b.errors_px.size()
+              << " disparity_bias_px=" << median_px << " within_10pct=" << within << "\n";
+    EXPECT_LT(std::abs(median_px), 0.25) << b.min_m << "-" << b.max_m << " m";
+  }
+  EXPECT_GT(static_cast<double>(bands[0].within_10pct) / static_cast<double>(bands[0].errors_px.size()), 0.85);
+  EXPECT_GT(static_cast<double>(bands[1].within_10pct) / static_cast<double>(bands[1].errors_px.size()), 0.6);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, GroundPlaneOnSimFrames,
