@@ -119,10 +119,11 @@ cv::Mat disparityOf(const Scene& s) {
   return d;
 }
 
-// H's 8 cell features (kCellFeatureNames order) of flat ground and of a
-// 1.2 m obstacle; the shipped geometry MLP rates them low and lethal (checked).
-geometry::CellFeatures groundFeatures() { return {0.02F, 1.0F, 40.0F, 0.0F, 0.9F, 0.0F, 0.01F, 100.0F}; }
-geometry::CellFeatures obstacleFeatures() { return {1.2F, 80.0F, 60.0F, 55.0F, 0.95F, 0.6F, 0.35F, 5.0F}; }
+// H's 8 cell features (kCellFeatureNames order) of flat ground (no point
+// above it) and of a 1.2 m obstacle (55 of its 60 points above the ground);
+// the shipped geometry MLP rates them low and lethal (checked).
+geometry::CellFeatures groundFeatures() { return {0.02F, 1.0F, 40.0F, 0.0F, 0.9F, 0.0F, 0.01F, 0.0F}; }
+geometry::CellFeatures obstacleFeatures() { return {1.2F, 80.0F, 60.0F, 55.0F, 0.95F, 0.6F, 0.35F, 92.0F}; }
 
 bool inBoxCell(const grid::CellIndex& c) {
   const Eigen::Vector2d p = grid::cellCenter(c, kResolutionM);
@@ -304,8 +305,8 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
     auto c = mlp->cost(Eigen::Map<const Eigen::VectorXf>(f.data(), 8).cast<double>());
     return c.ok() ? *c : -1.0;
   };
-  ASSERT_LT(costOf(groundFeatures()), 60.0);
-  ASSERT_GE(costOf(obstacleFeatures()), 200.0);
+  ASSERT_LT(costOf(groundFeatures()), 60.0) << costOf(groundFeatures());
+  ASSERT_GE(costOf(obstacleFeatures()), 200.0) << costOf(obstacleFeatures());
 
   start();
   for (double t = 1.0; t <= 3.0; t += 1.0) ASSERT_TRUE(answered(t));

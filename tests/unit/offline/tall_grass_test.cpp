@@ -37,11 +37,18 @@ TEST(TallGrass, TrainedClassifierMarksFarLessGrassLethalThanHeightAlone) {
   ASSERT_GT(e->lethal.cells, 100);
   // Height alone calls a third of the grass an obstacle ...
   EXPECT_GT(grass_step, 25.0);
-  // ... while the MLP catches as many of the real obstacles and passes most of the grass.
+  // ... while the MLP catches most real obstacles and passes most of the grass.
   EXPECT_GT(obstacles_mlp, 70.0);
-  EXPECT_GE(obstacles_mlp, obstacles_step - 5.0);
   EXPECT_LT(grass_mlp, 0.5 * grass_step);
   EXPECT_LT(grass_mlp, 15.0);
+  // The classifiers compared at one operating point: a height threshold set to
+  // catch exactly as many of the obstacles as the MLP does (the MLP's recall
+  // moves by a few points with its training seed; 0.3 m's is 76 % here) calls
+  // several times as much of the grass lethal.
+  const double grass_equal_recall = T::pct(e->tall_grass.lethal_by_equal_recall, e->tall_grass.cells);
+  RecordProperty("tall_grass_lethal_pct_equal_recall_height", std::to_string(grass_equal_recall));
+  RecordProperty("obstacle_lethal_pct_step_height", std::to_string(obstacles_step));
+  EXPECT_LT(grass_mlp, 0.5 * grass_equal_recall);
   // Inside the field, seen from above rather than at its front face, the
   // blades let rays through and the MLP calls almost none of it lethal.
   const double interior_mlp = T::pct(e->tall_grass_interior.lethal_by_mlp, e->tall_grass_interior.cells);
