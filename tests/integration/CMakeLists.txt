@@ -63,3 +63,11 @@ farsight_add_test(appearance_eval_tests
   LABELS integration
   TIMEOUT 120)
 add_dependencies(appearance_eval_tests farsight)
+
+# The closed-loop harness end to end (stereo only, a few sim seconds).
+farsight_add_test(sim_test_process_tests
+  SOURCES sim_test_process_test.cpp
+  DEPS farsight::test_support
+  LABELS integration
+  TIMEOUT 180)
+add_dependencies(sim_test_process_tests farsight farsight-sim farsight-stereo farsight-geometry farsight-map farsight-planner)

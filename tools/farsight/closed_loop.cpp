@@ -90,6 +90,16 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   auto world_sim = sim::Simulator::create(*scenario);  // truth for the trap's walls
   if (!world_sim) return world_sim.error();
   std::filesystem::create_directories(config.out_dir);
+  // A run starts from nothing: farsight-map restores the newest snapshot in
+  // its folder and farsight-geometry its learnt state, so what an earlier
+  // run into the same folder left would carry its map and lethality over
+  // (a stereo-only culdesac run that restored the cul-de-sac it had
+  // entered went round it instead).
+  std::error_code cleared;
+  std::filesystem::remove_all(path(config.out_dir, kMapSnapshotsDir), cleared);
+  if (cleared) return makeError("cannot clear " + path(config.out_dir, kMapSnapshotsDir) + ": " + cleared.message());
+  std::filesystem::remove(path(config.out_dir, kGeometryStateFile), cleared);
+  if (cleared) return makeError("cannot clear " + path(config.out_dir, kGeometryStateFile) + ": " + cleared.message());
   // The far field comes from farsight-appearance (all) or the oracle; the
   // map is configured the same for both, the oracle's grids named as the
   // service's heads.
@@ -114,7 +124,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   std::ostringstream geometry_base;
   geometry_base << "heads: [left, right]\n";
   if (!config.model_path.empty()) geometry_base << "model_path: " << config.model_path << "\n";
-  geometry_base << "state_path: " << path(config.out_dir, "geometry-state.yaml") << "\n";
+  geometry_base << "state_path: " << path(config.out_dir, kGeometryStateFile) << "\n";
   auto geometry_yaml = write_config("geometry.yaml", geometry_base.str(), config.geometry_yaml, "--geometry-yaml");
   if (!geometry_yaml) return geometry_yaml.error();
   std::string appearance_base = "{}";
@@ -127,7 +137,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   map_base << "layers_enabled: " << (far_field ? "[stereo, appearance, bumper]" : "[stereo, bumper]") << "\n"
            << "frame_sources: "
            << (far_field ? "[geometry:left, geometry:right, appearance:left, appearance:right]" : "[geometry:left, geometry:right]")
-           << "\nsnapshots: {directory: " << path(config.out_dir, "map-snapshots") << "}\n";
+           << "\nsnapshots: {directory: " << path(config.out_dir, kMapSnapshotsDir) << "}\n";
   auto map_yaml = write_config("map.yaml", map_base.str(), config.map_yaml, "--map-yaml");
   if (!map_yaml) return map_yaml.error();
   std::ostringstream planner_base;

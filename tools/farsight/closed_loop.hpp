@@ -26,6 +26,11 @@
 
 namespace farsight::cli {
 
+// What the services keep in a run's out_dir across restarts, cleared at the
+// start of every run (so that a run repeats whatever ran there before).
+inline constexpr const char* kMapSnapshotsDir = "map-snapshots";
+inline constexpr const char* kGeometryStateFile = "geometry-state.yaml";
+
 // --layers stereo: the geometry-only baseline; all: with farsight-appearance;
 // oracle: with the far-field oracle in its place.
 enum class LayerSet { kStereo, kAll, kOracle };

@@ -40,7 +40,6 @@ int runDemo(const DemoArgs& args) {
     std::fprintf(stderr, "farsight demo: %s\n", scenario.error().message.c_str());
     return 1;
   }
-  std::filesystem::remove_all(args.out + "/map-snapshots");  // a demo starts from an empty map
   std::filesystem::create_directories(args.out);
   if (Status s = sim::writeSnapshot(*scenario, args.out); !s) spdlog::warn("snapshot: {}", s.error().message);
 
@@ -65,7 +64,7 @@ int runDemo(const DemoArgs& args) {
     for (const auto& p : run->path_map) csv << p.x() << "," << p.y() << "\n";
   }
   map::MapCoreConfig map_config;
-  map_config.snapshots.directory = args.out + "/map-snapshots";
+  map_config.snapshots.directory = (std::filesystem::path(args.out) / kMapSnapshotsDir).string();
   std::string exported = "no map snapshot was written";
   if (auto store = map::SnapshotStore::open(map_config.snapshots)) {
     auto restore = store->restoreNewest(map_config.layers, map_config.octree);

@@ -64,6 +64,7 @@ void addMapCommands(CLI::App& app) {
     std::string snapshot;
     std::vector<double> from, to;
     std::string planner_yaml;
+    std::string path_csv;
   };
   auto plan_args = std::make_shared<PlanArgs>();
   auto* plan = map->add_subcommand("plan", "Plan on a snapshot's costmap as farsight-planner would; say what blocks it");
@@ -73,6 +74,7 @@ void addMapCommands(CLI::App& app) {
   plan->add_option("--to", plan_args->to, "Goal X Y [m, map frame]")->expected(2)->required();
   plan->add_option("--planner-yaml", plan_args->planner_yaml,
                    "farsight-planner config as YAML (e.g. the planner.yaml of a sim-test run)");
+  plan->add_option("--path-csv", plan_args->path_csv, "Write the planned path here (x_m,y_m per line)");
   plan->callback([plan_args] {
     const auto fail = [](const std::string& message) {
       std::fprintf(stderr, "farsight map plan: %s\n", message.c_str());
@@ -103,6 +105,13 @@ void addMapCommands(CLI::App& app) {
     auto report = planOnMap(restored->layers, from, to, planner_config.navigator);
     if (!report) fail(report.error().message);
     std::printf("planned=%d\n", report->planned ? 1 : 0);
+    if (!plan_args->path_csv.empty()) {
+      std::FILE* out = std::fopen(plan_args->path_csv.c_str(), "w");
+      if (!out) fail("cannot write --path-csv " + plan_args->path_csv);
+      std::fprintf(out, "x_m,y_m\n");
+      for (const auto& p : report->path) std::fprintf(out, "%.2f,%.2f\n", p.x(), p.y());
+      std::fclose(out);
+    }
     if (report->planned) {
       std::printf("escaped=%d\nlength_m=%.2f\ncost=%.2f\n", report->summary.escaped ? 1 : 0, report->summary.length_m,
                   report->summary.cost);

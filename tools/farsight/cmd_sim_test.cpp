@@ -24,6 +24,7 @@ void addSimTestCommand(CLI::App& app) {
   struct Args {
     ClosedLoopConfig config;
     int runs = 1;
+    int first_run = 0;
     std::string layers = "all";
     std::string oracle_surfaces = "all";
     std::optional<int> domain;
@@ -33,6 +34,10 @@ void addSimTestCommand(CLI::App& app) {
   cmd->add_option("--scenario", args->config.scenario, "Bundled scenario name or scenario YAML file")
       ->capture_default_str();
   cmd->add_option("--runs", args->runs, "Runs (noise seeds 0..N-1)")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--first-run", args->first_run,
+                  "Start at this run (seeds K..K+N-1): one run of a series again, e.g. with --service-log-level debug")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cmd->add_option("--layers", args->layers,
                   "stereo (geometry only), all, or oracle (a perfect far field instead of farsight-appearance)")
       ->capture_default_str()
@@ -88,7 +93,7 @@ void addSimTestCommand(CLI::App& app) {
       else for (std::size_t i = 0; i < total.size() && i < run.size(); ++i) total[i] += run[i];
     };
     const std::string base_out = config.out_dir;
-    for (int run = 0; run < args->runs; ++run) {
+    for (int run = args->first_run; run < args->first_run + args->runs; ++run) {
       config.run_seed = static_cast<std::uint64_t>(run);
       config.out_dir = base_out + "/run" + std::to_string(run);
       auto r = runClosedLoop(config);

@@ -65,6 +65,7 @@ Result<MapPlanReport> planOnMap(const map::LayeredMap& map, const Eigen::Vector2
   if (summary) {
     report.planned = true;
     report.summary = *summary;
+    report.path = nav->path();
     if (!summary->escaped) return report;
   } else {
     report.why = summary.error().message;

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -28,6 +29,7 @@ struct MapPlanReport {
   bool planned = false;
   std::string why;               // the planner's error when not planned
   planner::ReplanSummary summary;  // when planned
+  std::vector<Eigen::Vector2d> path;  // when planned: start first, goal last [m, map frame]
   // When not planned, or planned only by escaping through the pocket's wall
   // (summary.escaped): passable cells reachable from the start (its
   // stand-in's, if the start is blocked), and the blocked cells next to them.

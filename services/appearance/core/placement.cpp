@@ -22,6 +22,9 @@ Status PlacementConfig::validate() const {
   if (!(obstacle_depth_m >= 0.0 && obstacle_depth_m <= 10.0)) return makeError("placement.obstacle_depth_m: must be within [0, 10]");
   if (!(max_face_spread_m >= 0.0)) return makeError("placement.max_face_spread_m: must be >= 0");
   if (face_window_px < 0) return makeError("placement.face_window_px: must be >= 0");
+  if (!(max_foot_beyond_points_px >= 0.0 && max_foot_beyond_points_px <= 100.0)) {
+    return makeError("placement.max_foot_beyond_points_px: must be within [0, 100]");
+  }
   if (!(overhead_clearance_m >= 0.0)) return makeError("placement.overhead_clearance_m: must be >= 0");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
@@ -40,6 +43,7 @@ void PlacementConfig::read(const config::ConfigReader& p) {
   p.readInRange("obstacle_depth_m", obstacle_depth_m, 0.0, 10.0);
   p.readInRange("max_face_spread_m", max_face_spread_m, 0.0, 1000.0);
   p.readInRange("face_window_px", face_window_px, 0, 100);
+  p.readInRange("max_foot_beyond_points_px", max_foot_beyond_points_px, 0.0, 100.0);
   p.readInRange("overhead_clearance_m", overhead_clearance_m, 0.0, 100.0);
   p.readInRange("max_gap_px", max_gap_px, 0, 100);
   p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
@@ -103,6 +107,12 @@ cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m) {
 }
 
 namespace {
+double median(std::vector<double>& values) {
+  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 // One column's group of high costs, bottom-up (rows first_row >= r >= last_row).
 struct HighGroup {
   int first_row = 0, last_row = 0;
@@ -133,8 +143,19 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
     if (clip_overhead && frame.ground.heightOf(p) > config.overhead_clearance_m) return;
     placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   };
+  // A foot farther than the group's own stereo points allow is not its foot
+  // (PlacementConfig::max_foot_beyond_points_px): the allowance is the
+  // points' range error for that many pixels of disparity, at least
+  // max_face_spread_m (the spread of points on one face).
+  const bool bound_feet = config.max_foot_beyond_points_px > 0.0 && pts.size() == cost.size() && pts.type() == CV_32FC3;
+  const double focal_baseline = frame.camera.fx * frame.stereo_baseline_m;
+  const auto footMargin = [&](double points_m) {
+    const double range_error_m =
+        focal_baseline > 0.0 ? points_m * points_m * config.max_foot_beyond_points_px / focal_baseline : 0.0;
+    return std::max(config.max_face_spread_m, range_error_m);
+  };
   std::vector<HighGroup> groups;
-  std::vector<double> distances;
+  std::vector<double> distances, far_distances;
   for (int c = 0; c < cost.cols; ++c) {
     // Pass 1, bottom-up as the trimming scans: the column's groups of high
     // costs (gaps of at most max_gap_px other pixels) and where each stands:
@@ -159,6 +180,7 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
     }
     for (HighGroup& g : groups) {
       distances.clear();
+      far_distances.clear();
       double foot_m = -1.0;
       for (int r = g.first_row; r >= g.last_row; --r) {
         for (int cc = std::max(0, c - config.face_window_px); cc <= std::min(cost.cols - 1, c + config.face_window_px); ++cc) {
@@ -166,17 +188,22 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
           if (k == kNoPrediction || k < config.high_cost) continue;
           if (has_points && ranged.at<std::uint8_t>(r, cc) != 0) {
             distances.push_back(horizontal(point_of(r, cc)));
-          } else if (foot_m < 0.0 && cc == c) {
+            continue;
+          }
+          if (bound_feet && finite(pts.at<cv::Vec3f>(r, cc))) far_distances.push_back(horizontal(point_of(r, cc)));
+          if (foot_m < 0.0 && cc == c) {
             if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) foot_m = horizontal(*p);
           }
         }
       }
       if (!distances.empty()) {
-        auto mid = distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2);
-        std::nth_element(distances.begin(), mid, distances.end());
-        g.distance_m = *mid;
+        g.distance_m = median(distances);
       } else {
         g.distance_m = foot_m;
+        if (foot_m >= 0.0 && !far_distances.empty()) {
+          const double points_m = median(far_distances);
+          if (foot_m > points_m + footMargin(points_m)) g.distance_m = points_m;
+        }
       }
     }
     // Pass 2: every predicted pixel's position.

@@ -10,7 +10,8 @@
 //      costs of ground-projected pixels are the tops of vertical objects
 //      projected far behind them, so they are dropped;
 //   3a. a group of high costs is an obstacle standing where its ranged
-//      pixels say (their median), or else on its lowest pixel (its foot), so
+//      pixels say (their median), or else on its lowest pixel (its foot,
+//      unless its stereo points put it much nearer: then there), so
 //      its ground-projected pixels, and ranged ones far from that distance,
 //      are placed upright there, not along the ground behind it. Without
 //      this a bush taller than the camera, seen beyond stereo range, smears
@@ -92,6 +93,19 @@ struct PlacementConfig {
   // +-2 columns 25.9 / 8.3 %; +-3 25.7 / 8.4 %; +-5 columns 25.8 / 8.6 %.
   double max_face_spread_m = 1.0;
   int face_window_px = 3;
+  // A group's foot is its lowest high pixel only if the learner called the
+  // face's lowest rows high. When it missed them (a lying bale's shaded
+  // underside), the foot is a pixel up the face, and its ray meets the
+  // ground far behind the obstacle: D * h / (h - z) for a camera h above the
+  // ground and a pixel z up a face at D (culdesac: back-wall faces 15-18 m
+  // off placed 1-7 m behind the wall, which later views then overwrote
+  // with the ground they saw there). So a foot farther than the median
+  // horizontal distance of the group's own stereo points (any range, same
+  // rows and columns as above) plus their range error for this many pixels
+  // of disparity (Z^2 px / (f B); at least max_face_spread_m, and only that
+  // for depth not from stereo) is not taken: the group stands at the
+  // points' median. A foot nearer than its points stays. 0: the foot always.
+  double max_foot_beyond_points_px = 0.25;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang
   // forest_path's track from 2.2 m up, and their pixels, placed where their
@@ -104,7 +118,7 @@ struct PlacementConfig {
   Status validate() const;  // names the bad field
   // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
   // upright_obstacles, max_point_range_m, obstacle_depth_m, max_face_spread_m,
-  // face_window_px, overhead_clearance_m, max_gap_px, aggregate: max | mean);
+  // face_window_px, max_foot_beyond_points_px, overhead_clearance_m, max_gap_px, aggregate: max | mean);
   // out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
 };

@@ -158,12 +158,19 @@ TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
   }
   const auto horizontal = [](const cv::Vec3f& p) { return std::hypot(p[0], p[2]); };
   PlacementConfig config;
-  // By default no pixel's own point counts (max_point_range_m 0), so the
-  // face stands upright on its foot, row 75, 1 * 200 / 15.5 = 12.9 m ahead.
+  // With no pixel's own point counting (max_point_range_m 0, the default)
+  // and the foot not checked against the points, the face stands upright on
+  // its foot, row 75, 1 * 200 / 15.5 = 12.9 m ahead.
+  config.max_foot_beyond_points_px = 0.0;
   const cv::Mat by_foot = placePixels(f, cost, config);
   const double foot_h = horizontal(by_foot.at<cv::Vec3f>(75, 40));
   EXPECT_NEAR(by_foot.at<cv::Vec3f>(75, 40)[2], 200.0 / 15.5, 1e-3);
   for (int r = 60; r <= 75; ++r) EXPECT_NEAR(horizontal(by_foot.at<cv::Vec3f>(r, 40)), foot_h, 1e-4) << "row " << r;
+  // Checked (the default), that foot lies more than max_face_spread_m
+  // beyond the rock's points (depth not from stereo: no range error), so
+  // the face stands at their median instead (AFootBeyondItsOwnPoints...).
+  config.max_foot_beyond_points_px = PlacementConfig{}.max_foot_beyond_points_px;
+  EXPECT_NEAR(horizontal(placePixels(f, cost, config).at<cv::Vec3f>(75, 40)), horizontal(on_ray(68, 40, 8.16)), 0.1);
   config.max_point_range_m = 20.0;  // the rest: the rock's points count
   const cv::Mat placed = placePixels(f, cost, config);
   // Points within max_face_spread_m of the group's median stay where they are.
@@ -196,6 +203,54 @@ TEST(Placement, RangedHighPixelsFarFromWhereTheirGroupStandsStandWithIt) {
   config.face_window_px = 3;
   config.max_face_spread_m = -1.0;
   EXPECT_NE(config.validate().error().message.find("max_face_spread_m"), std::string::npos);
+}
+
+TEST(Placement, AFootBeyondItsOwnPointsIsNotTheFoot) {
+  // A face 9.76 m ahead of the level camera (1 m up): its foot is row 80,
+  // and stereo measured it there (points at z = 9.76 m, baseline 0.11 m,
+  // fx 200). The learner called only rows 60-72 high, missing the face's
+  // lowest rows, so the group's lowest high pixel, row 72, meets the ground
+  // 200 / 12.5 = 16 m ahead: 6 m behind the face.
+  AppearanceFrame f = levelFrame(true);
+  f.stereo_baseline_m = 0.11;
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  const double face_z = 200.0 / (80.0 - 59.5);
+  const auto set_face_points = [&](double z) {
+    for (int r = 60; r <= 80; ++r) f.points_camera.at<cv::Vec3f>(r, 40) = onRay(f.camera, r, 40, z);
+  };
+  set_face_points(face_z);
+  for (int r = 60; r <= 72; ++r) cost.at<std::uint8_t>(r, 40) = 255;
+  for (int r = 73; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = 25;
+  const auto depth_at = [&](const PlacementConfig& config, int r) { return placePixels(f, cost, config).at<cv::Vec3f>(r, 40)[2]; };
+  PlacementConfig config;
+  ASSERT_DOUBLE_EQ(config.max_foot_beyond_points_px, 0.25);
+  // 16 m is beyond the points' 9.76 m plus their range error for a quarter
+  // pixel, 9.76^2 * 0.25 / 22 = 1.08 m: the face stands at its points.
+  EXPECT_NEAR(depth_at(config, 72), face_z, 1e-3);
+  EXPECT_NEAR(depth_at(config, 60), face_z, 1e-3) << "the whole group";
+  EXPECT_NEAR(depth_at(config, 90), 200.0 / 30.5, 1e-3) << "ground below it still meets the ground";
+  // Unchecked, the group stands on the pixel it thinks is its foot.
+  config.max_foot_beyond_points_px = 0.0;
+  EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
+  // Points at 15 m: their error, 15^2 * 0.25 / 22 = 2.56 m, covers the
+  // foot's 16 m, which stays.
+  config.max_foot_beyond_points_px = 0.25;
+  set_face_points(15.0);
+  EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
+  // A foot nearer than its points stays too (points at 20 m).
+  set_face_points(20.0);
+  EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
+  // Depth not from stereo (no baseline): the allowance is max_face_spread_m.
+  f.stereo_baseline_m = 0.0;
+  set_face_points(14.5);
+  EXPECT_NEAR(depth_at(config, 72), 14.5, 1e-3);
+  set_face_points(15.5);
+  EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
+  // Without any point the foot is all there is.
+  set_face_points(std::nan(""));
+  EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
+  config.max_foot_beyond_points_px = -0.1;
+  EXPECT_NE(config.validate().error().message.find("max_foot_beyond_points_px"), std::string::npos);
 }
 
 TEST(Placement, OverheadPixelsAreDropped) {
