@@ -105,7 +105,11 @@ struct PlacementConfig {
   // of disparity (Z^2 px / (f B); at least max_face_spread_m, and only that
   // for depth not from stereo) is not taken: the group stands at the
   // points' median. A foot nearer than its points stays. 0: the foot always.
-  double max_foot_beyond_points_px = 0.25;
+  // Half a pixel is 4 m at 15 m for the simulator's 320x240 heads: only
+  // gross errors move a face onto its points, which scatter by a metre or
+  // two at that range (culdesac, 10 runs: none entered at 0.25 or 0.5 px,
+  // walls fully marked at >= 15 m in 8 and 9 runs, 61.0 and 58.6 s).
+  double max_foot_beyond_points_px = 0.5;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang
   // forest_path's track from 2.2 m up, and their pixels, placed where their

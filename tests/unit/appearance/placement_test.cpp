@@ -223,18 +223,18 @@ TEST(Placement, AFootBeyondItsOwnPointsIsNotTheFoot) {
   for (int r = 73; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = 25;
   const auto depth_at = [&](const PlacementConfig& config, int r) { return placePixels(f, cost, config).at<cv::Vec3f>(r, 40)[2]; };
   PlacementConfig config;
-  ASSERT_DOUBLE_EQ(config.max_foot_beyond_points_px, 0.25);
-  // 16 m is beyond the points' 9.76 m plus their range error for a quarter
-  // pixel, 9.76^2 * 0.25 / 22 = 1.08 m: the face stands at its points.
+  ASSERT_DOUBLE_EQ(config.max_foot_beyond_points_px, 0.5);
+  // 16 m is beyond the points' 9.76 m plus their range error for half a
+  // pixel, 9.76^2 * 0.5 / 22 = 2.2 m: the face stands at its points.
   EXPECT_NEAR(depth_at(config, 72), face_z, 1e-3);
   EXPECT_NEAR(depth_at(config, 60), face_z, 1e-3) << "the whole group";
   EXPECT_NEAR(depth_at(config, 90), 200.0 / 30.5, 1e-3) << "ground below it still meets the ground";
   // Unchecked, the group stands on the pixel it thinks is its foot.
   config.max_foot_beyond_points_px = 0.0;
   EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
-  // Points at 15 m: their error, 15^2 * 0.25 / 22 = 2.56 m, covers the
+  // Points at 15 m: their error, 15^2 * 0.5 / 22 = 5.1 m, covers the
   // foot's 16 m, which stays.
-  config.max_foot_beyond_points_px = 0.25;
+  config.max_foot_beyond_points_px = 0.5;
   set_face_points(15.0);
   EXPECT_NEAR(depth_at(config, 72), 16.0, 1e-3);
   // A foot nearer than its points stays too (points at 20 m).
