@@ -1,32 +1,17 @@
 // `farsight eval appearance` as a user runs it: its key=value lines on stdout.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <regex>
 #include <string>
 
 #include "tests/support/binary_path.hpp"
+#include "tests/support/shell_command.hpp"
 
 namespace farsight {
 namespace {
 
-struct EvalRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-EvalRun runEval(const std::string& args) {
-  EvalRun run;
-  const std::string command = test::binaryPath("farsight") + " eval appearance " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+test::CommandResult runEval(const std::string& args) {
+  return test::runShellCommand(test::binaryPath("farsight") + " eval appearance " + args);
 }
 
 // The near-range supervision's balanced error, from its key=value line.
@@ -41,9 +26,9 @@ double supervisionError(const std::string& output) {
 constexpr const char* kShortSim = "--sim culdesac --width 160 --height 120 --rate 2 --seconds 1 --learner n-rbf";
 
 TEST(AppearanceEval, TruthLabelsReplaceTheHeightRulesInsideTheNearRange) {
-  const EvalRun height = runEval(std::string(kShortSim) + " --labels height");
+  const test::CommandResult height = runEval(std::string(kShortSim) + " --labels height");
   ASSERT_EQ(height.exit_code, 0) << height.output;
-  const EvalRun truth = runEval(std::string(kShortSim) + " --labels truth");
+  const test::CommandResult truth = runEval(std::string(kShortSim) + " --labels truth");
   ASSERT_EQ(truth.exit_code, 0) << truth.output;
   // The height rule errs at the foot of every bale (a few per cent);
   // the truth is its own perfect score.
@@ -53,7 +38,7 @@ TEST(AppearanceEval, TruthLabelsReplaceTheHeightRulesInsideTheNearRange) {
 }
 
 TEST(AppearanceEval, TruthLabelsNeedTheSimulator) {
-  const EvalRun run = runEval("--dataset " + ::testing::TempDir() + " --labels truth --learner n-rbf");
+  const test::CommandResult run = runEval("--dataset " + ::testing::TempDir() + " --labels truth --learner n-rbf");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("--labels truth needs --sim"), std::string::npos) << run.output;
 }

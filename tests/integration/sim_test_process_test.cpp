@@ -4,35 +4,21 @@
 // from what that one left: farsight-map restores the newest snapshot it
 // finds in its folder, and a restored map changes the course.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include "tests/support/binary_path.hpp"
+#include "tests/support/shell_command.hpp"
 
 namespace farsight {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandRun runSimTest(const std::string& args) {
-  CommandRun run;
-  const std::string command = test::binaryPath("farsight") + " sim-test " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) run.output += buffer.data();
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+test::CommandResult runSimTest(const std::string& args) {
+  return test::runShellCommand(test::binaryPath("farsight") + " sim-test " + args);
 }
 
 std::string readFile(const std::filesystem::path& file) {
@@ -48,7 +34,7 @@ TEST(SimTestProcess, ARunIntoAUsedFolderStartsFromNothingAndRepeatsTheFirst) {
   // Snapshots every sim second, so the first run surely leaves some.
   const std::string args = "--scenario culdesac --layers stereo --runs 1 --max-time 3 --out " + out.string() +
                            " --map-yaml '{snapshots: {interval_s: 1}}'";
-  const CommandRun first = runSimTest(args);
+  const test::CommandResult first = runSimTest(args);
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const std::filesystem::path run = out / "run0";
   ASSERT_TRUE(std::filesystem::exists(run / "map-snapshots"));
@@ -56,7 +42,7 @@ TEST(SimTestProcess, ARunIntoAUsedFolderStartsFromNothingAndRepeatsTheFirst) {
   const std::string first_path = readFile(run / "path.csv");
   ASSERT_GT(first_path.size(), 20u);
 
-  const CommandRun second = runSimTest(args);
+  const test::CommandResult second = runSimTest(args);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   const std::string map_log = readFile(run / "logs" / "map.log");
   EXPECT_EQ(map_log.find("restored map snapshot"), std::string::npos) << map_log;
