@@ -22,6 +22,14 @@ double supervisionError(const std::string& output) {
   return std::stod(m[1].str());
 }
 
+// A learner's 12-40 m balanced error, from its key=value line; -1 if missing.
+double bandError(const std::string& output, const std::string& learner) {
+  std::smatch m;
+  const std::regex line("learner=" + learner + R"( band=12-40 balanced_error=([0-9.]+))");
+  if (!std::regex_search(output, m, line)) return -1.0;
+  return std::stod(m[1].str());
+}
+
 // Two simulator frames, small, one learner: a few seconds.
 constexpr const char* kShortSim = "--sim culdesac --width 160 --height 120 --rate 2 --seconds 1 --learner n-rbf";
 
@@ -35,6 +43,29 @@ TEST(AppearanceEval, TruthLabelsReplaceTheHeightRulesInsideTheNearRange) {
   EXPECT_GT(supervisionError(height.output), 0.005) << height.output;
   EXPECT_EQ(supervisionError(truth.output), 0.0) << truth.output;
   EXPECT_NE(truth.output.find("learner=n-rbf band=12-40 "), std::string::npos) << truth.output;
+}
+
+// The shipped N model (make models) is trained under many lights, so its
+// default weights alone (online learning off) judge open_field under a low
+// evening sun at exposure 0.6 about as well as under the morning sun. A model
+// trained under the scenarios' own light failed here: n-rbf called all dusk
+// ground an obstacle (52 % against 13 %), n-cnn 21 against 7 %, and online
+// learning then had to start over after a lighting change.
+TEST(AppearanceEval, ShippedNModelJudgesALowSunAsTheDaySun) {
+  const std::string args = "--width 320 --height 240 --rate 2 --seconds 6 --learner n-rbf n-cnn"
+                           " --set n-rbf.epochs_per_frame=0 --set n-cnn.epochs_per_frame=0";
+  const test::CommandResult day = runEval("--sim open_field " + args);
+  ASSERT_EQ(day.exit_code, 0) << day.output;
+  const test::CommandResult dusk = runEval("--sim open_field_dusk " + args);
+  ASSERT_EQ(dusk.exit_code, 0) << dusk.output;
+  for (const std::string learner : {"n-rbf", "n-cnn"}) {
+    const double e_day = bandError(day.output, learner), e_dusk = bandError(dusk.output, learner);
+    ASSERT_GE(e_day, 0.0) << day.output;
+    ASSERT_GE(e_dusk, 0.0) << dusk.output;
+    // Measured (session 17): n-rbf 14.4 / 17.5 %, n-cnn 8.0 / 12.8 %.
+    EXPECT_LT(e_dusk, e_day + 0.08) << learner << "\n" << day.output << dusk.output;
+    EXPECT_LT(e_dusk, 0.25) << learner << "\n" << dusk.output;
+  }
 }
 
 TEST(AppearanceEval, TruthLabelsNeedTheSimulator) {

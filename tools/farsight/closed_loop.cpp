@@ -234,6 +234,12 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   const auto wall_start = Clock::now();
   std::uint64_t plans_seen = 0, cmds_seen = 0;
   result.outcome = "time limit";
+  struct TrapRow {
+    double t_s, distance_m, marked_share;
+    int widest_gap_sectors;
+    std::string sectors;  // TrapWatch::sectorPattern
+  };
+  std::vector<TrapRow> trap_rows;  // per costmap received, for trap.csv
   while (true) {
     std::optional<msg::SimStep> frame;
     const auto deadline = Clock::now() + std::chrono::seconds(60);
@@ -308,6 +314,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     if (trap.active()) {
       costmap.take([&](const msg::Costmap& m) {
         if (!result.trap_marked_range_m && trap.fullyMarked(m)) result.trap_marked_range_m = trap.distance(xy);
+        trap_rows.push_back({t, trap.distance(xy), trap.markedShare(m), trap.widestGapSectors(m), trap.sectorPattern(m)});
       });
     }
     if ((scenario->goal_map - xy).norm() < config.goal_tolerance_m) {
@@ -350,6 +357,14 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     csv << "frame,x_m,y_m\n";
     for (std::size_t i = 0; i < result.path_map.size(); ++i) {
       csv << i << ',' << result.path_map[i].x() << ',' << result.path_map[i].y() << '\n';
+    }
+  }
+  if (trap.active()) {
+    // How the trap's walls were marked as the robot came: where "fully marked" came from.
+    std::ofstream csv(path(config.out_dir, "trap.csv"));
+    csv << "t_s,distance_m,marked_share,widest_gap_sectors,sectors\n";
+    for (const TrapRow& r : trap_rows) {
+      csv << r.t_s << ',' << r.distance_m << ',' << r.marked_share << ',' << r.widest_gap_sectors << ',' << r.sectors << '\n';
     }
   }
   // The true path beside the truth route, on the world's truth.

@@ -54,6 +54,12 @@ double TrapWatch::markedShare(const msg::Costmap& map) const {
   return walls == 0 ? 0.0 : static_cast<double>(std::count(state.begin(), state.end(), 1)) / static_cast<double>(walls);
 }
 
+std::string TrapWatch::sectorPattern(const msg::Costmap& map) const {
+  std::string pattern;
+  for (const int s : sectorStates(map)) pattern += s < 0 ? '-' : s == 0 ? '.' : '#';
+  return pattern;
+}
+
 int TrapWatch::widestGapSectors(const msg::Costmap& map) const {
   const std::vector<int> state = sectorStates(map);
   // Twice round, so a gap across 0/360 degrees is one run; sectors without walls end a run.

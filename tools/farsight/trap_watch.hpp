@@ -14,6 +14,7 @@
 // camera in front of a 1.5 m-thick bale never sees; only stereo points
 // smeared metres deep had covered it.)
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +42,9 @@ class TrapWatch {
   // The most neighbouring wall sectors in a row that are unmarked.
   int widestGapSectors(const msg::Costmap& map) const;
   bool fullyMarked(const msg::Costmap& map) const { return active() && widestGapSectors(map) <= 1; }
+  // One character per sector from bearing 0 (the trap centre's -x side, counter-clockwise):
+  // '-' no wall cells, '.' unmarked, '#' marked.
+  std::string sectorPattern(const msg::Costmap& map) const;
 
  private:
   // Per sector: -1 no wall cells, 0 unmarked, 1 marked.

@@ -64,6 +64,11 @@ CameraGroundPlane SimFrameSource::fitGroundPlane(const Eigen::Isometry3d& T_map_
 }
 
 AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, double stamp_s, SimTruth* truth) {
+  return render(x_m, y_m, yaw_rad, stamp_s, world_->scenario().lightingAt(stamp_s), truth);
+}
+
+AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, double stamp_s,
+                                       const sim::LightingKey& lighting, SimTruth* truth) {
   const Eigen::Isometry3d T = cameraPose(x_m, y_m, yaw_rad);
   AppearanceFrame f;
   f.stamp_s = stamp_s;
@@ -71,7 +76,7 @@ AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, d
   f.T_odom_camera = T;
   f.ground = fitGroundPlane(T);
   cv::Mat rgb;
-  renderer_->render(camera_, T, world_->scenario().lightingAt(stamp_s), config_.noise_seed * 1000003u + frame_++, rgb);
+  renderer_->render(camera_, T, lighting, config_.noise_seed * 1000003u + frame_++, rgb);
   cv::cvtColor(rgb, f.image_bgr, cv::COLOR_RGB2BGR);
   const int w = camera_.width, h = camera_.height;
   f.points_camera.create(h, w, CV_32FC3);

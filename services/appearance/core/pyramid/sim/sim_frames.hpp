@@ -50,6 +50,9 @@ class SimFrameSource {
   // Frame of the head mounted on a robot at planar pose (x, y, yaw) [m, rad]
   // standing on the terrain, at sim time stamp_s (sets the lighting).
   AppearanceFrame render(double x_m, double y_m, double yaw_rad, double stamp_s, SimTruth* truth = nullptr);
+  // The same under a given light instead of the scenario's at stamp_s.
+  AppearanceFrame render(double x_m, double y_m, double yaw_rad, double stamp_s, const sim::LightingKey& lighting,
+                         SimTruth* truth = nullptr);
   // Pose of the camera's optical frame in the map for that robot pose.
   Eigen::Isometry3d cameraPose(double x_m, double y_m, double yaw_rad) const;
 

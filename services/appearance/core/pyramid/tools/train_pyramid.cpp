@@ -8,12 +8,17 @@
 // Then: the CNN of N Table I (trainPyramidCnn), K-means RBF centres over the
 // 12 x 3 windows, and logistic default weights for each feature extractor on
 // the same windows (N §V: "initialized with default trained weights").
+// Each pose is rendered under a seeded random sun and exposure (--lighting
+// varied, the default): features learnt under one light made the online
+// classifier start from scratch when the light changed (README, "Lighting").
 //   farsight-train-pyramid --out model.pb [--scenarios a,b,...] [--frames 40]
-//       [--per-class 150] [--epochs 10] [--seed 7] [--set pyramid.key=value]...
+//       [--per-class 150] [--epochs 10] [--seed 7] [--lighting varied|scenario]
+//       [--set pyramid.key=value]...
 // Prints key=value: sample counts, held-out errors (N Table I's "offline"
 // column), seconds.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <numeric>
 #include <random>
@@ -77,6 +82,16 @@ void finish(PatchDataset& data, const std::vector<float>& buffer, int rows, int 
 
 double seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// A light the robot may meet: sun from low (long shadows, warm) to high,
+// from any side, and a camera exposure from under to over.
+sim::LightingKey randomLighting(std::mt19937& rng) {
+  sim::LightingKey light;
+  light.sun_elevation_deg = std::uniform_real_distribution<double>(10.0, 65.0)(rng);
+  light.sun_azimuth_deg = std::uniform_real_distribution<double>(0.0, 360.0)(rng);
+  light.exposure = std::exp(std::uniform_real_distribution<double>(std::log(0.55), std::log(1.35))(rng));
+  return light;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -86,6 +101,7 @@ int main(int argc, char** argv) {
   int frames = 40;
   int per_class = 150;
   int seed = 7;
+  std::string lighting = "varied";
   CnnTrainingConfig cnn_config;
   std::vector<std::string> overrides;
   app.add_option("--out", out_path, "model file to write")->required();
@@ -95,6 +111,10 @@ int main(int argc, char** argv) {
   app.add_option("--epochs", cnn_config.epochs, "CNN training epochs")->check(CLI::PositiveNumber);
   app.add_option("--learning-rate", cnn_config.learning_rate, "CNN SGD learning rate");
   app.add_option("--seed", seed, "seed of poses, sampling and training");
+  app.add_option("--lighting", lighting,
+                 "scenario (each scenario's own light at the pose's time) or varied (a seeded random sun and "
+                 "exposure per pose, so the features do not learn one light)")
+      ->check(CLI::IsMember({"scenario", "varied"}));
   app.add_option("--set", overrides, "learner config override (pyramid.*, rbf.*, window_stride_px)");
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(0);
@@ -114,6 +134,8 @@ int main(int argc, char** argv) {
   PyramidBuilder builder;
   Pyramid pyramid;
   int frame_count = 0;
+  // Its own generator, so the poses and samples do not depend on --lighting.
+  std::mt19937 light_rng(static_cast<std::uint32_t>(seed) ^ 0x9e3779b9u);
   for (const std::string& name : tools::splitList(scenarios)) {
     auto scenario = sim::loadScenarioByNameOrPath(name);
     if (!scenario) {
@@ -129,7 +151,9 @@ int main(int argc, char** argv) {
     }
     for (const auto& pose : sim_frames::randomPoses(source->world(), frames, static_cast<std::uint32_t>(seed) + 17u * frame_count)) {
       sim_frames::SimTruth truth;
-      const AppearanceFrame f = source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s, &truth);
+      const sim::LightingKey light = lighting == "varied" ? randomLighting(light_rng)
+                                                           : scenario->lightingAt(pose.stamp_s);
+      const AppearanceFrame f = source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s, light, &truth);
       auto geometry = PyramidGeometry::create(f.camera, f.ground);
       if (!geometry) continue;
       if (builder.build(f.image_bgr, *geometry, config.pyramid, cnn_layout, pyramid).ok()) {
@@ -213,7 +237,7 @@ int main(int argc, char** argv) {
             << "\nrbf_test_balanced_error=" << rbf_balanced << "\nrbf_seconds=" << seconds(t_rbf) << "\n";
 
   std::ostringstream desc;
-  desc << "farsight-train-pyramid scenarios=" << scenarios << " frames=" << frames << " per_class=" << per_class
+  desc << "farsight-train-pyramid scenarios=" << scenarios << " lighting=" << lighting << " frames=" << frames << " per_class=" << per_class
        << " epochs=" << cnn_config.epochs << " seed=" << seed << " cnn_test_balanced_error=" << cnn->report.test_balanced_error
        << " rbf_test_balanced_error=" << rbf_balanced;
   model.description = desc.str();
