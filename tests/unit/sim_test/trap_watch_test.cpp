@@ -1,7 +1,9 @@
 // TrapWatch: when the merged costmap has the culdesac's walls marked
 // without a gap (sim-test's culdesac_detected_m), on the culdesac world.
 
+#include <algorithm>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -64,6 +66,16 @@ TEST_F(TrapWatchTest, WallsMarkedOnTheirFacesCountAsFullyMarkedAndAGapDoesNot) {
   EXPECT_FALSE(trap.fullyMarked(gap)) << trap.markedShare(gap);
   EXPECT_GE(trap.widestGapSectors(gap), 4);
   EXPECT_GT(trap.markedShare(gap), 0.85);  // why a share of sectors would not do
+  // trap.csv's picture of it: the mouth (bearings round 0, the -x side) has
+  // no walls, the gap straddles 180 degrees (+x, the back wall's middle).
+  const std::string pattern = trap.sectorPattern(gap);
+  ASSERT_EQ(pattern.size(), 72u);
+  EXPECT_EQ(pattern.front(), '-');
+  EXPECT_EQ(pattern.back(), '-');
+  EXPECT_EQ(pattern[35], '.');
+  EXPECT_EQ(pattern[36], '.');
+  EXPECT_EQ(pattern.find_first_not_of("-.#"), std::string::npos) << pattern;
+  EXPECT_EQ(static_cast<int>(std::count(pattern.begin(), pattern.end(), '.')), trap.widestGapSectors(gap)) << pattern;
   // A 0.3 m gap (narrower than the robot) is not.
   EXPECT_TRUE(trap.fullyMarked(costmap([](double x, double y) { return !(x > 30.0 && std::abs(y - 0.1) < 0.15); })));
 }
