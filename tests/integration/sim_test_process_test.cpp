@@ -2,10 +2,12 @@
 // (simulator, both stereo heads, geometry, map, planner as processes) for a
 // few sim seconds. A run into a folder an earlier run used must not start
 // from what that one left: farsight-map restores the newest snapshot it
-// finds in its folder, and a restored map changes the course.
+// finds in its folder, and a restored map changes the course. It also writes
+// trap.csv and the cul-de-sac summary keys on a scenario with a trap.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -41,6 +43,12 @@ TEST(SimTestProcess, ARunIntoAUsedFolderStartsFromNothingAndRepeatsTheFirst) {
   ASSERT_FALSE(std::filesystem::is_empty(run / "map-snapshots")) << "the first run left no snapshot to test with";
   const std::string first_path = readFile(run / "path.csv");
   ASSERT_GT(first_path.size(), 20u);
+  // culdesac has a trap: its marking per costmap, and the series' summary of it.
+  const std::string trap = readFile(run / "trap.csv");
+  EXPECT_EQ(trap.rfind("t_s,distance_m,marked_share,widest_gap_sectors,sectors\n", 0), 0u) << trap;
+  EXPECT_GT(std::count(trap.begin(), trap.end(), '\n'), 1) << "no costmap row in trap.csv";
+  EXPECT_NE(first.output.find("\nculdesac_detected_mean_m="), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("\nculdesac_detected_15m_runs=0\n"), std::string::npos) << first.output;  // 3 s: 25 m away
 
   const test::CommandResult second = runSimTest(args);
   ASSERT_EQ(second.exit_code, 0) << second.output;

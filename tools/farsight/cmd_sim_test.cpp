@@ -20,6 +20,9 @@
 
 namespace farsight::cli {
 
+// Issue #6: the cul-de-sac is fully marked at >= 15 m (H §III.E).
+constexpr double kCuldesacMarkedTargetM = 15.0;
+
 void addSimTestCommand(CLI::App& app) {
   struct Args {
     ClosedLoopConfig config;
@@ -83,8 +86,8 @@ void addSimTestCommand(CLI::App& app) {
       throw CLI::RuntimeError(1);
     }
     config.domain = domain->id;
-    int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0, lethal_ground_runs = 0;
-    double time_sum = 0, length_sum = 0, wall_sum = 0;
+    int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0, marked_far_runs = 0, lethal_ground_runs = 0;
+    double time_sum = 0, length_sum = 0, wall_sum = 0, marked_sum_m = 0;
     std::optional<double> first_marked;
     std::vector<LayerScore::Band> stereo_score, appearance_score;
     std::vector<appearance::BandStats> appearance_pixels;
@@ -120,6 +123,10 @@ void addSimTestCommand(CLI::App& app) {
       if (appearance_pixels.empty()) appearance_pixels = r->appearance_pixel_score;
       else for (std::size_t i = 0; i < appearance_pixels.size() && i < r->appearance_pixel_score.size(); ++i) appearance_pixels[i].add(r->appearance_pixel_score[i]);
       marked_runs += r->trap_marked_range_m ? 1 : 0;
+      if (r->trap_marked_range_m) {
+        marked_sum_m += *r->trap_marked_range_m;
+        marked_far_runs += *r->trap_marked_range_m >= kCuldesacMarkedTargetM ? 1 : 0;
+      }
       if (r->trap_marked_range_m && (!first_marked || *r->trap_marked_range_m < *first_marked)) {
         first_marked = r->trap_marked_range_m;  // the worst (shortest) range over the runs
       }
@@ -146,6 +153,9 @@ void addSimTestCommand(CLI::App& app) {
     if (config.scenario == "culdesac") {
       std::printf("entered_culdesac=%d\nculdesac_detected_runs=%d\nculdesac_detected_m=%.1f\n", entered, marked_runs,
                   first_marked.value_or(-1.0));
+      // The mean over the runs that marked it, and how many did so at the issue's 15 m or more.
+      std::printf("culdesac_detected_mean_m=%.1f\nculdesac_detected_15m_runs=%d\n",
+                  marked_runs > 0 ? marked_sum_m / marked_runs : -1.0, marked_far_runs);
     }
   });
 }
