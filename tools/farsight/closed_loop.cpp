@@ -235,9 +235,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
   std::uint64_t plans_seen = 0, cmds_seen = 0;
   result.outcome = "time limit";
   struct TrapRow {
-    double t_s, distance_m, marked_share;
-    int widest_gap_sectors;
-    std::string sectors;  // TrapWatch::sectorPattern
+    double t_s, distance_m;
+    TrapWatch::Marking marking;
   };
   std::vector<TrapRow> trap_rows;  // per costmap received, for trap.csv
   while (true) {
@@ -313,8 +312,9 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     if (trap.contains(xy)) result.entered_trap = true;
     if (trap.active()) {
       costmap.take([&](const msg::Costmap& m) {
-        if (!result.trap_marked_range_m && trap.fullyMarked(m)) result.trap_marked_range_m = trap.distance(xy);
-        trap_rows.push_back({t, trap.distance(xy), trap.markedShare(m), trap.widestGapSectors(m), trap.sectorPattern(m)});
+        TrapWatch::Marking marked = trap.marking(m);
+        if (!result.trap_marked_range_m && marked.fully) result.trap_marked_range_m = trap.distance(xy);
+        trap_rows.push_back({t, trap.distance(xy), std::move(marked)});
       });
     }
     if ((scenario->goal_map - xy).norm() < config.goal_tolerance_m) {
@@ -364,7 +364,8 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     std::ofstream csv(path(config.out_dir, "trap.csv"));
     csv << "t_s,distance_m,marked_share,widest_gap_sectors,sectors\n";
     for (const TrapRow& r : trap_rows) {
-      csv << r.t_s << ',' << r.distance_m << ',' << r.marked_share << ',' << r.widest_gap_sectors << ',' << r.sectors << '\n';
+      csv << r.t_s << ',' << r.distance_m << ',' << r.marking.share << ',' << r.marking.widest_gap_sectors << ','
+          << r.marking.sectors << '\n';
     }
   }
   // The true path beside the truth route, on the world's truth.

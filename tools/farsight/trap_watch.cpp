@@ -48,28 +48,21 @@ std::vector<int> TrapWatch::sectorStates(const msg::Costmap& map) const {
   return state;
 }
 
-double TrapWatch::markedShare(const msg::Costmap& map) const {
+TrapWatch::Marking TrapWatch::marking(const msg::Costmap& map) const {
   const std::vector<int> state = sectorStates(map);
+  Marking m;
   const auto walls = std::count_if(state.begin(), state.end(), [](int s) { return s >= 0; });
-  return walls == 0 ? 0.0 : static_cast<double>(std::count(state.begin(), state.end(), 1)) / static_cast<double>(walls);
-}
-
-std::string TrapWatch::sectorPattern(const msg::Costmap& map) const {
-  std::string pattern;
-  for (const int s : sectorStates(map)) pattern += s < 0 ? '-' : s == 0 ? '.' : '#';
-  return pattern;
-}
-
-int TrapWatch::widestGapSectors(const msg::Costmap& map) const {
-  const std::vector<int> state = sectorStates(map);
+  m.share = walls == 0 ? 0.0 : static_cast<double>(std::count(state.begin(), state.end(), 1)) / static_cast<double>(walls);
   // Twice round, so a gap across 0/360 degrees is one run; sectors without walls end a run.
-  int widest = 0, run = 0;
+  int run = 0;
   const std::size_t n = state.size();
   for (std::size_t i = 0; i < 2 * n; ++i) {
     run = state[i % n] == 0 ? run + 1 : 0;
-    widest = std::max(widest, std::min(run, static_cast<int>(n)));
+    m.widest_gap_sectors = std::max(m.widest_gap_sectors, std::min(run, static_cast<int>(n)));
   }
-  return widest;
+  for (const int s : state) m.sectors += s < 0 ? '-' : s == 0 ? '.' : '#';
+  m.fully = active() && m.widest_gap_sectors <= 1;
+  return m;
 }
 
 }  // namespace farsight::cli

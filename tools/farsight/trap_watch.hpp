@@ -37,14 +37,21 @@ class TrapWatch {
   bool contains(const Eigen::Vector2d& p_map) const { return trap_ && trap_->contains(p_map); }
   double distance(const Eigen::Vector2d& p_map) const;  // to the trap region, 0 inside
 
-  // Share of the walls' sectors with a cell the costmap (Nav2 values) marks high or lethal.
-  double markedShare(const msg::Costmap& map) const;
-  // The most neighbouring wall sectors in a row that are unmarked.
-  int widestGapSectors(const msg::Costmap& map) const;
-  bool fullyMarked(const msg::Costmap& map) const { return active() && widestGapSectors(map) <= 1; }
-  // One character per sector from bearing 0 (the trap centre's -x side, counter-clockwise):
-  // '-' no wall cells, '.' unmarked, '#' marked.
-  std::string sectorPattern(const msg::Costmap& map) const;
+  // How the costmap (Nav2 values) marks the walls, from one pass over their cells.
+  struct Marking {
+    double share = 0.0;          // of the walls' sectors with a cell marked high or lethal
+    int widest_gap_sectors = 0;  // the most neighbouring wall sectors in a row that are unmarked
+    // One character per sector from bearing 0 (the trap centre's -x side,
+    // counter-clockwise): '-' no wall cells, '.' unmarked, '#' marked.
+    std::string sectors;
+    bool fully = false;  // marked without a gap a robot could take (widest gap <= 1 sector)
+  };
+  Marking marking(const msg::Costmap& map) const;
+
+  double markedShare(const msg::Costmap& map) const { return marking(map).share; }
+  int widestGapSectors(const msg::Costmap& map) const { return marking(map).widest_gap_sectors; }
+  bool fullyMarked(const msg::Costmap& map) const { return marking(map).fully; }
+  std::string sectorPattern(const msg::Costmap& map) const { return marking(map).sectors; }
 
  private:
   // Per sector: -1 no wall cells, 0 unmarked, 1 marked.
