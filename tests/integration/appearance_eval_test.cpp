@@ -68,6 +68,51 @@ TEST(AppearanceEval, ShippedNModelJudgesALowSunAsTheDaySun) {
   }
 }
 
+// The value of one key on a learner's 12-40 m line; -1 if missing.
+double bandValue(const std::string& output, const std::string& learner, const std::string& key) {
+  std::smatch m;
+  const std::regex line("learner=" + learner + " band=12-40 [^\\n]*" + key + R"(=([0-9.]+))");
+  if (!std::regex_search(output, m, line)) return -1.0;
+  return std::stod(m[1].str());
+}
+
+// Every placed_band line, in order: what the map would get.
+std::string placedLines(const std::string& output) {
+  std::string lines;
+  const std::regex line(R"(source=[^\n]* placed_band=[^\n]*)");
+  for (auto it = std::sregex_iterator(output.begin(), output.end(), line); it != std::sregex_iterator(); ++it) {
+    lines += it->str() + "\n";
+  }
+  return lines;
+}
+
+// forest_path's trees rise above the horizon, where N has no windows and H
+// calls lit canopies by their colour: the cost image's horizon prior judges
+// those pixels (coverage up, obstacle error down), and the cells placed
+// into the map are the same with and without it.
+TEST(AppearanceEval, TheHorizonPriorJudgesTheImageAboveTheHorizonAndLeavesTheMapAlone) {
+  const std::string args = "--sim forest_path --width 160 --height 120 --rate 2 --seconds 3 --learner h n-rbf";
+  const test::CommandResult with = runEval(args);
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  const test::CommandResult without = runEval(args + " --no-horizon-prior");
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  EXPECT_NE(with.output.find("horizon_prior=on"), std::string::npos) << with.output;
+  EXPECT_NE(without.output.find("horizon_prior=off"), std::string::npos) << without.output;
+  for (const std::string learner : {"h", "n-rbf"}) {
+    const double cov_with = bandValue(with.output, learner, "coverage");
+    const double cov_without = bandValue(without.output, learner, "coverage");
+    ASSERT_GE(cov_with, 0.0) << with.output;
+    ASSERT_GE(cov_without, 0.0) << without.output;
+    // Measured (session 18): h 82 -> 96 %, n-rbf 79 -> 99 %; obstacle error 5.5 -> 3.0 %, 2.3 -> 1.8 %.
+    EXPECT_GT(cov_with, cov_without + 0.05) << learner << "\n" << with.output << without.output;
+    EXPECT_LT(bandValue(with.output, learner, "obstacle_error"), bandValue(without.output, learner, "obstacle_error"))
+        << learner << "\n" << with.output << without.output;
+  }
+  const std::string placed = placedLines(with.output);
+  EXPECT_NE(placed.find("learner=n-rbf placed_band=12-40"), std::string::npos) << with.output;
+  EXPECT_EQ(placed, placedLines(without.output));
+}
+
 TEST(AppearanceEval, TruthLabelsNeedTheSimulator) {
   const test::CommandResult run = runEval("--dataset " + ::testing::TempDir() + " --labels truth --learner n-rbf");
   EXPECT_NE(run.exit_code, 0);

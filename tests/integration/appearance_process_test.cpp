@@ -6,7 +6,8 @@
 // transform, the pose estimate, camera_info, the ground plane, rgb8 images,
 // 32FC1 disparity within 12 m only and the geometry cells under the near
 // points (ground cells low cost, the box's lethal). It checks the cost image
-// (far pixels of the box's colour >= 128, far ground < 128) and the
+// (far pixels of the box's colour >= 128, far ground < 128, the sky above
+// the horizon 255) and the
 // appearance CostGrid (the far wall's cells beyond 15 m high, the far
 // ground's low), and that malformed input (an image of an unsupported
 // encoding, a disparity image of the wrong size) is reported in the log while
@@ -316,7 +317,7 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
   ASSERT_EQ(cost.cols, kWidth);
 
   // Pixels beyond 15 m: the wall high, the ground low (and predicted).
-  int wall = 0, wall_high = 0, ground = 0, ground_low = 0, near_box = 0, near_box_high = 0;
+  int wall = 0, wall_high = 0, ground = 0, ground_low = 0, near_box = 0, near_box_high = 0, sky = 0, sky_high = 0;
   for (int v = 0; v < kHeight; ++v) {
     for (int u = 0; u < kWidth; ++u) {
       const auto s = static_cast<Surface>(scene_.surface.at<std::uint8_t>(v, u));
@@ -331,6 +332,9 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
       } else if (s == Surface::kBox) {
         ++near_box;
         near_box_high += c >= 128;
+      } else if (s == Surface::kSky && v < kCy) {
+        ++sky;
+        sky_high += c == 255;
       }
     }
   }
@@ -339,6 +343,11 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
   EXPECT_GE(wall_high, 0.95 * wall) << wall_high << " of " << wall << " far wall pixels >= 128";
   EXPECT_GE(ground_low, 0.95 * ground) << ground_low << " of " << ground << " far ground pixels in 1..127";
   EXPECT_GE(near_box_high, 0.95 * near_box);
+  // The sky above the level camera's horizon (the rows above cy), a colour no
+  // label taught: not traversable in the image by the horizon prior, and
+  // nowhere in the grid (far_ground_high below).
+  ASSERT_GT(sky, 10000);
+  EXPECT_EQ(sky_high, sky) << sky_high << " of " << sky << " sky pixels above the horizon at 255";
 
   // The grid: cells beyond 15 m; the wall's high, the ground's low. The wall
   // stands upright on its foot: its lowest pixel row, whose ray meets the

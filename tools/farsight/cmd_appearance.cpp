@@ -26,6 +26,7 @@
 #include "services/appearance/core/frame_io.hpp"
 #include "services/appearance/core/ground_fit.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
+#include "services/appearance/core/horizon_prior.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
@@ -274,21 +275,29 @@ cv::Mat truthCosts(const cv::Mat& truth, const cv::Mat& where) {
   return cost;
 }
 
-cv::Mat learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth, const cv::Mat& truth_depth,
-                      const std::string& dump_dir, int index) {
+// A learner's costs for one frame: its own (what placement takes) and the
+// per-pixel cost image (with the horizon prior unless it is off), which is
+// scored and dumped.
+struct FramePrediction {
+  cv::Mat own, image;
+};
+
+FramePrediction learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth,
+                              const cv::Mat& truth_depth, bool horizon_prior, const std::string& dump_dir, int index) {
   const auto t0 = Clock::now();
   s.learner->learn(frame);
   const auto t1 = Clock::now();
-  const cv::Mat predicted = s.learner->predict(frame);
+  FramePrediction p;
+  p.own = s.learner->predict(frame);
   s.predict_ms += msSince(t1);
   s.learn_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++s.frames;
-  if (Status st = s.score.add(truth, truth_depth, predicted); !st) fail(s.label + ": " + st.error().message);
+  p.image = horizon_prior ? appearance::withHorizonPrior(frame, p.own) : p.own;
+  if (Status st = s.score.add(truth, truth_depth, p.image); !st) fail(s.label + ": " + st.error().message);
   if (!dump_dir.empty()) {
-    cv::imwrite((fs::path(dump_dir) / (std::to_string(index) + "_" + s.label + ".png")).string(),
-                predicted);
+    cv::imwrite((fs::path(dump_dir) / (std::to_string(index) + "_" + s.label + ".png")).string(), p.image);
   }
-  return predicted;
+  return p;
 }
 
 // "h-direct" -> "h_direct" (key=value keys).
@@ -546,6 +555,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     std::string image, depth, calib, out, sequence, labels_out;
     std::string learner{appearance::kDefaultAppearanceLearner};
     double near_range_m = 12.0;
+    bool no_horizon_prior = false;
     ConfigOptions config;
   };
   auto p = std::make_shared<PredictArgs>();
@@ -565,6 +575,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   pc->add_option("--sequence", p->sequence, "learn over this folder's frames in order first (ORFD layout or <t>.png + <t>_depth.png)")
       ->check(CLI::ExistingDirectory);
   pc->add_option("--labels-out", p->labels_out, "also write the last frame's near-range labels (label_cost) as PNG");
+  pc->add_flag("--no-horizon-prior", p->no_horizon_prior,
+               "write the learner's own costs above the ground plane's horizon too (default: not traversable there, "
+               "as the service's cost image)");
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
@@ -594,7 +607,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     }
     const AppearanceFrame frame = supervised(loadLabelledFrame(p->image, p->depth, p->calib, 0.0, p->near_range_m));
     learner.learn(frame);
-    const cv::Mat cost = learner.predict(frame);
+    const cv::Mat own = learner.predict(frame);
+    const cv::Mat cost = p->no_horizon_prior ? own : appearance::withHorizonPrior(frame, own);
     ++frames;
     if (!cv::imwrite(p->out, cost)) fail(p->out + ": cannot write");
     if (!p->labels_out.empty() && !cv::imwrite(p->labels_out, frame.label_cost)) fail(p->labels_out + ": cannot write");
@@ -615,7 +629,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
     int width = 640, height = 480;
     std::string labels = "height";
-    bool compare_h = false, timeline = false, place_truth = false;
+    bool compare_h = false, timeline = false, place_truth = false, no_horizon_prior = false;
     TimelineOptions timeline_options;
     ConfigOptions config;
   };
@@ -645,6 +659,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_flag("--place-truth", a->place_truth,
                "with --sim: also place the truth's own pixels (obstacle 255, traversable 25) as the service places "
                "costs (placed_band lines of learner=truth-pixels): the error the placement alone adds");
+  ec->add_flag("--no-horizon-prior", a->no_horizon_prior,
+               "score the learners' own costs above the ground plane's horizon too (default: the cost image's, not "
+               "traversable there; placement takes the learners' own costs either way)");
   ec->add_flag("--timeline", a->timeline, "per second: each learner's target-band balanced error, time to useful predictions");
   ec->add_option("--change-at", a->timeline_options.change_at_s,
                  "with --timeline: time [s from the run's start] of a change (e.g. the scenario's lighting) to measure recovery from");
@@ -733,11 +750,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
         scorePlaced(*truth_pixels, frame, perfect, *sim_frame, placement);
       }
       for (LearnerScore& s : scores) {
-        const cv::Mat predicted = learnAndScore(s, s.from_cells ? cells_frame : labelled, truth, truth_depth, a->dump_dir, index);
-        if (sim_frame) scorePlaced(s, frame, predicted, *sim_frame, placement);
+        const FramePrediction predicted = learnAndScore(s, s.from_cells ? cells_frame : labelled, truth, truth_depth,
+                                                        !a->no_horizon_prior, a->dump_dir, index);
+        if (sim_frame) scorePlaced(s, frame, predicted.own, *sim_frame, placement);
         if (a->timeline) {
           appearance::BandedScore one({target_band});
-          if (Status st = one.add(truth, truth_depth, predicted); !st) fail(st.error().message);
+          if (Status st = one.add(truth, truth_depth, predicted.image); !st) fail(st.error().message);
           s.timeline.emplace_back(frame.stamp_s, one.bands().front());
         }
       }
@@ -788,7 +806,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
         }
       }
     }
-    std::cout << "source=" << source << " near_range_m=" << near << " learners=" << scores.size() << "\n";
+    std::cout << "source=" << source << " near_range_m=" << near << " learners=" << scores.size()
+              << " horizon_prior=" << (a->no_horizon_prior ? "off" : "on") << "\n";
     appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-labels", supervision.bands().front());
     if (geometry) {
       appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-cells",

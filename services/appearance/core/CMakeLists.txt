@@ -16,6 +16,7 @@ farsight_add_library(appearance_core
     ground_fit.cpp
     near_range_labeler.cpp
     label_certainty.cpp
+    horizon_prior.cpp
     evaluation.cpp
     placement.cpp
     cell_fusion.cpp

@@ -20,6 +20,7 @@
 #include "common/grid/cost.hpp"
 #include "common/runtime/clock.hpp"
 #include "services/appearance/core/evaluation.hpp"
+#include "services/appearance/core/horizon_prior.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 
 namespace farsight::appearance {
@@ -38,6 +39,7 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("lethal_from_cost", lethal_from_cost, 0, 255);
   c.readInRange("max_near_false_alarm_pct", max_near_false_alarm_pct, 0.0, 100.0);
   c.readInRange("near_min_pixels", near_min_pixels, 1, 10'000'000);
+  c.read("horizon_prior", horizon_prior);
   placement.read(c.section("placement"));
   fusion.read(c.section("fusion"));
   if (heads.empty()) c.fail("heads", "at least one head is needed");
@@ -243,7 +245,8 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   const cv::Mat cost = learner_->predict(frame);
 
   convert::OutgoingImage image = [&] {
-    auto out = convert::OutgoingImage::create(cost, "mono8", topics::opticalFrame(head.name, "left"),
+    const cv::Mat shown = config_.horizon_prior ? withHorizonPrior(frame, cost) : cost;
+    auto out = convert::OutgoingImage::create(shown, "mono8", topics::opticalFrame(head.name, "left"),
                                               runtime::toTime(stamp_s));
     if (!out) throw std::runtime_error(out.error().message);
     return std::move(*out);

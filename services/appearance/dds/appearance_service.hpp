@@ -25,6 +25,8 @@
 //   max_near_false_alarm_pct: 35  withhold a frame's CostGrid when its predictions call this share
 //                                 of its own traversable near-range labels not traversable (100: never)
 //   near_min_pixels: 1000         traversable labelled pixels a frame needs for that test
+//   horizon_prior: true           the cost image calls every pixel above the ground plane's horizon
+//                                 not traversable (horizon_prior.hpp; the CostGrid takes the learner's own)
 #include <map>
 #include <memory>
 #include <optional>
@@ -75,6 +77,9 @@ struct AppearanceServiceConfig {
   // running, and they do not wall the robot in.
   double max_near_false_alarm_pct = 35.0;
   int near_min_pixels = 1000;
+  // The cost image (not the CostGrid) calls every pixel above the ground
+  // plane's horizon not traversable (horizon_prior.hpp).
+  bool horizon_prior = true;
 
   void read(const runtime::ConfigReader& reader);
 };

@@ -11,6 +11,7 @@ farsight_add_test(appearance_core_test
     combined_learner_test.cpp
     cell_fusion_test.cpp
     label_certainty_test.cpp
+    horizon_prior_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)
