@@ -94,7 +94,7 @@ TEST(AppearanceEval, TheHorizonPriorJudgesTheImageAboveTheHorizonAndLeavesTheMap
   const std::string args = "--sim forest_path --width 160 --height 120 --rate 2 --seconds 3 --learner h n-rbf";
   const test::CommandResult with = runEval(args);
   ASSERT_EQ(with.exit_code, 0) << with.output;
-  const test::CommandResult without = runEval(args + " --no-horizon-prior");
+  const test::CommandResult without = runEval(args + " --set horizon_prior.enabled=false");
   ASSERT_EQ(without.exit_code, 0) << without.output;
   EXPECT_NE(with.output.find("horizon_prior=on"), std::string::npos) << with.output;
   EXPECT_NE(without.output.find("horizon_prior=off"), std::string::npos) << without.output;

@@ -7,7 +7,7 @@
 // 32FC1 disparity within 12 m only and the geometry cells under the near
 // points (ground cells low cost, the box's lethal). It checks the cost image
 // (far pixels of the box's colour >= 128, far ground < 128, the sky above
-// the horizon 255) and the
+// the horizon's margin 255) and the
 // appearance CostGrid (the far wall's cells beyond 15 m high, the far
 // ground's low), and that malformed input (an image of an unsupported
 // encoding, a disparity image of the wrong size) is reported in the log while
@@ -125,6 +125,11 @@ cv::Mat disparityOf(const Scene& s) {
 // the shipped geometry MLP rates them low and lethal (checked).
 geometry::CellFeatures groundFeatures() { return {0.02F, 1.0F, 40.0F, 0.0F, 0.9F, 0.0F, 0.01F, 0.0F}; }
 geometry::CellFeatures obstacleFeatures() { return {1.2F, 80.0F, 60.0F, 55.0F, 0.95F, 0.6F, 0.35F, 92.0F}; }
+
+// How far pixel (u, v)'s ray rises above the level camera's horizon [deg].
+double elevationDeg(int u, int v) {
+  return std::atan2(kCy - v, std::hypot(kFocalPx, u - kCx)) * 180.0 / M_PI;
+}
 
 bool inBoxCell(const grid::CellIndex& c) {
   const Eigen::Vector2d p = grid::cellCenter(c, kResolutionM);
@@ -332,7 +337,7 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
       } else if (s == Surface::kBox) {
         ++near_box;
         near_box_high += c >= 128;
-      } else if (s == Surface::kSky && v < kCy) {
+      } else if (s == Surface::kSky && elevationDeg(u, v) > 1.05) {
         ++sky;
         sky_high += c == 255;
       }
@@ -343,9 +348,9 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
   EXPECT_GE(wall_high, 0.95 * wall) << wall_high << " of " << wall << " far wall pixels >= 128";
   EXPECT_GE(ground_low, 0.95 * ground) << ground_low << " of " << ground << " far ground pixels in 1..127";
   EXPECT_GE(near_box_high, 0.95 * near_box);
-  // The sky above the level camera's horizon (the rows above cy), a colour no
-  // label taught: not traversable in the image by the horizon prior, and
-  // nowhere in the grid (far_ground_high below).
+  // The sky more than the prior's default degree above the level camera's
+  // horizon, a colour no label taught: not traversable in the image by the
+  // horizon prior, and nowhere in the grid (far_ground_high below).
   ASSERT_GT(sky, 10000);
   EXPECT_EQ(sky_high, sky) << sky_high << " of " << sky << " sky pixels above the horizon at 255";
 

@@ -60,9 +60,11 @@ struct ConfigOptions {
 };
 
 void addConfigOptions(CLI::App& cmd, ConfigOptions& options) {
-  cmd.add_option("--config", options.path, "YAML with a section per learner (j-kmeans: {...}, j-mog: {...})")
+  cmd.add_option("--config", options.path,
+                 "YAML with a section per learner (j-kmeans: {...}, j-mog: {...}) and near-geometry, placement, horizon_prior")
       ->check(CLI::ExistingFile);
-  cmd.add_option("--set", options.overrides, "override one learner key, e.g. --set j-mog.components=3 --set j-kmeans.chroma.blur_radius_px=2")->expected(1, -1);
+  cmd.add_option("--set", options.overrides, "override one key, e.g. --set j-mog.components=3 --set j-kmeans.chroma.blur_radius_px=2 "
+                 "--set horizon_prior.enabled=false")->expected(1, -1);
 }
 
 config::ConfigReader loadConfig(const ConfigOptions& options) {
@@ -151,6 +153,15 @@ appearance::PlacementConfig readPlacementConfig(const config::ConfigReader& conf
   appearance::PlacementConfig c;
   c.read(config.section("placement"));
   if (Status s = c.validate(); !s) fail(s.error().message);
+  return c;
+}
+
+// The `horizon_prior:` section (the appearance service's keys: enabled,
+// min_elevation_deg), for the per-pixel cost image; read before makeLearners.
+appearance::HorizonPriorConfig readHorizonPriorConfig(const config::ConfigReader& config) {
+  appearance::HorizonPriorConfig c;
+  c.read(config.section("horizon_prior"));
+  if (Status s = c.validate(); !s) fail("horizon_prior." + s.error().message);
   return c;
 }
 
@@ -276,14 +287,15 @@ cv::Mat truthCosts(const cv::Mat& truth, const cv::Mat& where) {
 }
 
 // A learner's costs for one frame: its own (what placement takes) and the
-// per-pixel cost image (with the horizon prior unless it is off), which is
-// scored and dumped.
+// per-pixel cost image (with the horizon prior, unless it is disabled), which
+// is scored and dumped.
 struct FramePrediction {
   cv::Mat own, image;
 };
 
 FramePrediction learnAndScore(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& truth,
-                              const cv::Mat& truth_depth, bool horizon_prior, const std::string& dump_dir, int index) {
+                              const cv::Mat& truth_depth, const appearance::HorizonPriorConfig& horizon_prior,
+                              const std::string& dump_dir, int index) {
   const auto t0 = Clock::now();
   s.learner->learn(frame);
   const auto t1 = Clock::now();
@@ -292,7 +304,7 @@ FramePrediction learnAndScore(LearnerScore& s, const AppearanceFrame& frame, con
   s.predict_ms += msSince(t1);
   s.learn_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
   ++s.frames;
-  p.image = horizon_prior ? appearance::withHorizonPrior(frame, p.own) : p.own;
+  p.image = appearance::withHorizonPrior(frame, p.own, horizon_prior);
   if (Status st = s.score.add(truth, truth_depth, p.image); !st) fail(s.label + ": " + st.error().message);
   if (!dump_dir.empty()) {
     cv::imwrite((fs::path(dump_dir) / (std::to_string(index) + "_" + s.label + ".png")).string(), p.image);
@@ -555,7 +567,6 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     std::string image, depth, calib, out, sequence, labels_out;
     std::string learner{appearance::kDefaultAppearanceLearner};
     double near_range_m = 12.0;
-    bool no_horizon_prior = false;
     ConfigOptions config;
   };
   auto p = std::make_shared<PredictArgs>();
@@ -575,14 +586,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   pc->add_option("--sequence", p->sequence, "learn over this folder's frames in order first (ORFD layout or <t>.png + <t>_depth.png)")
       ->check(CLI::ExistingDirectory);
   pc->add_option("--labels-out", p->labels_out, "also write the last frame's near-range labels (label_cost) as PNG");
-  pc->add_flag("--no-horizon-prior", p->no_horizon_prior,
-               "write the learner's own costs above the ground plane's horizon too (default: not traversable there, "
-               "as the service's cost image)");
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
     const config::ConfigReader config = loadConfig(p->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, p->near_range_m);
+    const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
     auto learners = makeLearners({p->learner}, config);
     AppearanceLearner& learner = *learners.front().learner;
     // The H learners learn from the near range's cells (label_cost = their geometric cost).
@@ -608,7 +617,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const AppearanceFrame frame = supervised(loadLabelledFrame(p->image, p->depth, p->calib, 0.0, p->near_range_m));
     learner.learn(frame);
     const cv::Mat own = learner.predict(frame);
-    const cv::Mat cost = p->no_horizon_prior ? own : appearance::withHorizonPrior(frame, own);
+    const cv::Mat cost = appearance::withHorizonPrior(frame, own, horizon_prior);
     ++frames;
     if (!cv::imwrite(p->out, cost)) fail(p->out + ": cannot write");
     if (!p->labels_out.empty() && !cv::imwrite(p->labels_out, frame.label_cost)) fail(p->labels_out + ": cannot write");
@@ -629,7 +638,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
     int width = 640, height = 480;
     std::string labels = "height";
-    bool compare_h = false, timeline = false, place_truth = false, no_horizon_prior = false;
+    bool compare_h = false, timeline = false, place_truth = false;
     TimelineOptions timeline_options;
     ConfigOptions config;
   };
@@ -659,9 +668,6 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_flag("--place-truth", a->place_truth,
                "with --sim: also place the truth's own pixels (obstacle 255, traversable 25) as the service places "
                "costs (placed_band lines of learner=truth-pixels): the error the placement alone adds");
-  ec->add_flag("--no-horizon-prior", a->no_horizon_prior,
-               "score the learners' own costs above the ground plane's horizon too (default: the cost image's, not "
-               "traversable there; placement takes the learners' own costs either way)");
   ec->add_flag("--timeline", a->timeline, "per second: each learner's target-band balanced error, time to useful predictions");
   ec->add_option("--change-at", a->timeline_options.change_at_s,
                  "with --timeline: time [s from the run's start] of a change (e.g. the scenario's lighting) to measure recovery from");
@@ -687,6 +693,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const config::ConfigReader config = loadConfig(a->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
     const appearance::PlacementConfig placement = readPlacementConfig(config);
+    const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
     std::vector<LearnerScore> scores;
     // The near-range supervision itself against the truth (inside the near range only): the
     // height rule's labels and the cells' geometric costs (>= 128: not traversable).
@@ -751,7 +758,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       }
       for (LearnerScore& s : scores) {
         const FramePrediction predicted = learnAndScore(s, s.from_cells ? cells_frame : labelled, truth, truth_depth,
-                                                        !a->no_horizon_prior, a->dump_dir, index);
+                                                        horizon_prior, a->dump_dir, index);
         if (sim_frame) scorePlaced(s, frame, predicted.own, *sim_frame, placement);
         if (a->timeline) {
           appearance::BandedScore one({target_band});
@@ -807,7 +814,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       }
     }
     std::cout << "source=" << source << " near_range_m=" << near << " learners=" << scores.size()
-              << " horizon_prior=" << (a->no_horizon_prior ? "off" : "on") << "\n";
+              << " horizon_prior=" << (horizon_prior.enabled ? "on" : "off")
+              << " horizon_min_elevation_deg=" << horizon_prior.min_elevation_deg << "\n";
     appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-labels", supervision.bands().front());
     if (geometry) {
       appearance::printBandStats(std::cout, "source=" + source + " supervision=near-range-cells",

@@ -1,18 +1,34 @@
 #include "services/appearance/core/horizon_prior.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace farsight::appearance {
 
-int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost) {
-  if (!frame.ground.valid || cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) return 0;
+Status HorizonPriorConfig::validate() const {
+  if (!(min_elevation_deg >= 0.0 && min_elevation_deg < 90.0)) return makeError("min_elevation_deg: must be in [0, 90)");
+  return okStatus();
+}
+
+void HorizonPriorConfig::read(const config::ConfigReader& section) {
+  section.read("enabled", enabled);
+  section.readInRange("min_elevation_deg", min_elevation_deg, 0.0, 89.0);
+}
+
+int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost, const HorizonPriorConfig& config) {
+  if (!config.enabled || !frame.ground.valid || cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) return 0;
   if (!(frame.camera.fx > 0.0 && frame.camera.fy > 0.0)) return 0;
   const Eigen::Vector3d& n = frame.ground.normal;
-  // The ray (x, y, 1) rises when n . ray > 0; along a row, n . ray is linear in x.
+  // The ray r = (x, y, 1) rises by e above the horizon when n . r = sin(e) |r|.
+  const double sin_min = std::sin(config.min_elevation_deg * std::numbers::pi / 180.0);
   int marked = 0;
   for (int r = 0; r < cost.rows; ++r) {
-    const double row_term = n.y() * (r - frame.camera.cy) / frame.camera.fy + n.z();
+    const double y = (r - frame.camera.cy) / frame.camera.fy;
     auto* k = cost.ptr<std::uint8_t>(r);
     for (int c = 0; c < cost.cols; ++c) {
-      if (n.x() * (c - frame.camera.cx) / frame.camera.fx + row_term <= 0.0) continue;
+      const double x = (c - frame.camera.cx) / frame.camera.fx;
+      const double rises = n.x() * x + n.y() * y + n.z();
+      if (rises <= 0.0 || rises < sin_min * std::sqrt(x * x + y * y + 1.0)) continue;
       k[c] = kAboveHorizonCost;
       ++marked;
     }
@@ -20,10 +36,10 @@ int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost) {
   return marked;
 }
 
-cv::Mat withHorizonPrior(const AppearanceFrame& frame, const cv::Mat& cost) {
-  if (cost.type() != CV_8UC1 || cv::countNonZero(cost) == 0) return cost;
+cv::Mat withHorizonPrior(const AppearanceFrame& frame, const cv::Mat& cost, const HorizonPriorConfig& config) {
+  if (!config.enabled || cost.type() != CV_8UC1 || cv::countNonZero(cost) == 0) return cost;
   cv::Mat out = cost.clone();
-  markAboveHorizon(frame, out);
+  markAboveHorizon(frame, out, config);
   return out;
 }
 

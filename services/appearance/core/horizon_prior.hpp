@@ -21,22 +21,40 @@
 
 #include <cstdint>
 
+#include "common/config/config_reader.hpp"
+#include "common/core/result.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
 
 namespace farsight::appearance {
 
 inline constexpr std::uint8_t kAboveHorizonCost = 255;
 
+struct HorizonPriorConfig {
+  bool enabled = true;
+  // A ray counts only when it rises at least this far above the plane's
+  // horizon [deg]. The near range's fitted plane is off by a degree or so
+  // over far ground (its pitch error, the ground's gentle undulation): with
+  // 0, tall_grass's 12-40 m ground just above the fitted horizon (1.9-3.7
+  // deg below the true one for a 1.3 m camera) was called not traversable.
+  // Figures in README.md, "Horizon prior".
+  double min_elevation_deg = 1.0;
+
+  Status validate() const;  // names the bad field
+  // Keys enabled, min_elevation_deg; out-of-range values are recorded in the reader.
+  void read(const config::ConfigReader& section);
+};
+
 // Sets `cost` (CV_8U, the frame's size) to kAboveHorizonCost at every pixel
-// whose ray rises against frame.ground; returns how many. A frame without a
-// valid plane or camera, or a cost of another size or type, is left alone
-// (0). Stateless; thread safe.
-int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost);
+// whose ray rises at least config.min_elevation_deg above frame.ground's
+// horizon; returns how many. A frame without a valid plane or camera, a
+// cost of another size or type, or a disabled prior leaves it alone (0).
+// Stateless; thread safe.
+int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost, const HorizonPriorConfig& config = {});
 
 // A learner's prediction with the prior: a copy with markAboveHorizon
 // applied, once the learner predicts anything. A prediction of nothing (not
 // enough labels yet) stays nothing, so "no prediction" keeps meaning "not
 // learned yet".
-cv::Mat withHorizonPrior(const AppearanceFrame& frame, const cv::Mat& cost);
+cv::Mat withHorizonPrior(const AppearanceFrame& frame, const cv::Mat& cost, const HorizonPriorConfig& config = {});
 
 }  // namespace farsight::appearance

@@ -39,12 +39,13 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.readInRange("lethal_from_cost", lethal_from_cost, 0, 255);
   c.readInRange("max_near_false_alarm_pct", max_near_false_alarm_pct, 0.0, 100.0);
   c.readInRange("near_min_pixels", near_min_pixels, 1, 10'000'000);
-  c.read("horizon_prior", horizon_prior);
+  horizon_prior.read(c.section("horizon_prior"));
   placement.read(c.section("placement"));
   fusion.read(c.section("fusion"));
   if (heads.empty()) c.fail("heads", "at least one head is needed");
   if (Status s = placement.validate(); !s) c.fail("placement", s.error().message);
   if (Status s = fusion.validate(); !s) c.fail("fusion", s.error().message);
+  if (Status s = horizon_prior.validate(); !s) c.fail("horizon_prior", s.error().message);
 }
 
 void AppearanceService::configure(const runtime::ConfigReader& config) {
@@ -245,7 +246,7 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   const cv::Mat cost = learner_->predict(frame);
 
   convert::OutgoingImage image = [&] {
-    const cv::Mat shown = config_.horizon_prior ? withHorizonPrior(frame, cost) : cost;
+    const cv::Mat shown = withHorizonPrior(frame, cost, config_.horizon_prior);
     auto out = convert::OutgoingImage::create(shown, "mono8", topics::opticalFrame(head.name, "left"),
                                               runtime::toTime(stamp_s));
     if (!out) throw std::runtime_error(out.error().message);

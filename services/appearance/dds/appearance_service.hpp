@@ -25,8 +25,10 @@
 //   max_near_false_alarm_pct: 35  withhold a frame's CostGrid when its predictions call this share
 //                                 of its own traversable near-range labels not traversable (100: never)
 //   near_min_pixels: 1000         traversable labelled pixels a frame needs for that test
-//   horizon_prior: true           the cost image calls every pixel above the ground plane's horizon
-//                                 not traversable (horizon_prior.hpp; the CostGrid takes the learner's own)
+//   horizon_prior: {enabled: true, min_elevation_deg: 1}
+//                                 the cost image calls every pixel whose ray rises this far above the
+//                                 ground plane's horizon not traversable (horizon_prior.hpp; the
+//                                 CostGrid takes the learner's own costs)
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,6 +43,7 @@
 #include "common/runtime/service.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
 #include "services/appearance/core/cell_fusion.hpp"
+#include "services/appearance/core/horizon_prior.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/placement.hpp"
 
@@ -79,7 +82,7 @@ struct AppearanceServiceConfig {
   int near_min_pixels = 1000;
   // The cost image (not the CostGrid) calls every pixel above the ground
   // plane's horizon not traversable (horizon_prior.hpp).
-  bool horizon_prior = true;
+  HorizonPriorConfig horizon_prior;
 
   void read(const runtime::ConfigReader& reader);
 };
