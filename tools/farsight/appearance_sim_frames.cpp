@@ -46,6 +46,11 @@ Result<std::unique_ptr<SimFrameSource>> SimFrameSource::create(const sim::Scenar
   config.cameras.height = options.height;
   auto simulator = sim::Simulator::create(scenario, config);
   if (!simulator) return simulator.error();
+  if (options.head < 0 || options.head >= simulator->headCount()) {
+    return makeError("--head: " + std::to_string(options.head) + " is not one of the robot's " +
+                     std::to_string(simulator->headCount()) + " stereo heads (0 .. " +
+                     std::to_string(simulator->headCount() - 1) + ")");
+  }
   stereo::StereoCoreConfig stereo_config;
   stereo_config.disparity = options.disparity;
   stereo_config.point_cloud_measured_only = true;  // as farsight-stereo
@@ -87,7 +92,7 @@ void SimFrameSource::drive() {
 }
 
 Result<SimFrame> SimFrameSource::next() {
-  sim::StereoFrame stereo_frame = simulator_.renderHead(0);
+  sim::StereoFrame stereo_frame = simulator_.renderHead(options_.head);
   const sim::CameraModel& cam = stereo_frame.camera;
   SimFrame out;
   appearance::AppearanceFrame& f = out.frame;

@@ -1,7 +1,8 @@
 #pragma once
 // Simulator frames for `farsight eval appearance --sim`: the simulator core
 // driven offline in-process towards the scenario's goal, the left camera of
-// head 0 through the stereo core (disparity -> points, ground plane), and
+// one stereo head (head 0 unless Options::head says) through the stereo core
+// (disparity -> points, ground plane), and
 // per-pixel ground truth by ray casting into the world.
 
 #include <memory>
@@ -36,6 +37,7 @@ class SimFrameSource {
     double rate_hz = 2.0;   // frames per simulated second
     double speed_mps = 1.0;
     double near_range_m = 12.0;
+    int head = 0;           // which of the robot's stereo heads (0 .. headCount() - 1)
     stereo::StereoPipelineConfig disparity;  // the stereo service's defaults unless changed
   };
   static Result<std::unique_ptr<SimFrameSource>> create(const sim::Scenario& scenario, const Options& options);

@@ -636,7 +636,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     double near_range_m = 0.0;  // 0: the source's default (ORFD 20 m, simulator 12 m)
     std::string bands;
     double seconds = 30.0, rate_hz = 2.0, speed_mps = 1.0;
-    int width = 640, height = 480;
+    int width = 640, height = 480, head = 0;
     std::string labels = "height";
     bool compare_h = false, timeline = false, place_truth = false;
     TimelineOptions timeline_options;
@@ -655,6 +655,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--speed", a->speed_mps, "simulated driving speed [m/s]")->capture_default_str();
   ec->add_option("--width", a->width, "simulator image width")->capture_default_str();
   ec->add_option("--height", a->height, "simulator image height")->capture_default_str();
+  ec->add_option("--head", a->head, "with --sim: the robot's stereo head whose left camera is scored (0: the left one)")->capture_default_str();
   ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
   ec->add_option("--labels", a->labels,
                  "supervision of the learners other than h / h-direct (which always learn from the near range's "
@@ -778,6 +779,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
       options.height = a->height;
       options.rate_hz = a->rate_hz;
       options.speed_mps = a->speed_mps;
+      options.head = a->head;
       options.near_range_m = near;
       auto frames = SimFrameSource::create(*scenario, options);
       if (!frames) fail(frames.error().message);
