@@ -113,6 +113,20 @@ TEST(AppearanceEval, TheHorizonPriorJudgesTheImageAboveTheHorizonAndLeavesTheMap
   EXPECT_EQ(placed, placedLines(without.output));
 }
 
+// --head picks the stereo head scored; the robot has two.
+TEST(AppearanceEval, ScoresTheHeadItIsGiven) {
+  const test::CommandResult right = runEval(std::string(kShortSim) + " --head 1");
+  ASSERT_EQ(right.exit_code, 0) << right.output;
+  const test::CommandResult left = runEval(kShortSim);
+  ASSERT_EQ(left.exit_code, 0) << left.output;
+  // The heads are yawed 20 degrees across the track, each to the other side: other pixels, other scores.
+  EXPECT_GE(bandError(right.output, "n-rbf"), 0.0) << right.output;
+  EXPECT_NE(bandValue(right.output, "n-rbf", "labelled"), bandValue(left.output, "n-rbf", "labelled"));
+  const test::CommandResult third = runEval(std::string(kShortSim) + " --head 2");
+  EXPECT_NE(third.exit_code, 0);
+  EXPECT_NE(third.output.find("--head: 2 is not one of the robot's 2 stereo heads"), std::string::npos) << third.output;
+}
+
 TEST(AppearanceEval, TruthLabelsNeedTheSimulator) {
   const test::CommandResult run = runEval("--dataset " + ::testing::TempDir() + " --labels truth --learner n-rbf");
   EXPECT_NE(run.exit_code, 0);

@@ -655,7 +655,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--speed", a->speed_mps, "simulated driving speed [m/s]")->capture_default_str();
   ec->add_option("--width", a->width, "simulator image width")->capture_default_str();
   ec->add_option("--height", a->height, "simulator image height")->capture_default_str();
-  ec->add_option("--head", a->head, "with --sim: the robot's stereo head whose left camera is scored (0: the left one)")->capture_default_str();
+  ec->add_option("--head", a->head, "with --sim: the robot's stereo head whose left camera is scored (0: the left head, which looks right)")->capture_default_str();
   ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
   ec->add_option("--labels", a->labels,
                  "supervision of the learners other than h / h-direct (which always learn from the near range's "
