@@ -5,8 +5,9 @@
 // the simulator's robot, 2 m on ORFD's car), which is no traversable ground
 // for any obstacle threshold below the camera's height; at infinite range it
 // meets the sky, which is nothing the robot can drive on either. So in the
-// per-pixel cost image every pixel above the horizon is "not traversable"
-// (kAboveHorizonCost), whatever its colour says: H's histograms, taught by
+// per-pixel cost image every pixel above the horizon (by a margin, see
+// HorizonPriorConfig) is "not traversable" (kAboveHorizonCost), whatever
+// its colour says: H's histograms, taught by
 // the near range's grass, call a sunlit canopy of the same green traversable
 // (ORFD 20-45 m: 37 % of the obstacle pixels are above the horizon; figures
 // in README.md, "Horizon prior").
