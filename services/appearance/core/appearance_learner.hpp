@@ -25,6 +25,8 @@ namespace farsight::appearance {
 struct PinholeCamera {
   double fx = 0, fy = 0, cx = 0, cy = 0;
   int width = 0, height = 0;
+  // The optical-frame ray through pixel (u, v), scaled to depth z = 1.
+  Eigen::Vector3d ray(double u, double v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0}; }
 };
 
 // Ground plane in the camera optical frame (x right, y down, z forward):
@@ -35,6 +37,9 @@ struct CameraGroundPlane {
   double offset_m = 0.0;
   bool valid = false;
   double heightOf(const Eigen::Vector3d& p_camera) const { return normal.dot(p_camera) + offset_m; }
+  // sin of the angle by which a ray from the camera rises above the plane's
+  // horizon: > 0 above it, < 0 below (where the ray meets the ground).
+  double sinElevation(const Eigen::Vector3d& ray) const { return normal.dot(ray) / ray.norm(); }
 };
 
 // Per-pixel supervision and geometry of one frame. Every Mat is height x

@@ -18,17 +18,13 @@ void HorizonPriorConfig::read(const config::ConfigReader& section) {
 int markAboveHorizon(const AppearanceFrame& frame, cv::Mat& cost, const HorizonPriorConfig& config) {
   if (!config.enabled || !frame.ground.valid || cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) return 0;
   if (!(frame.camera.fx > 0.0 && frame.camera.fy > 0.0)) return 0;
-  const Eigen::Vector3d& n = frame.ground.normal;
-  // The ray r = (x, y, 1) rises by e above the horizon when n . r = sin(e) |r|.
   const double sin_min = std::sin(config.min_elevation_deg * std::numbers::pi / 180.0);
   int marked = 0;
   for (int r = 0; r < cost.rows; ++r) {
-    const double y = (r - frame.camera.cy) / frame.camera.fy;
     auto* k = cost.ptr<std::uint8_t>(r);
     for (int c = 0; c < cost.cols; ++c) {
-      const double x = (c - frame.camera.cx) / frame.camera.fx;
-      const double rises = n.x() * x + n.y() * y + n.z();
-      if (rises <= 0.0 || rises < sin_min * std::sqrt(x * x + y * y + 1.0)) continue;
+      const double rises = frame.ground.sinElevation(frame.camera.ray(c, r));
+      if (!(rises > 0.0) || rises < sin_min) continue;
       k[c] = kAboveHorizonCost;
       ++marked;
     }

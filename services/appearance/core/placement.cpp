@@ -52,11 +52,10 @@ void PlacementConfig::read(const config::ConfigReader& p) {
 std::optional<Eigen::Vector3d> intersectGround(const PinholeCamera& camera, const CameraGroundPlane& ground, double u,
                                                double v, double min_depression_deg) {
   if (!ground.valid || !(ground.offset_m > 0.0) || !(camera.fx > 0.0) || !(camera.fy > 0.0)) return std::nullopt;
-  const Eigen::Vector3d ray((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);
-  const double down = ground.normal.dot(ray);  // < 0: the ray descends towards the ground
-  // sin(depression) = -n . ray / |ray|; at or above the horizon there is no intersection.
-  if (!(-down > std::sin(min_depression_deg * kDegToRad) * ray.norm()) || !(down < 0.0)) return std::nullopt;
-  const double t = -ground.offset_m / down;  // n . (t ray) + d = 0
+  const Eigen::Vector3d ray = camera.ray(u, v);
+  // sin(depression) = -sin(elevation); at or above the horizon there is no intersection.
+  if (!(-ground.sinElevation(ray) > std::sin(min_depression_deg * kDegToRad))) return std::nullopt;
+  const double t = -ground.offset_m / ground.normal.dot(ray);  // n . (t ray) + d = 0
   return Eigen::Vector3d(t * ray);
 }
 
@@ -132,9 +131,6 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
   const auto point_of = [&pts](int r, int c) {
     const cv::Vec3f q = pts.at<cv::Vec3f>(r, c);
     return Eigen::Vector3d(q[0], q[1], q[2]);
-  };
-  const auto ray_of = [&frame](int r, int c) {
-    return Eigen::Vector3d((c - frame.camera.cx) / frame.camera.fx, (r - frame.camera.cy) / frame.camera.fy, 1.0);
   };
   // A pixel placed higher above the ground than the robot needs to pass is
   // overhead (a canopy over a track): nothing the robot meets, so no cell.
@@ -229,7 +225,7 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
         }
       }
       if (upright) {
-        const Eigen::Vector3d ray = ray_of(r, c);
+        const Eigen::Vector3d ray = frame.camera.ray(c, r);
         const double h = horizontal(ray);
         if (h > 0.0) put(r, c, ray * (group->distance_m / h));
       } else if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) {

@@ -113,7 +113,7 @@ double PyramidGeometry::footlineRowAtColumn(double distance_m, double u) const {
 }
 
 bool PyramidGeometry::groundPointOfPixel(const Eigen::Vector2d& pixel, Eigen::Vector3d& point_camera) const {
-  const Eigen::Vector3d ray((pixel.x() - camera_.cx) / camera_.fx, (pixel.y() - camera_.cy) / camera_.fy, 1.0);
+  const Eigen::Vector3d ray = camera_.ray(pixel.x(), pixel.y());
   const double denom = n_.dot(ray);
   if (!(denom < -1e-12)) return false;
   point_camera = ray * (-d0_ / denom);
