@@ -64,8 +64,11 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
-// The N learners learn from certain labels only (label_certainty.hpp), unless
-// the section's label_certainty.disparity_sigma_px is 0.
+// Supervision (`supervision:`): `cells`, the frame's label_cost (the geometry
+// classifier's cells in the live service), or `stereo`, the height rule on the
+// frame's points (StereoLabelsLearner; settings in `stereo_labels:`). Either
+// way the N learners learn from certain labels only (label_certainty.hpp),
+// unless the section's label_certainty.disparity_sigma_px is 0.
 template <pyramid::PyramidFeatureKind kKind>
 Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section) {
   pyramid::PyramidLearnerConfig c;
@@ -74,9 +77,22 @@ Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReade
   LabelCertaintyConfig certainty;
   certainty.read(section.section("label_certainty"));
   if (Status s = certainty.validate(); !s) return makeError("label_certainty." + s.error().message);
+  bool stereo_supervision = false;
+  section.readChoice("supervision", stereo_supervision, {{"cells", false}, {"stereo", true}});
+  NearRangeLabelerConfig stereo_labels;
+  stereo_labels.read(section.section("stereo_labels"));
+  auto labeler = NearRangeLabeler::create(stereo_labels);
+  if (!labeler) return makeError("stereo_" + labeler.error().message);
+
   auto learner = upcast(pyramid::PyramidLearner::create(c));
-  if (!learner || !(certainty.disparity_sigma_px > 0.0)) return learner;
-  return std::unique_ptr<AppearanceLearner>(std::make_unique<CertainLabelsLearner>(std::move(*learner), certainty));
+  if (!learner) return learner;
+  if (certainty.disparity_sigma_px > 0.0) {
+    learner = std::unique_ptr<AppearanceLearner>(std::make_unique<CertainLabelsLearner>(std::move(*learner), certainty));
+  }
+  if (stereo_supervision) {
+    learner = std::unique_ptr<AppearanceLearner>(std::make_unique<StereoLabelsLearner>(std::move(*learner), *labeler));
+  }
+  return learner;
 }
 #endif
 

@@ -17,6 +17,12 @@ Status NearRangeLabelerConfig::validate() const {
   return rule.validate();
 }
 
+void NearRangeLabelerConfig::read(const config::ConfigReader& section) {
+  section.readInRange("near_range_m", near_range_m, 0.1, 100.0);
+  section.readInRange("obstacle_height_m", rule.obstacle_height_m, 0.01, 10.0);
+  section.readInRange("ground_tolerance_m", rule.ground_tolerance_m, 0.001, 10.0);
+}
+
 cv::Mat classifyHeights(const cv::Mat& points_camera, const CameraGroundPlane& ground, const HeightRule& rule,
                         double min_depth_m, double max_depth_m) {
   if (points_camera.empty()) return {};
@@ -59,6 +65,15 @@ cv::Mat NearRangeLabeler::label(const AppearanceFrame& frame) const {
 int NearRangeLabeler::apply(AppearanceFrame& frame) const {
   frame.label_cost = label(frame);
   return frame.label_cost.empty() ? 0 : cv::countNonZero(frame.label_cost);
+}
+
+StereoLabelsLearner::StereoLabelsLearner(std::unique_ptr<AppearanceLearner> learner, NearRangeLabeler labeler)
+    : learner_(std::move(learner)), labeler_(labeler) {}
+
+void StereoLabelsLearner::learn(const AppearanceFrame& frame) {
+  AppearanceFrame relabelled = frame;  // shares every Mat but the labels
+  labeler_.apply(relabelled);
+  learner_->learn(relabelled);
 }
 
 }  // namespace farsight::appearance

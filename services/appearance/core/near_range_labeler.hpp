@@ -1,7 +1,9 @@
 #pragma once
 // Near-range supervision from depth alone: the stand-in for the geometry
 // classifier's per-cell costs in the offline tools (`farsight predict/eval
-// appearance`). In the live service the geometry classifier's costs replace it.
+// appearance`). In the live service the geometry classifier's costs replace it,
+// unless a learner is given these labels itself (StereoLabelsLearner, below:
+// N's supervision, stereo points against the ground plane).
 //
 // The rule, per pixel with a 3-D point at depth below near_range_m, on the
 // point's height h above the frame's ground plane (the same rule the
@@ -19,6 +21,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <memory>
+#include <string_view>
+
+#include "common/config/config_reader.hpp"
 #include "common/core/result.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
 
@@ -49,6 +55,8 @@ struct NearRangeLabelerConfig {
   double near_range_m = 12.0;  // depth [m] below which points act as stereo range
   HeightRule rule;
   Status validate() const;
+  // Keys near_range_m, obstacle_height_m, ground_tolerance_m; out-of-range values are recorded in the reader.
+  void read(const config::ConfigReader& section);
 };
 
 class NearRangeLabeler {
@@ -67,6 +75,29 @@ class NearRangeLabeler {
  private:
   explicit NearRangeLabeler(const NearRangeLabelerConfig& config) : config_(config) {}
   NearRangeLabelerConfig config_;
+};
+
+// The wrapped learner, taught by the height rule on the frame's own points
+// (label(frame)) instead of the frame's label_cost: N's supervision (N §III:
+// stereo points against the fitted ground plane, out to the stereo range),
+// where the live service's label_cost is the geometry classifier's cells,
+// which end where its grid does (5.5 m by default). Name, predictions and
+// reset are the wrapped learner's. Built by the factory for an N learner
+// whose section says `supervision: stereo` (learner_factory.cpp). Not thread
+// safe (as the learners).
+class StereoLabelsLearner final : public AppearanceLearner {
+ public:
+  StereoLabelsLearner(std::unique_ptr<AppearanceLearner> learner, NearRangeLabeler labeler);
+  std::string_view name() const override { return learner_->name(); }
+  void learn(const AppearanceFrame& frame) override;
+  cv::Mat predict(const AppearanceFrame& frame) override { return learner_->predict(frame); }
+  void reset() override { learner_->reset(); }
+
+  const NearRangeLabeler& labeler() const { return labeler_; }
+
+ private:
+  std::unique_ptr<AppearanceLearner> learner_;
+  NearRangeLabeler labeler_;
 };
 
 }  // namespace farsight::appearance

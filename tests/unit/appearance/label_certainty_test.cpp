@@ -14,6 +14,7 @@
 #include "services/appearance/core/label_certainty.hpp"
 #include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/learner_factory.hpp"
+#include "services/appearance/core/near_range_labeler.hpp"
 
 namespace farsight::appearance {
 namespace {
@@ -173,6 +174,68 @@ TEST(CertainLabelsLearner, TheFactoryWrapsTheNLearnersUnlessSigmaIsZero) {
   ASSERT_NE(member, nullptr);
   EXPECT_EQ(member->config().disparity_sigma_px, 0.5);
   EXPECT_TRUE(config->finish().ok());
+}
+
+// N's supervision: the height rule on the frame's own points, not its label_cost.
+TEST(StereoLabelsLearner, TeachesTheHeightRuleOfTheFramesPointsInsteadOfItsLabels) {
+  auto recording = std::make_unique<RecordingLearner>();
+  RecordingLearner& inner = *recording;
+  auto labeler = NearRangeLabeler::create(NearRangeLabelerConfig{});  // 12 m, 0.3 m, 0.1 m
+  ASSERT_TRUE(labeler.ok());
+  StereoLabelsLearner learner(std::move(recording), *labeler);
+  EXPECT_EQ(learner.name(), "recording");
+  // Ground at 4 m, a 0.5 m bump at 6 m, 0.2 m (ambiguous) at 8 m, ground at
+  // 14 m (beyond the near range); the frame's own labels say "traversable" everywhere.
+  const AppearanceFrame f =
+      frameOf({pointAt(4.0, 0.0), pointAt(6.0, 0.5), pointAt(8.0, 0.2), pointAt(14.0, 0.0)}, grid::kCostLow);
+  learner.learn(f);
+  ASSERT_FALSE(inner.taught.empty());
+  EXPECT_EQ(inner.taught.at<std::uint8_t>(0, 0), grid::kCostLow);
+  EXPECT_EQ(inner.taught.at<std::uint8_t>(0, 1), grid::kCostLethal);
+  EXPECT_EQ(inner.taught.at<std::uint8_t>(0, 2), 0);
+  EXPECT_EQ(inner.taught.at<std::uint8_t>(0, 3), 0);
+  EXPECT_EQ(cv::countNonZero(f.label_cost == grid::kCostLow), 4);  // the caller's labels are untouched
+  // No ground plane: no labels, whatever the frame's own say.
+  AppearanceFrame planeless = f;
+  planeless.ground.valid = false;
+  learner.learn(planeless);
+  EXPECT_EQ(cv::countNonZero(inner.taught), 0);
+}
+
+TEST(StereoLabelsLearner, TheFactoryWrapsAnNLearnerWhoseSectionAsksForStereoLabels) {
+  auto config = config::ConfigReader::fromString(
+      "n-rbf: {model_path: none, supervision: stereo, stereo_labels: {near_range_m: 20}}\n"
+      "n-rbf@cells: {model_path: none}\n"
+      "h+n-rbf: {n-rbf: {model_path: none, supervision: stereo}}\n");
+  ASSERT_TRUE(config.ok());
+  auto stereo = makeAppearanceLearner("n-rbf", config->section("n-rbf"));
+  ASSERT_TRUE(stereo.ok()) << stereo.error().message;
+  const auto* wrapped = dynamic_cast<const StereoLabelsLearner*>(stereo->get());
+  ASSERT_NE(wrapped, nullptr);
+  EXPECT_EQ(wrapped->name(), "n-rbf");
+  EXPECT_EQ(wrapped->labeler().config().near_range_m, 20.0);
+  auto cells = makeAppearanceLearner("n-rbf", config->section("n-rbf@cells"));
+  ASSERT_TRUE(cells.ok()) << cells.error().message;
+  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(cells->get()), nullptr);
+  // In a combination only the N member: h learns the cells' features.
+  auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"));
+  ASSERT_TRUE(combined.ok()) << combined.error().message;
+  const auto& members = dynamic_cast<const CombinedLearner&>(**combined).members();
+  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(members[0].get()), nullptr);
+  EXPECT_NE(dynamic_cast<const StereoLabelsLearner*>(members[1].get()), nullptr);
+  EXPECT_TRUE(config->finish().ok());
+
+  // Bad values are named (the reader collects them; finish() reports).
+  for (const auto& [yaml, key] : {std::pair{"n-rbf: {model_path: none, supervision: lidar}", "n-rbf.supervision"},
+                                  std::pair{"n-rbf: {model_path: none, stereo_labels: {near_range_m: 0}}",
+                                            "n-rbf.stereo_labels.near_range_m"}}) {
+    auto bad = config::ConfigReader::fromString(yaml);
+    ASSERT_TRUE(bad.ok());
+    (void)makeAppearanceLearner("n-rbf", bad->section("n-rbf"));
+    const Status finished = bad->finish();
+    ASSERT_FALSE(finished.ok()) << yaml;
+    EXPECT_NE(finished.error().message.find(key), std::string::npos) << finished.error().message;
+  }
 }
 
 }  // namespace
