@@ -8,8 +8,9 @@
 # learner as shipped) and off (`epochs_per_frame: 0`: the defaults alone, N
 # Fig. 8's "default weights, online learning off"), with online learning
 # from the simulator's truth inside the near range instead of the height
-# rule (`NAME/truth-labels`: perfect near-range labels), and h+n-rbf (the
-# service's default learner) with the held-out n-rbf.
+# rule (`NAME/truth-labels`: perfect near-range labels), h+n-rbf (the
+# service's default learner) with the held-out n-rbf, and h+n-cnn with the
+# held-out n-cnn taught by stereo labels (`supervision: stereo`).
 # Prints the eval's key=value lines of the 12-40 m band, each prefixed with
 # `held_out=SCENARIO`, and last, per learner, the mean balanced error over
 # the scenarios.
@@ -50,11 +51,12 @@ for s in "${scenarios[@]}"; do
   "$bin/farsight-train-pyramid" --seed 7 --scenarios "$others" --out "$model" >"$work/train_$s.log" 2>&1 ||
     { echo "held_out=$s: training failed, see $work/train_$s.log" >&2; exit 1; }
   scoreBand "$s" "" "$work/eval_$s.log" \
-    --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf \
+    --learner n-rbf n-cnn n-rbf@offline n-cnn@offline h+n-rbf h+n-cnn \
     --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
     --set n-rbf@offline.model_path="$model" --set n-cnn@offline.model_path="$model" \
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
-    --set h+n-rbf.n-rbf.model_path="$model"
+    --set h+n-rbf.n-rbf.model_path="$model" \
+    --set h+n-cnn.n-cnn.model_path="$model" --set h+n-cnn.n-cnn.supervision=stereo
   # The same N learners taught by the truth inside the near range instead of
   # the height rule (`--labels truth`): what the learner does with perfect
   # labels (so none is dropped for its stereo range error either).
