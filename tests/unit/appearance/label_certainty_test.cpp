@@ -1,7 +1,8 @@
 // Obstacle labels within stereo's range error, on single points of a level
 // camera 1.3 m above flat ground with the simulator heads' f b = 28.7 px m
 // (fx 261 px, baseline 0.11 m), where each case's far and near depths follow
-// from z = f b / (d -+ sigma) in closed form.
+// from z = f b / (d -+ sigma) in closed form. Also the other wrapper that
+// decides what an N learner is taught, StereoLabelsLearner (near_range_labeler.hpp).
 
 #include <cmath>
 #include <limits>
