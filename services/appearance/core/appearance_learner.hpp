@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -85,6 +86,32 @@ class AppearanceLearner {
   virtual cv::Mat predict(const AppearanceFrame& frame) = 0;
   // Forget everything learned online (back to defaults).
   virtual void reset() = 0;
+};
+
+// A learner taught other labels than the frame carries: the wrapped learner
+// learns from a copy of the frame whose label_cost relabel() has rewritten
+// (the caller's frame, which other learners may learn from, keeps its own);
+// name, predictions and reset are the wrapped learner's. The base of
+// CertainLabelsLearner (label_certainty.hpp) and StereoLabelsLearner
+// (near_range_labeler.hpp). Not thread safe (as the learners).
+class RelabellingLearner : public AppearanceLearner {
+ public:
+  std::string_view name() const override { return learner_->name(); }
+  void learn(const AppearanceFrame& frame) final {
+    AppearanceFrame relabelled = frame;  // shares every Mat: relabel() must not edit label_cost in place
+    relabel(relabelled);
+    learner_->learn(relabelled);
+  }
+  cv::Mat predict(const AppearanceFrame& frame) override { return learner_->predict(frame); }
+  void reset() override { learner_->reset(); }
+
+ protected:
+  explicit RelabellingLearner(std::unique_ptr<AppearanceLearner> learner) : learner_(std::move(learner)) {}
+  // Sets frame.label_cost to the labels the wrapped learner is to learn.
+  virtual void relabel(AppearanceFrame& frame) const = 0;
+
+ private:
+  std::unique_ptr<AppearanceLearner> learner_;
 };
 
 }  // namespace farsight::appearance

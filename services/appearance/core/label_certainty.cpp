@@ -61,13 +61,11 @@ int dropUncertainObstacleLabels(AppearanceFrame& frame, const LabelCertaintyConf
 }
 
 CertainLabelsLearner::CertainLabelsLearner(std::unique_ptr<AppearanceLearner> learner, const LabelCertaintyConfig& config)
-    : learner_(std::move(learner)), config_(config) {}
+    : RelabellingLearner(std::move(learner)), config_(config) {}
 
-void CertainLabelsLearner::learn(const AppearanceFrame& frame) {
-  AppearanceFrame certain = frame;  // shares every Mat but the labels, which the rule edits
-  if (!frame.label_cost.empty()) certain.label_cost = frame.label_cost.clone();
-  dropUncertainObstacleLabels(certain, config_);
-  learner_->learn(certain);
+void CertainLabelsLearner::relabel(AppearanceFrame& frame) const {
+  if (!frame.label_cost.empty()) frame.label_cost = frame.label_cost.clone();  // the rule edits it in place
+  dropUncertainObstacleLabels(frame, config_);
 }
 
 }  // namespace farsight::appearance

@@ -37,7 +37,6 @@
 // h alone lost on two of five held-out courses (README).
 
 #include <memory>
-#include <string_view>
 
 #include "common/config/config_reader.hpp"
 #include "common/core/result.hpp"
@@ -64,20 +63,15 @@ struct LabelCertaintyConfig {
 // how many. Stateless; thread safe.
 int dropUncertainObstacleLabels(AppearanceFrame& frame, const LabelCertaintyConfig& config);
 
-// The wrapped learner, taught only by certain labels; name, predictions and
-// reset are the wrapped learner's. Not thread safe (as the learners).
-class CertainLabelsLearner final : public AppearanceLearner {
+// The wrapped learner, taught only by certain labels (RelabellingLearner).
+class CertainLabelsLearner final : public RelabellingLearner {
  public:
   CertainLabelsLearner(std::unique_ptr<AppearanceLearner> learner, const LabelCertaintyConfig& config);
-  std::string_view name() const override { return learner_->name(); }
-  void learn(const AppearanceFrame& frame) override;
-  cv::Mat predict(const AppearanceFrame& frame) override { return learner_->predict(frame); }
-  void reset() override { learner_->reset(); }
 
   const LabelCertaintyConfig& config() const { return config_; }
 
  private:
-  std::unique_ptr<AppearanceLearner> learner_;
+  void relabel(AppearanceFrame& frame) const override;
   LabelCertaintyConfig config_;
 };
 

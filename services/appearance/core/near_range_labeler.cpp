@@ -68,12 +68,6 @@ int NearRangeLabeler::apply(AppearanceFrame& frame) const {
 }
 
 StereoLabelsLearner::StereoLabelsLearner(std::unique_ptr<AppearanceLearner> learner, NearRangeLabeler labeler)
-    : learner_(std::move(learner)), labeler_(labeler) {}
-
-void StereoLabelsLearner::learn(const AppearanceFrame& frame) {
-  AppearanceFrame relabelled = frame;  // shares every Mat but the labels
-  labeler_.apply(relabelled);
-  learner_->learn(relabelled);
-}
+    : RelabellingLearner(std::move(learner)), labeler_(labeler) {}
 
 }  // namespace farsight::appearance

@@ -22,7 +22,6 @@
 #include <opencv2/core.hpp>
 
 #include <memory>
-#include <string_view>
 
 #include "common/config/config_reader.hpp"
 #include "common/core/result.hpp"
@@ -78,25 +77,20 @@ class NearRangeLabeler {
 };
 
 // The wrapped learner, taught by the height rule on the frame's own points
-// (label(frame)) instead of the frame's label_cost: N's supervision (N §III:
-// stereo points against the fitted ground plane, out to the stereo range),
-// where the live service's label_cost is the geometry classifier's cells,
-// which end where its grid does (5.5 m by default). Name, predictions and
-// reset are the wrapped learner's. Built by the factory for an N learner
-// whose section says `supervision: stereo` (learner_factory.cpp). Not thread
-// safe (as the learners).
-class StereoLabelsLearner final : public AppearanceLearner {
+// (label(frame)) instead of the frame's label_cost (RelabellingLearner): N's
+// supervision (N §III: stereo points against the fitted ground plane, out to
+// the stereo range), where the live service's label_cost is the geometry
+// classifier's cells, which end where its grid does (5.5 m by default).
+// Built by the factory for an N learner whose section says `supervision:
+// stereo` (learner_factory.cpp).
+class StereoLabelsLearner final : public RelabellingLearner {
  public:
   StereoLabelsLearner(std::unique_ptr<AppearanceLearner> learner, NearRangeLabeler labeler);
-  std::string_view name() const override { return learner_->name(); }
-  void learn(const AppearanceFrame& frame) override;
-  cv::Mat predict(const AppearanceFrame& frame) override { return learner_->predict(frame); }
-  void reset() override { learner_->reset(); }
 
   const NearRangeLabeler& labeler() const { return labeler_; }
 
  private:
-  std::unique_ptr<AppearanceLearner> learner_;
+  void relabel(AppearanceFrame& frame) const override { labeler_.apply(frame); }
   NearRangeLabeler labeler_;
 };
 
