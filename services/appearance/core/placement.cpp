@@ -25,6 +25,7 @@ Status PlacementConfig::validate() const {
   if (!(max_foot_beyond_points_px >= 0.0 && max_foot_beyond_points_px <= 100.0)) {
     return makeError("placement.max_foot_beyond_points_px: must be within [0, 100]");
   }
+  if (foot_margin_px < 0) return makeError("placement.foot_margin_px: must be >= 0");
   if (!(overhead_clearance_m >= 0.0)) return makeError("placement.overhead_clearance_m: must be >= 0");
   if (!(min_depression_deg >= 0.0 && min_depression_deg < 90.0)) {
     return makeError("placement.min_depression_deg: must be within [0, 90)");
@@ -44,6 +45,7 @@ void PlacementConfig::read(const config::ConfigReader& p) {
   p.readInRange("max_face_spread_m", max_face_spread_m, 0.0, 1000.0);
   p.readInRange("face_window_px", face_window_px, 0, 100);
   p.readInRange("max_foot_beyond_points_px", max_foot_beyond_points_px, 0.0, 100.0);
+  p.readInRange("foot_margin_px", foot_margin_px, 0, 100);
   p.readInRange("overhead_clearance_m", overhead_clearance_m, 0.0, 100.0);
   p.readInRange("max_gap_px", max_gap_px, 0, 100);
   p.readChoice("aggregate", aggregate, {{"max", Aggregate::kMax}, {"mean", Aggregate::kMean}});
@@ -209,6 +211,11 @@ cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, co
       if (k == kNoPrediction) continue;
       while (next_group < groups.size() && groups[next_group].last_row > r) ++next_group;
       const bool high = k >= config.high_cost;
+      // Rows just below a group: the verdict there is blurred (foot_margin_px).
+      if (!high && next_group < groups.size() && groups[next_group].first_row < r &&
+          r - groups[next_group].first_row <= config.foot_margin_px) {
+        continue;
+      }
       const HighGroup* group =
           high && next_group < groups.size() && groups[next_group].first_row >= r ? &groups[next_group] : nullptr;
       const bool has_point = has_points && ranged.at<std::uint8_t>(r, c) != 0;

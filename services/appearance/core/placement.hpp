@@ -110,6 +110,14 @@ struct PlacementConfig {
   // two at that range (culdesac, 10 runs: none entered at 0.25 or 0.5 px,
   // walls fully marked at >= 15 m in 8 and 9 runs, 61.0 and 58.6 s).
   double max_foot_beyond_points_px = 0.5;
+  // The learner's verdict blurs across an obstacle's foot: N's windows and
+  // H's bins mix the face with the ground in front of it. So the low pixels
+  // this many rows below a group of high costs are not placed: each says
+  // "ground" where the face may stand (a row is ~0.9 m of ground at 17 m for
+  // the simulator's 320x240 heads), and with the appearance grid's latest-wins
+  // rule it would clear the obstacle that earlier views marked there.
+  // 0: every pixel is placed.
+  int foot_margin_px = 0;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang
   // forest_path's track from 2.2 m up, and their pixels, placed where their
@@ -122,7 +130,7 @@ struct PlacementConfig {
   Status validate() const;  // names the bad field
   // The `placement:` section's keys (max_range_m, cell_size_m, trim_shadows,
   // upright_obstacles, max_point_range_m, obstacle_depth_m, max_face_spread_m,
-  // face_window_px, max_foot_beyond_points_px, overhead_clearance_m, max_gap_px, aggregate: max | mean);
+  // face_window_px, max_foot_beyond_points_px, foot_margin_px, overhead_clearance_m, max_gap_px, aggregate: max | mean);
   // out-of-range values are recorded in the reader.
   void read(const config::ConfigReader& section);
 };

@@ -313,6 +313,32 @@ TEST(Placement, OverheadPixelsAreDropped) {
   EXPECT_NE(config.validate().error().message.find("overhead_clearance_m"), std::string::npos);
 }
 
+TEST(Placement, LowPixelsJustBelowAnObstacleAreNotPlaced) {
+  // Column 40: ground (25) below row 80, a face (255) from row 80 up to row
+  // 60. With foot_margin_px 2 the two ground pixels under the foot (rows 81,
+  // 82) get no position: their verdict is the blurred one at the foot, and
+  // placed they would call the face's own cells ground. Row 83 and below meet
+  // the ground; the face still stands on its foot.
+  const AppearanceFrame f = levelFrame(false);
+  cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
+  for (int r = 60; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = r <= 80 ? 255 : 25;
+  PlacementConfig config;
+  const auto placed_at = [&](int r) { return std::isfinite(placePixels(f, cost, config).at<cv::Vec3f>(r, 40)[2]); };
+  EXPECT_TRUE(placed_at(81)) << "0 (the default) places every pixel";
+  config.foot_margin_px = 2;
+  const cv::Mat placed = placePixels(f, cost, config);
+  EXPECT_FALSE(std::isfinite(placed.at<cv::Vec3f>(81, 40)[2]));
+  EXPECT_FALSE(std::isfinite(placed.at<cv::Vec3f>(82, 40)[2]));
+  EXPECT_NEAR(placed.at<cv::Vec3f>(83, 40)[1], 1.0, 1e-5);
+  EXPECT_NEAR(placed.at<cv::Vec3f>(80, 40)[2], 1.0 * 200.0 / (80.0 - 59.5), 1e-4);
+  EXPECT_NEAR(placed.at<cv::Vec3f>(60, 40)[2], 1.0 * 200.0 / (80.0 - 59.5), 1e-4);
+  // A column without an obstacle keeps all its ground.
+  for (int r = 60; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 41) = 25;
+  EXPECT_TRUE(std::isfinite(placePixels(f, cost, config).at<cv::Vec3f>(81, 41)[2]));
+  config.foot_margin_px = -1;
+  EXPECT_NE(config.validate().error().message.find("foot_margin_px"), std::string::npos);
+}
+
 TEST(Rasterise, GroundProjectedPixelsLandInTheirOdomCells) {
   AppearanceFrame f = levelFrame(false);
   f.T_odom_camera = odomFromOptical(Eigen::Vector3d(10, 5, 1));
