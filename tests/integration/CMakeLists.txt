@@ -56,10 +56,10 @@ farsight_add_test(appearance_process_tests
   TIMEOUT 120)
 add_dependencies(appearance_process_tests farsight-appearance)
 
-# The eval command's output, without DDS (it runs the learners in-process).
+# The eval and predict commands' output, without DDS (they run the learners in-process).
 farsight_add_test(appearance_eval_tests
   SOURCES appearance_eval_test.cpp
-  DEPS farsight::test_support
+  DEPS farsight::test_support opencv_core opencv_imgcodecs
   LABELS integration
   TIMEOUT 120)
 add_dependencies(appearance_eval_tests farsight)

@@ -1,8 +1,11 @@
 // `farsight eval appearance` as a user runs it: its key=value lines on stdout.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 #include <string>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "tests/support/binary_path.hpp"
 #include "tests/support/shell_command.hpp"
@@ -43,6 +46,22 @@ TEST(AppearanceEval, TruthLabelsReplaceTheHeightRulesInsideTheNearRange) {
   EXPECT_GT(supervisionError(height.output), 0.005) << height.output;
   EXPECT_EQ(supervisionError(truth.output), 0.0) << truth.output;
   EXPECT_NE(truth.output.find("learner=n-rbf band=12-40 "), std::string::npos) << truth.output;
+}
+
+// The N learners learn from stereo labels by default (their height rule out
+// to stereo_labels.near_range_m, 12 m); in the eval the depth below
+// --near-range plays stereo, so they learn the eval's own labels to its near
+// range: the same scores as when taught those labels (supervision: cells),
+// and a near range the user sets wins.
+TEST(AppearanceEval, NLearnersLearnStereoLabelsToTheEvalsNearRange) {
+  const test::CommandResult run = runEval(
+      "--sim culdesac --width 160 --height 120 --rate 2 --seconds 2 --near-range 8 --learner n-rbf n-rbf@cells "
+      "n-rbf@own --set n-rbf@cells.supervision=cells --set n-rbf@own.stereo_labels.near_range_m=12");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const double stereo = bandError(run.output, "n-rbf"), cells = bandError(run.output, "n-rbf@cells");
+  ASSERT_GE(stereo, 0.0) << run.output;
+  EXPECT_EQ(stereo, cells) << run.output;
+  EXPECT_NE(bandError(run.output, "n-rbf@own"), stereo) << run.output;
 }
 
 // The shipped N model (make models) is trained under many lights, so its
@@ -131,6 +150,35 @@ TEST(AppearanceEval, TruthLabelsNeedTheSimulator) {
   const test::CommandResult run = runEval("--dataset " + ::testing::TempDir() + " --labels truth --learner n-rbf");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("--labels truth needs --sim"), std::string::npos) << run.output;
+}
+
+// `farsight predict appearance` on ORFD's frames with the default learner:
+// learns over the sequence, writes the last frame's uint8 cost image (0 = no
+// prediction, >= 128 not traversable) and names what it was given wrong.
+TEST(PredictAppearance, LearnsOverAnOrfdSequenceAndWritesTheLastFramesCosts) {
+  const std::filesystem::path seq = std::filesystem::path(test::dataDir()) / "orfd" / "y0613_1242";
+  if (!std::filesystem::is_directory(seq)) GTEST_SKIP() << "no " << seq << " (shared/data absent)";
+  const std::string frame = "1623721492790";
+  const std::string out = ::testing::TempDir() + "/predict_cost.png";
+  const std::string args = " --image " + (seq / "image_data" / (frame + ".png")).string() + " --depth " +
+                           (seq / "dense_depth" / (frame + ".png")).string() + " --near-range 20 --out " + out;
+  const std::string calib = " --calib " + (seq / "calib" / (frame + ".txt")).string();
+  const test::CommandResult run =
+      test::runShellCommand(test::binaryPath("farsight") + " predict appearance" + args + calib + " --sequence " + seq.string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("learner=h+n-cnn frames=6 ground_plane=valid"), std::string::npos) << run.output;
+  const cv::Mat cost = cv::imread(out, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(cost.type(), CV_8UC1);
+  EXPECT_EQ(cost.size(), cv::Size(1280, 720));
+  // Nearly every pixel is judged; the trees that fill most of the far field are not traversable.
+  EXPECT_GT(cv::countNonZero(cost), 0.9 * cost.total());
+  EXPECT_GT(cv::countNonZero(cost >= 128), 0.2 * cost.total());
+  EXPECT_GT(cv::countNonZero((cost > 0) & (cost < 128)), 0.1 * cost.total());
+
+  const test::CommandResult missing =
+      test::runShellCommand(test::binaryPath("farsight") + " predict appearance" + args + " --calib /nonexistent/calib.yaml");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.output.find("/nonexistent/calib.yaml"), std::string::npos) << missing.output;
 }
 
 }  // namespace

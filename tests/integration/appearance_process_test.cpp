@@ -393,8 +393,8 @@ TEST_F(AppearanceProcessTest, NearLabelsPredictTheFarWallAndGround) {
 }
 
 TEST_F(AppearanceProcessTest, MalformedInputIsLoggedAndLaterFramesAreAnswered) {
-  start("");  // the default learner, h+n-rbf: bad input must not reach either member
-  EXPECT_TRUE(logged("appearance learner 'h+n-rbf'", [] {}));
+  start("");  // the default learner, h+n-cnn: bad input must not reach either member
+  EXPECT_TRUE(logged("appearance learner 'h+n-cnn'", [] {}));
   ASSERT_TRUE(answered(1.0));
 
   // A disparity image of half the size: the frame is refused, named in the log.

@@ -8,9 +8,10 @@
 # learner as shipped) and off (`epochs_per_frame: 0`: the defaults alone, N
 # Fig. 8's "default weights, online learning off"), with online learning
 # from the simulator's truth inside the near range instead of the height
-# rule (`NAME/truth-labels`: perfect near-range labels), h+n-rbf (the
-# service's default learner) with the held-out n-rbf, and h+n-cnn with the
-# held-out n-cnn taught by stereo labels (`supervision: stereo`).
+# rule (`NAME/truth-labels`: perfect near-range labels), h+n-cnn (the
+# service's default learner) with the held-out n-cnn, and h+n-rbf (the
+# default until session 20) with the held-out n-rbf taught by the geometry
+# cells (`supervision: cells`).
 # Prints the eval's key=value lines of the 12-40 m band, each prefixed with
 # `held_out=SCENARIO`, and last, per learner, the mean balanced error over
 # the scenarios.
@@ -55,8 +56,8 @@ for s in "${scenarios[@]}"; do
     --set n-rbf.model_path="$model" --set n-cnn.model_path="$model" \
     --set n-rbf@offline.model_path="$model" --set n-cnn@offline.model_path="$model" \
     --set n-rbf@offline.epochs_per_frame=0 --set n-cnn@offline.epochs_per_frame=0 \
-    --set h+n-rbf.n-rbf.model_path="$model" \
-    --set h+n-cnn.n-cnn.model_path="$model" --set h+n-cnn.n-cnn.supervision=stereo
+    --set h+n-rbf.n-rbf.model_path="$model" --set h+n-rbf.n-rbf.supervision=cells \
+    --set h+n-cnn.n-cnn.model_path="$model"
   # The same N learners taught by the truth inside the near range instead of
   # the height rule (`--labels truth`): what the learner does with perfect
   # labels (so none is dropped for its stereo range error either).

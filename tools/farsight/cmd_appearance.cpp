@@ -67,7 +67,49 @@ void addConfigOptions(CLI::App& cmd, ConfigOptions& options) {
                  "--set horizon_prior.enabled=false")->expected(1, -1);
 }
 
-config::ConfigReader loadConfig(const ConfigOptions& options) {
+// What the command's near range means to the N learners, which learn from
+// stereo labels by default (learner_factory.hpp, `supervision:`): here the
+// depth below the near range plays stereo, so their stereo_labels.near_range_m
+// is the command's; with --labels geometry | truth they learn what the
+// command labels instead (supervision: cells). Keys the user set win.
+struct NearRangeSupervision {
+  std::vector<std::string> learners;  // the labels the command builds (NAME, NAME@VARIANT, a+b)
+  double near_range_m = 12.0;
+  bool from_label_cost = false;  // --labels geometry | truth
+};
+
+void applyNearRangeSupervision(YAML::Node& root, const NearRangeSupervision& n) {
+  const auto is_pyramid = [](const std::string& name) { return name == "n-rbf" || name == "n-cnn"; };
+  const auto apply = [&n](YAML::Node section) {
+    if (n.from_label_cost) {
+      if (!section["supervision"]) section["supervision"] = "cells";
+    } else {
+      YAML::Node labels = section["stereo_labels"];
+      if (!labels.IsMap()) labels = YAML::Node(YAML::NodeType::Map);
+      if (!labels["near_range_m"]) labels["near_range_m"] = n.near_range_m;
+      section["stereo_labels"] = labels;
+    }
+  };
+  const auto sectionOf = [](YAML::Node parent, const std::string& key) {
+    YAML::Node child = parent[key];
+    if (!child.IsMap()) child = YAML::Node(YAML::NodeType::Map);
+    parent[key] = child;
+    return child;
+  };
+  for (const std::string& label : n.learners) {
+    const std::string name = label.substr(0, label.find('@'));
+    if (name.find('+') == std::string::npos) {
+      if (is_pyramid(name)) apply(sectionOf(root, label));
+      continue;
+    }
+    std::stringstream members(name);
+    for (std::string member; std::getline(members, member, '+');) {
+      if (is_pyramid(member)) apply(sectionOf(sectionOf(root, label), member));
+    }
+  }
+}
+
+config::ConfigReader loadConfig(const ConfigOptions& options, const NearRangeSupervision& supervision) {
   YAML::Node root(YAML::NodeType::Map);
   try {
     if (!options.path.empty()) root = YAML::LoadFile(options.path);
@@ -91,6 +133,7 @@ config::ConfigReader loadConfig(const ConfigOptions& options) {
     }
     nodes.back()[path.back()] = YAML::Load(item.substr(eq + 1));
   }
+  applyNearRangeSupervision(root, supervision);
   auto reader = config::ConfigReader::fromString(YAML::Dump(root), options.path.empty() ? "--set" : options.path);
   if (!reader) fail(reader.error().message);
   return std::move(*reader);
@@ -589,7 +632,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
-    const config::ConfigReader config = loadConfig(p->config);
+    const config::ConfigReader config = loadConfig(p->config, {{p->learner}, p->near_range_m, false});
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, p->near_range_m);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
     auto learners = makeLearners({p->learner}, config);
@@ -691,7 +734,10 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // The target bands: 20-45 m on ORFD, 12-40 m in the simulator.
     const double target_min = sim ? 12.0 : 20.0, target_max = sim ? 40.0 : 45.0;
 
-    const config::ConfigReader config = loadConfig(a->config);
+    const bool all = a->learners.empty() && !a->compare_h;
+    std::vector<std::string> labels = a->learners;
+    if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
+    const config::ConfigReader config = loadConfig(a->config, {labels, near, a->labels != "height"});
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
     const appearance::PlacementConfig placement = readPlacementConfig(config);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
@@ -700,9 +746,6 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // height rule's labels and the cells' geometric costs (>= 128: not traversable).
     appearance::BandedScore supervision({appearance::RangeBand{0.0, near}});
     appearance::BandedScore cell_supervision({appearance::RangeBand{0.0, near}});
-    const bool all = a->learners.empty() && !a->compare_h;
-    std::vector<std::string> labels = a->learners;
-    if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
     for (auto& [label, learner] : makeLearners(labels, config, all)) {
       LearnerScore& s = scores.emplace_back(label, std::move(learner), appearance::BandedScore(*bands));
       s.from_cells = learnsFromCells(*s.learner) || a->labels == "geometry";

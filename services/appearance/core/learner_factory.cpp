@@ -64,11 +64,13 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
-// Supervision (`supervision:`): `cells`, the frame's label_cost (the geometry
-// classifier's cells in the live service), or `stereo`, the height rule on the
-// frame's points (StereoLabelsLearner; settings in `stereo_labels:`). Either
-// way the N learners learn from certain labels only (label_certainty.hpp),
-// unless the section's label_certainty.disparity_sigma_px is 0.
+// Supervision (`supervision:`): `stereo` (the default, N's own: N §III), the
+// height rule on the frame's points (StereoLabelsLearner; settings in
+// `stereo_labels:`), or `cells`, the frame's label_cost (the geometry
+// classifier's cells in the live service, which end at its grid's 5.5 m).
+// Either way the N learners learn from certain labels only
+// (label_certainty.hpp), unless the section's
+// label_certainty.disparity_sigma_px is 0.
 template <pyramid::PyramidFeatureKind kKind>
 Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section) {
   pyramid::PyramidLearnerConfig c;
@@ -77,7 +79,7 @@ Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReade
   LabelCertaintyConfig certainty;
   certainty.read(section.section("label_certainty"));
   if (Status s = certainty.validate(); !s) return makeError("label_certainty." + s.error().message);
-  bool stereo_supervision = false;
+  bool stereo_supervision = true;
   section.readChoice("supervision", stereo_supervision, {{"cells", false}, {"stereo", true}});
   NearRangeLabelerConfig stereo_labels;
   stereo_labels.read(section.section("stereo_labels"));

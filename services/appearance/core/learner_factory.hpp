@@ -18,8 +18,10 @@
 namespace farsight::appearance {
 
 // The service's default learner (why: README.md, "Default learner"): H's
-// colour-predicted geometry and N's pyramid with RBF features, combined.
-inline constexpr std::string_view kDefaultAppearanceLearner = "h+n-rbf";
+// colour-predicted geometry and N's pyramid with the offline-trained
+// convolutional features (taught by stereo labels, as every N learner by
+// default), combined.
+inline constexpr std::string_view kDefaultAppearanceLearner = "h+n-cnn";
 
 // The single learners makeAppearanceLearner accepts, in report order, and
 // last the default combination (when this build has its members).

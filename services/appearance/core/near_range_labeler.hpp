@@ -81,8 +81,8 @@ class NearRangeLabeler {
 // supervision (N §III: stereo points against the fitted ground plane, out to
 // the stereo range), where the live service's label_cost is the geometry
 // classifier's cells, which end where its grid does (5.5 m by default).
-// Built by the factory for an N learner whose section says `supervision:
-// stereo` (learner_factory.cpp).
+// Built by the factory for every N learner unless its section says
+// `supervision: cells` (learner_factory.cpp).
 class StereoLabelsLearner final : public RelabellingLearner {
  public:
   StereoLabelsLearner(std::unique_ptr<AppearanceLearner> learner, NearRangeLabeler labeler);

@@ -117,7 +117,7 @@ struct PlacementConfig {
   // the simulator's 320x240 heads), and with the appearance grid's latest-wins
   // rule it would clear the obstacle that earlier views marked there.
   // 0: every pixel is placed.
-  int foot_margin_px = 0;
+  int foot_margin_px = 2;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang
   // forest_path's track from 2.2 m up, and their pixels, placed where their

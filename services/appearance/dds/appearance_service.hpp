@@ -8,12 +8,13 @@
 //
 // Config (YAML, every key optional):
 //   heads: [left, right]
-//   learner: h+n-rbf              h | h-direct | j-kmeans | j-mog | n-rbf | n-cnn, or names
+//   learner: h+n-cnn              h | h-direct | j-kmeans | j-mog | n-rbf | n-cnn, or names
 //                                 joined by '+' (CombinedLearner: high where all that predict say so)
 //   <learner name>: {...}         that learner's own keys; a combination's members' keys nest
-//                                 under it: h+n-rbf: {combine: min, h: {...}, n-rbf: {...}};
-//                                 an N learner's `supervision: stereo` teaches it the height rule on
-//                                 the frame's points instead of these cells (near_range_labeler.hpp)
+//                                 under it: h+n-cnn: {combine: min, h: {...}, n-cnn: {...}};
+//                                 the N learners learn the height rule on the frame's points
+//                                 (`supervision: stereo`, `stereo_labels: {near_range_m: 12}`;
+//                                 near_range_labeler.hpp), not these cells, unless `supervision: cells`
 //   near_range_m: 12              stereo labels only this close
 //   placement: {max_range_m: 40, max_point_range_m: 0, obstacle_depth_m: 0, aggregate: max, ...}
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)

@@ -151,10 +151,11 @@ TEST(CertainLabelsLearner, TeachesTheWrappedLearnerTheCertainLabelsOnly) {
 }
 
 TEST(CertainLabelsLearner, TheFactoryWrapsTheNLearnersUnlessSigmaIsZero) {
+  // `supervision: cells`: no StereoLabelsLearner around it (the default; next tests).
   auto config = config::ConfigReader::fromString(
-      "n-rbf: {model_path: none}\n"
-      "n-rbf@plain: {model_path: none, label_certainty: {disparity_sigma_px: 0}}\n"
-      "h+n-rbf: {n-rbf: {model_path: none, label_certainty: {disparity_sigma_px: 0.5}}}\n");
+      "n-rbf: {model_path: none, supervision: cells}\n"
+      "n-rbf@plain: {model_path: none, supervision: cells, label_certainty: {disparity_sigma_px: 0}}\n"
+      "h+n-rbf: {n-rbf: {model_path: none, supervision: cells, label_certainty: {disparity_sigma_px: 0.5}}}\n");
   ASSERT_TRUE(config.ok());
   auto wrapped = makeAppearanceLearner("n-rbf", config->section("n-rbf"));
   ASSERT_TRUE(wrapped.ok()) << wrapped.error().message;
@@ -203,11 +204,11 @@ TEST(StereoLabelsLearner, TeachesTheHeightRuleOfTheFramesPointsInsteadOfItsLabel
   EXPECT_EQ(cv::countNonZero(inner.taught), 0);
 }
 
-TEST(StereoLabelsLearner, TheFactoryWrapsAnNLearnerWhoseSectionAsksForStereoLabels) {
+TEST(StereoLabelsLearner, TheFactoryWrapsEveryNLearnerUnlessItsSectionAsksForTheCells) {
   auto config = config::ConfigReader::fromString(
-      "n-rbf: {model_path: none, supervision: stereo, stereo_labels: {near_range_m: 20}}\n"
-      "n-rbf@cells: {model_path: none}\n"
-      "h+n-rbf: {n-rbf: {model_path: none, supervision: stereo}}\n");
+      "n-rbf: {model_path: none, stereo_labels: {near_range_m: 20}}\n"
+      "n-rbf@cells: {model_path: none, supervision: cells}\n"
+      "h+n-rbf: {n-rbf: {model_path: none}}\n");
   ASSERT_TRUE(config.ok());
   auto stereo = makeAppearanceLearner("n-rbf", config->section("n-rbf"));
   ASSERT_TRUE(stereo.ok()) << stereo.error().message;

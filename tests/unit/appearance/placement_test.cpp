@@ -315,16 +315,17 @@ TEST(Placement, OverheadPixelsAreDropped) {
 
 TEST(Placement, LowPixelsJustBelowAnObstacleAreNotPlaced) {
   // Column 40: ground (25) below row 80, a face (255) from row 80 up to row
-  // 60. With foot_margin_px 2 the two ground pixels under the foot (rows 81,
-  // 82) get no position: their verdict is the blurred one at the foot, and
-  // placed they would call the face's own cells ground. Row 83 and below meet
-  // the ground; the face still stands on its foot.
+  // 60. With foot_margin_px 2 (the default) the two ground pixels under the
+  // foot (rows 81, 82) get no position: their verdict is the blurred one at
+  // the foot, and placed they would call the face's own cells ground. Row 83
+  // and below meet the ground; the face still stands on its foot.
   const AppearanceFrame f = levelFrame(false);
   cv::Mat cost(f.camera.height, f.camera.width, CV_8UC1, cv::Scalar(0));
   for (int r = 60; r < f.camera.height; ++r) cost.at<std::uint8_t>(r, 40) = r <= 80 ? 255 : 25;
   PlacementConfig config;
-  const auto placed_at = [&](int r) { return std::isfinite(placePixels(f, cost, config).at<cv::Vec3f>(r, 40)[2]); };
-  EXPECT_TRUE(placed_at(81)) << "0 (the default) places every pixel";
+  EXPECT_EQ(config.foot_margin_px, 2);
+  config.foot_margin_px = 0;
+  EXPECT_TRUE(std::isfinite(placePixels(f, cost, config).at<cv::Vec3f>(81, 40)[2])) << "0 places every pixel";
   config.foot_margin_px = 2;
   const cv::Mat placed = placePixels(f, cost, config);
   EXPECT_FALSE(std::isfinite(placed.at<cv::Vec3f>(81, 40)[2]));
