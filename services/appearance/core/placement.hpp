@@ -17,6 +17,8 @@
 //      this a bush taller than the camera, seen beyond stereo range, smears
 //      its face from its foot out to max_range_m (in the closed loop: 79 %
 //      of the traversable cells at 25-40 m flagged, culdesac);
+//   3b. the low pixels just below a group are not placed (foot_margin_px):
+//      the learner's verdict blurs at an obstacle's foot;
 //   4. the placed costs are rasterised into cells (common/grid) within
 //      max_range_m (horizontal distance from the camera, in odom), a high
 //      cost also into the cells behind it to obstacle_depth_m (0 by default).
@@ -116,7 +118,8 @@ struct PlacementConfig {
   // "ground" where the face may stand (a row is ~0.9 m of ground at 17 m for
   // the simulator's 320x240 heads), and with the appearance grid's latest-wins
   // rule it would clear the obstacle that earlier views marked there.
-  // 0: every pixel is placed.
+  // culdesac, 10 runs with h+n-cnn: 0 entered at 2, 1 at 0 (README.md, "Low
+  // pixels under a foot"). 0: every pixel is placed.
   int foot_margin_px = 2;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang
