@@ -67,49 +67,37 @@ void addConfigOptions(CLI::App& cmd, ConfigOptions& options) {
                  "--set horizon_prior.enabled=false")->expected(1, -1);
 }
 
-// What the command's near range means to the N learners, which learn from
-// stereo labels by default (learner_factory.hpp, `supervision:`): here the
-// depth below the near range plays stereo, so their stereo_labels.near_range_m
-// is the command's; with --labels geometry | truth they learn what the
-// command labels instead (supervision: cells). Keys the user set win.
-struct NearRangeSupervision {
-  std::vector<std::string> learners;  // the labels the command builds (NAME, NAME@VARIANT, a+b)
-  double near_range_m = 12.0;
-  bool from_label_cost = false;  // --labels geometry | truth
-};
-
-void applyNearRangeSupervision(YAML::Node& root, const NearRangeSupervision& n) {
+// The N learners learn from stereo labels by default (learner_factory.hpp,
+// `supervision:`), out to the command's near range (the depth below it plays
+// stereo here: LearnerContext). With --labels geometry | truth they learn what
+// the command labels instead: `supervision: cells` in their sections, N alone
+// or a member, unless the user set it.
+void teachNLearnersTheCommandsLabels(YAML::Node& root, const std::vector<std::string>& learners) {
   const auto is_pyramid = [](const std::string& name) { return name == "n-rbf" || name == "n-cnn"; };
-  const auto apply = [&n](YAML::Node section) {
-    if (n.from_label_cost) {
-      if (!section["supervision"]) section["supervision"] = "cells";
-    } else {
-      YAML::Node labels = section["stereo_labels"];
-      if (!labels.IsMap()) labels = YAML::Node(YAML::NodeType::Map);
-      if (!labels["near_range_m"]) labels["near_range_m"] = n.near_range_m;
-      section["stereo_labels"] = labels;
-    }
-  };
   const auto sectionOf = [](YAML::Node parent, const std::string& key) {
     YAML::Node child = parent[key];
     if (!child.IsMap()) child = YAML::Node(YAML::NodeType::Map);
     parent[key] = child;
     return child;
   };
-  for (const std::string& label : n.learners) {
+  const auto teach = [](YAML::Node section) {
+    if (!section["supervision"]) section["supervision"] = "cells";
+  };
+  for (const std::string& label : learners) {
     const std::string name = label.substr(0, label.find('@'));
     if (name.find('+') == std::string::npos) {
-      if (is_pyramid(name)) apply(sectionOf(root, label));
+      if (is_pyramid(name)) teach(sectionOf(root, label));
       continue;
     }
     std::stringstream members(name);
     for (std::string member; std::getline(members, member, '+');) {
-      if (is_pyramid(member)) apply(sectionOf(sectionOf(root, label), member));
+      if (is_pyramid(member)) teach(sectionOf(sectionOf(root, label), member));
     }
   }
 }
 
-config::ConfigReader loadConfig(const ConfigOptions& options, const NearRangeSupervision& supervision) {
+// learners_taught_labels: teachNLearnersTheCommandsLabels for these (empty: none).
+config::ConfigReader loadConfig(const ConfigOptions& options, const std::vector<std::string>& learners_taught_labels = {}) {
   YAML::Node root(YAML::NodeType::Map);
   try {
     if (!options.path.empty()) root = YAML::LoadFile(options.path);
@@ -133,7 +121,7 @@ config::ConfigReader loadConfig(const ConfigOptions& options, const NearRangeSup
     }
     nodes.back()[path.back()] = YAML::Load(item.substr(eq + 1));
   }
-  applyNearRangeSupervision(root, supervision);
+  teachNLearnersTheCommandsLabels(root, learners_taught_labels);
   auto reader = config::ConfigReader::fromString(YAML::Dump(root), options.path.empty() ? "--set" : options.path);
   if (!reader) fail(reader.error().message);
   return std::move(*reader);
@@ -147,13 +135,15 @@ struct NamedLearner {
   std::unique_ptr<AppearanceLearner> learner;
 };
 
-// skip_unavailable: a learner that cannot be built (e.g. n-cnn without its
-// model file) is reported and left out instead of stopping the run.
+// near_range_m: the command's (LearnerContext). skip_unavailable: a learner
+// that cannot be built (e.g. n-cnn without its model file) is reported and
+// left out instead of stopping the run.
 std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, const config::ConfigReader& config,
-                                       bool skip_unavailable = false) {
+                                       double near_range_m, bool skip_unavailable = false) {
   std::vector<NamedLearner> learners;
   for (const std::string& label : labels) {
-    auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label));
+    auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label),
+                                                     appearance::LearnerContext{near_range_m});
     if (!learner && skip_unavailable) {
       std::cout << "learner=" << label << " skipped=\"" << learner.error().message << "\"\n";
       continue;
@@ -632,10 +622,10 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   addConfigOptions(*pc, p->config);
   pc->callback([p] {
     if (!(p->near_range_m > 0.0)) fail("--near-range: must be > 0");
-    const config::ConfigReader config = loadConfig(p->config, {{p->learner}, p->near_range_m, false});
+    const config::ConfigReader config = loadConfig(p->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, p->near_range_m);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
-    auto learners = makeLearners({p->learner}, config);
+    auto learners = makeLearners({p->learner}, config, p->near_range_m);
     AppearanceLearner& learner = *learners.front().learner;
     // The H learners learn from the near range's cells (label_cost = their geometric cost).
     std::optional<appearance::NearRangeGeometry> geometry;
@@ -737,7 +727,8 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const bool all = a->learners.empty() && !a->compare_h;
     std::vector<std::string> labels = a->learners;
     if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
-    const config::ConfigReader config = loadConfig(a->config, {labels, near, a->labels != "height"});
+    const config::ConfigReader config =
+        loadConfig(a->config, a->labels != "height" ? labels : std::vector<std::string>{});
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
     const appearance::PlacementConfig placement = readPlacementConfig(config);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
@@ -746,7 +737,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // height rule's labels and the cells' geometric costs (>= 128: not traversable).
     appearance::BandedScore supervision({appearance::RangeBand{0.0, near}});
     appearance::BandedScore cell_supervision({appearance::RangeBand{0.0, near}});
-    for (auto& [label, learner] : makeLearners(labels, config, all)) {
+    for (auto& [label, learner] : makeLearners(labels, config, near, all)) {
       LearnerScore& s = scores.emplace_back(label, std::move(learner), appearance::BandedScore(*bands));
       s.from_cells = learnsFromCells(*s.learner) || a->labels == "geometry";
     }

@@ -23,7 +23,7 @@ void readChroma(const config::ConfigReader& section, ChromaOptions& c) {
   s.read("min_intensity_sum", c.min_intensity_sum);
 }
 
-using Maker = Result<std::unique_ptr<AppearanceLearner>> (*)(const config::ConfigReader&);
+using Maker = Result<std::unique_ptr<AppearanceLearner>> (*)(const config::ConfigReader&, const LearnerContext&);
 
 template <typename Learner>
 Result<std::unique_ptr<AppearanceLearner>> upcast(Result<std::unique_ptr<Learner>> made) {
@@ -31,11 +31,11 @@ Result<std::unique_ptr<AppearanceLearner>> upcast(Result<std::unique_ptr<Learner
   return std::unique_ptr<AppearanceLearner>(std::move(*made));
 }
 
-Result<std::unique_ptr<AppearanceLearner>> makeKMeans(const config::ConfigReader& section) {
+Result<std::unique_ptr<AppearanceLearner>> makeKMeans(const config::ConfigReader& section, const LearnerContext&) {
   return upcast(KMeansLearner::create(readKMeansLearnerConfig(section)));
 }
 
-Result<std::unique_ptr<AppearanceLearner>> makeMog(const config::ConfigReader& section) {
+Result<std::unique_ptr<AppearanceLearner>> makeMog(const config::ConfigReader& section, const LearnerContext&) {
   return upcast(MogLearner::create(readMogLearnerConfig(section)));
 }
 
@@ -51,7 +51,7 @@ HistogramLearnerConfig readHistogramConfig(const config::ConfigReader& s) {
 }
 
 template <HistogramLearner::Mode kMode>
-Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigReader& section) {
+Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigReader& section, const LearnerContext&) {
   const HistogramLearnerConfig c = readHistogramConfig(section);
   std::shared_ptr<const learn::MlpModel> model;
   if (kMode == HistogramLearner::Mode::kPredictedGeometry) {
@@ -66,13 +66,14 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 // The name decides the window features, whatever the section's `features` says.
 // Supervision (`supervision:`): `stereo` (the default, N's own: N §III), the
 // height rule on the frame's points (StereoLabelsLearner; settings in
-// `stereo_labels:`), or `cells`, the frame's label_cost (the geometry
+// `stereo_labels:`, whose near_range_m is the caller's unless it is set), or
+// `cells`, the frame's label_cost (the geometry
 // classifier's cells in the live service, which end at its grid's 5.5 m).
 // Either way the N learners learn from certain labels only
 // (label_certainty.hpp), unless the section's
 // label_certainty.disparity_sigma_px is 0.
 template <pyramid::PyramidFeatureKind kKind>
-Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section) {
+Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section, const LearnerContext& context) {
   pyramid::PyramidLearnerConfig c;
   pyramid::readPyramidLearnerConfig(section, c);
   c.features = kKind;
@@ -82,6 +83,7 @@ Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReade
   bool stereo_supervision = true;
   section.readChoice("supervision", stereo_supervision, {{"cells", false}, {"stereo", true}});
   NearRangeLabelerConfig stereo_labels;
+  stereo_labels.near_range_m = context.near_range_m;
   stereo_labels.read(section.section("stereo_labels"));
   auto labeler = NearRangeLabeler::create(stereo_labels);
   if (!labeler) return makeError("stereo_" + labeler.error().message);
@@ -162,8 +164,8 @@ std::vector<std::string> appearanceLearnerNames() {
   return names;
 }
 
-Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,
-                                                                 const config::ConfigReader& section) {
+Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name, const config::ConfigReader& section,
+                                                                 const LearnerContext& context) {
   if (name.find('+') != std::string_view::npos) {
     // "h+n-rbf": each member from its own sub-section, `combine` the rule.
     CombinedLearner::Rule rule = CombinedLearner::Rule::kMin;
@@ -177,7 +179,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_vie
       for (const auto& m : members) {
         if (m->name() == member) return makeError("appearance learner '" + std::string(name) + "': '" + std::string(member) + "' twice");
       }
-      auto made = makeAppearanceLearner(member, section.section(std::string(member)));
+      auto made = makeAppearanceLearner(member, section.section(std::string(member)), context);
       if (!made) return made.error();
       members.push_back(std::move(*made));
       if (plus == std::string_view::npos) break;
@@ -186,7 +188,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_vie
     return std::unique_ptr<AppearanceLearner>(std::make_unique<CombinedLearner>(std::move(members), rule));
   }
   for (const Entry& e : registry()) {
-    if (e.name == name) return e.make(section);
+    if (e.name == name) return e.make(section, context);
   }
   std::string known;
   for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);

@@ -27,6 +27,14 @@ inline constexpr std::string_view kDefaultAppearanceLearner = "h+n-cnn";
 // last the default combination (when this build has its members).
 std::vector<std::string> appearanceLearnerNames();
 
+// What the caller knows that a learner's section does not say.
+struct LearnerContext {
+  // How far the caller trusts its stereo (or the depth that plays it) for
+  // labels [m]: the N learners' stereo labels end here unless their
+  // section's stereo_labels.near_range_m says otherwise.
+  double near_range_m = 12.0;
+};
+
 // `section` holds the learner's own keys (those of its Config; absent keys
 // keep their defaults), e.g. the `j-kmeans:` mapping of a service file.
 // Names joined by '+' ("h+n-rbf") make a CombinedLearner: each member is
@@ -37,7 +45,8 @@ std::vector<std::string> appearanceLearnerNames();
 // fails validation (named by its key). Type errors and unknown keys are
 // recorded in the reader: call ConfigReader::finish() after building.
 Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name,
-                                                                 const config::ConfigReader& section = {});
+                                                                 const config::ConfigReader& section = {},
+                                                                 const LearnerContext& context = {});
 
 // The config readers behind the factory (defaults overwritten by the keys present).
 KMeansLearnerConfig readKMeansLearnerConfig(const config::ConfigReader& section);

@@ -50,7 +50,8 @@ void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
 
 void AppearanceService::configure(const runtime::ConfigReader& config) {
   config_.read(config);
-  auto learner = makeAppearanceLearner(config_.learner, config.section(config_.learner));
+  // The N learners' stereo labels end where the cells' supervision does, unless their section says otherwise.
+  auto learner = makeAppearanceLearner(config_.learner, config.section(config_.learner), LearnerContext{config_.near_range_m});
   if (!learner) {
     config.fail("learner", learner.error().message);
     return;

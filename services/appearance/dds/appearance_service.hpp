@@ -13,9 +13,10 @@
 //   <learner name>: {...}         that learner's own keys; a combination's members' keys nest
 //                                 under it: h+n-cnn: {combine: min, h: {...}, n-cnn: {...}};
 //                                 the N learners learn the height rule on the frame's points
-//                                 (`supervision: stereo`, `stereo_labels: {near_range_m: 12}`;
-//                                 near_range_labeler.hpp), not these cells, unless `supervision: cells`
-//   near_range_m: 12              stereo labels only this close
+//                                 (`supervision: stereo`; near_range_labeler.hpp), not these cells,
+//                                 unless `supervision: cells`
+//   near_range_m: 12              stereo labels only this close (the cells', and the N learners'
+//                                 unless their stereo_labels.near_range_m says otherwise)
 //   placement: {max_range_m: 40, max_point_range_m: 0, obstacle_depth_m: 0, aggregate: max, ...}
 //                                 (PlacementConfig; aggregate: max | mean of the pixels in a cell)
 //   fusion: {enabled: false, reference_range_m: 10, max_weight: 10, forget_after_s: 60}

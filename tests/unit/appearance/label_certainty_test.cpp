@@ -210,7 +210,8 @@ TEST(StereoLabelsLearner, TheFactoryWrapsEveryNLearnerUnlessItsSectionAsksForThe
       "n-rbf@cells: {model_path: none, supervision: cells}\n"
       "h+n-rbf: {n-rbf: {model_path: none}}\n");
   ASSERT_TRUE(config.ok());
-  auto stereo = makeAppearanceLearner("n-rbf", config->section("n-rbf"));
+  // The section's near range wins over the caller's (LearnerContext).
+  auto stereo = makeAppearanceLearner("n-rbf", config->section("n-rbf"), LearnerContext{15.0});
   ASSERT_TRUE(stereo.ok()) << stereo.error().message;
   const auto* wrapped = dynamic_cast<const StereoLabelsLearner*>(stereo->get());
   ASSERT_NE(wrapped, nullptr);
@@ -219,12 +220,15 @@ TEST(StereoLabelsLearner, TheFactoryWrapsEveryNLearnerUnlessItsSectionAsksForThe
   auto cells = makeAppearanceLearner("n-rbf", config->section("n-rbf@cells"));
   ASSERT_TRUE(cells.ok()) << cells.error().message;
   EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(cells->get()), nullptr);
-  // In a combination only the N member: h learns the cells' features.
-  auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"));
+  // In a combination only the N member: h learns the cells' features. Its
+  // labels end at the caller's near range.
+  auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"), LearnerContext{15.0});
   ASSERT_TRUE(combined.ok()) << combined.error().message;
   const auto& members = dynamic_cast<const CombinedLearner&>(**combined).members();
   EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(members[0].get()), nullptr);
-  EXPECT_NE(dynamic_cast<const StereoLabelsLearner*>(members[1].get()), nullptr);
+  const auto* member = dynamic_cast<const StereoLabelsLearner*>(members[1].get());
+  ASSERT_NE(member, nullptr);
+  EXPECT_EQ(member->labeler().config().near_range_m, 15.0);
   EXPECT_TRUE(config->finish().ok());
 
   // Bad values are named (the reader collects them; finish() reports).
