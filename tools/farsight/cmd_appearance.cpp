@@ -692,8 +692,9 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
   ec->add_option("--dump", a->dump_dir, "write every frame's image, labels, truth and predictions here (created)");
   ec->add_option("--labels", a->labels,
                  "supervision of the learners other than h / h-direct (which always learn from the near range's "
-                 "cells): height (the near-range height rule), geometry (the geometry MLP's cost of each point's "
-                 "cell, as in the live service) or truth (with --sim: the truth itself inside the near range)")
+                 "cells): height (the near-range height rule, as the N learners' stereo labels), geometry (the "
+                 "geometry MLP's cost of each point's cell, the live service's frame labels) or truth (with --sim: "
+                 "the truth itself inside the near range); geometry and truth set the N learners' supervision: cells")
       ->check(CLI::IsMember({"height", "geometry", "truth"}))
       ->capture_default_str();
   ec->add_flag("--compare-h", a->compare_h,

@@ -67,10 +67,9 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 // Supervision (`supervision:`): `stereo` (the default, N's own: N §III), the
 // height rule on the frame's points (StereoLabelsLearner; settings in
 // `stereo_labels:`, whose near_range_m is the caller's unless it is set), or
-// `cells`, the frame's label_cost (the geometry
-// classifier's cells in the live service, which end at its grid's 5.5 m).
-// Either way the N learners learn from certain labels only
-// (label_certainty.hpp), unless the section's
+// `cells`, the frame's label_cost (the geometry classifier's cells in the
+// live service, which end at its grid's 5.5 m). Either way the N learners
+// learn from certain labels only (label_certainty.hpp), unless the section's
 // label_certainty.disparity_sigma_px is 0.
 template <pyramid::PyramidFeatureKind kKind>
 Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReader& section, const LearnerContext& context) {
