@@ -67,37 +67,7 @@ void addConfigOptions(CLI::App& cmd, ConfigOptions& options) {
                  "--set horizon_prior.enabled=false")->expected(1, -1);
 }
 
-// The N learners learn from stereo labels by default (learner_factory.hpp,
-// `supervision:`), out to the command's near range (the depth below it plays
-// stereo here: LearnerContext). With --labels geometry | truth they learn what
-// the command labels instead: `supervision: cells` in their sections, N alone
-// or a member, unless the user set it.
-void teachNLearnersTheCommandsLabels(YAML::Node& root, const std::vector<std::string>& learners) {
-  const auto is_pyramid = [](const std::string& name) { return name == "n-rbf" || name == "n-cnn"; };
-  const auto sectionOf = [](YAML::Node parent, const std::string& key) {
-    YAML::Node child = parent[key];
-    if (!child.IsMap()) child = YAML::Node(YAML::NodeType::Map);
-    parent[key] = child;
-    return child;
-  };
-  const auto teach = [](YAML::Node section) {
-    if (!section["supervision"]) section["supervision"] = "cells";
-  };
-  for (const std::string& label : learners) {
-    const std::string name = label.substr(0, label.find('@'));
-    if (name.find('+') == std::string::npos) {
-      if (is_pyramid(name)) teach(sectionOf(root, label));
-      continue;
-    }
-    std::stringstream members(name);
-    for (std::string member; std::getline(members, member, '+');) {
-      if (is_pyramid(member)) teach(sectionOf(sectionOf(root, label), member));
-    }
-  }
-}
-
-// learners_taught_labels: teachNLearnersTheCommandsLabels for these (empty: none).
-config::ConfigReader loadConfig(const ConfigOptions& options, const std::vector<std::string>& learners_taught_labels = {}) {
+config::ConfigReader loadConfig(const ConfigOptions& options) {
   YAML::Node root(YAML::NodeType::Map);
   try {
     if (!options.path.empty()) root = YAML::LoadFile(options.path);
@@ -121,7 +91,6 @@ config::ConfigReader loadConfig(const ConfigOptions& options, const std::vector<
     }
     nodes.back()[path.back()] = YAML::Load(item.substr(eq + 1));
   }
-  teachNLearnersTheCommandsLabels(root, learners_taught_labels);
   auto reader = config::ConfigReader::fromString(YAML::Dump(root), options.path.empty() ? "--set" : options.path);
   if (!reader) fail(reader.error().message);
   return std::move(*reader);
@@ -135,15 +104,15 @@ struct NamedLearner {
   std::unique_ptr<AppearanceLearner> learner;
 };
 
-// near_range_m: the command's (LearnerContext). skip_unavailable: a learner
-// that cannot be built (e.g. n-cnn without its model file) is reported and
-// left out instead of stopping the run.
+// context: the depth below the command's near range plays stereo, so the N
+// learners' stereo labels end there (or they learn the command's labels:
+// frame_labels). skip_unavailable: a learner that cannot be built (e.g. n-cnn
+// without its model file) is reported and left out instead of stopping the run.
 std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, const config::ConfigReader& config,
-                                       double near_range_m, bool skip_unavailable = false) {
+                                       const appearance::LearnerContext& context, bool skip_unavailable = false) {
   std::vector<NamedLearner> learners;
   for (const std::string& label : labels) {
-    auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label),
-                                                     appearance::LearnerContext{near_range_m});
+    auto learner = appearance::makeAppearanceLearner(label.substr(0, label.find('@')), config.section(label), context);
     if (!learner && skip_unavailable) {
       std::cout << "learner=" << label << " skipped=\"" << learner.error().message << "\"\n";
       continue;
@@ -625,7 +594,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     const config::ConfigReader config = loadConfig(p->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, p->near_range_m);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
-    auto learners = makeLearners({p->learner}, config, p->near_range_m);
+    auto learners = makeLearners({p->learner}, config, appearance::LearnerContext{p->near_range_m});
     AppearanceLearner& learner = *learners.front().learner;
     // The H learners learn from the near range's cells (label_cost = their geometric cost).
     std::optional<appearance::NearRangeGeometry> geometry;
@@ -725,11 +694,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // The target bands: 20-45 m on ORFD, 12-40 m in the simulator.
     const double target_min = sim ? 12.0 : 20.0, target_max = sim ? 40.0 : 45.0;
 
-    const bool all = a->learners.empty() && !a->compare_h;
-    std::vector<std::string> labels = a->learners;
-    if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
-    const config::ConfigReader config =
-        loadConfig(a->config, a->labels != "height" ? labels : std::vector<std::string>{});
+    const config::ConfigReader config = loadConfig(a->config);
     const appearance::NearRangeGeometryConfig geometry_config = readNearGeometryConfig(config, near);
     const appearance::PlacementConfig placement = readPlacementConfig(config);
     const appearance::HorizonPriorConfig horizon_prior = readHorizonPriorConfig(config);
@@ -738,7 +703,12 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     // height rule's labels and the cells' geometric costs (>= 128: not traversable).
     appearance::BandedScore supervision({appearance::RangeBand{0.0, near}});
     appearance::BandedScore cell_supervision({appearance::RangeBand{0.0, near}});
-    for (auto& [label, learner] : makeLearners(labels, config, near, all)) {
+    const bool all = a->learners.empty() && !a->compare_h;
+    std::vector<std::string> labels = a->learners;
+    if (labels.empty()) labels = a->compare_h ? std::vector<std::string>{"h", "h-direct"} : appearance::appearanceLearnerNames();
+    // --labels geometry | truth: the N learners learn the labels this command makes (supervision: cells).
+    const appearance::LearnerContext context{near, a->labels != "height"};
+    for (auto& [label, learner] : makeLearners(labels, config, context, all)) {
       LearnerScore& s = scores.emplace_back(label, std::move(learner), appearance::BandedScore(*bands));
       s.from_cells = learnsFromCells(*s.learner) || a->labels == "geometry";
     }

@@ -64,7 +64,8 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
-// Supervision (`supervision:`): `stereo` (the default, N's own: N §III), the
+// Supervision (`supervision:`): `stereo` (the default unless the caller asks
+// for frame_labels; N's own: N §III), the
 // height rule on the frame's points (StereoLabelsLearner; settings in
 // `stereo_labels:`, whose near_range_m is the caller's unless it is set), or
 // `cells`, the frame's label_cost (the geometry classifier's cells in the
@@ -79,7 +80,7 @@ Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReade
   LabelCertaintyConfig certainty;
   certainty.read(section.section("label_certainty"));
   if (Status s = certainty.validate(); !s) return makeError("label_certainty." + s.error().message);
-  bool stereo_supervision = true;
+  bool stereo_supervision = !context.frame_labels;
   section.readChoice("supervision", stereo_supervision, {{"cells", false}, {"stereo", true}});
   NearRangeLabelerConfig stereo_labels;
   stereo_labels.near_range_m = context.near_range_m;

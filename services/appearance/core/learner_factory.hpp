@@ -33,6 +33,10 @@ struct LearnerContext {
   // labels [m]: the N learners' stereo labels end here unless their
   // section's stereo_labels.near_range_m says otherwise.
   double near_range_m = 12.0;
+  // The N learners learn the frame's own labels (label_cost) unless their
+  // section's `supervision` says otherwise: for a caller whose frames carry
+  // the labels it wants taught (eval --labels geometry | truth).
+  bool frame_labels = false;
 };
 
 // `section` holds the learner's own keys (those of its Config; absent keys

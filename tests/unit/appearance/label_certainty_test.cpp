@@ -220,6 +220,17 @@ TEST(StereoLabelsLearner, TheFactoryWrapsEveryNLearnerUnlessItsSectionAsksForThe
   auto cells = makeAppearanceLearner("n-rbf", config->section("n-rbf@cells"));
   ASSERT_TRUE(cells.ok()) << cells.error().message;
   EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(cells->get()), nullptr);
+  // A caller that asks for its frames' labels (eval --labels geometry) gets
+  // them, unless the section asks for stereo labels.
+  auto plain = config::ConfigReader::fromString("n-rbf: {model_path: none}\nn-rbf@stereo: {model_path: none, supervision: stereo}\n");
+  ASSERT_TRUE(plain.ok());
+  auto framed = makeAppearanceLearner("n-rbf", plain->section("n-rbf"), LearnerContext{12.0, true});
+  ASSERT_TRUE(framed.ok()) << framed.error().message;
+  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(framed->get()), nullptr);
+  auto asked = makeAppearanceLearner("n-rbf", plain->section("n-rbf@stereo"), LearnerContext{12.0, true});
+  ASSERT_TRUE(asked.ok()) << asked.error().message;
+  EXPECT_NE(dynamic_cast<const StereoLabelsLearner*>(asked->get()), nullptr);
+  EXPECT_TRUE(plain->finish().ok());
   // In a combination only the N member: h learns the cells' features. Its
   // labels end at the caller's near range.
   auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"), LearnerContext{15.0});
