@@ -27,6 +27,7 @@
 #include "services/appearance/core/ground_fit.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/horizon_prior.hpp"
+#include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
@@ -127,6 +128,9 @@ std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, c
 // The H learners learn from the near range's cells (features and geometric
 // cost), the others from the near-range height labels unless --labels geometry.
 bool learnsFromCells(const AppearanceLearner& learner) {
+  if (const auto* smoothed = dynamic_cast<const appearance::SuperpixelSmoothedLearner*>(&learner)) {
+    return learnsFromCells(smoothed->wrapped());
+  }
   if (const auto* combined = dynamic_cast<const appearance::CombinedLearner*>(&learner)) {
     return std::any_of(combined->members().begin(), combined->members().end(),
                        [](const auto& m) { return learnsFromCells(*m); });

@@ -2,7 +2,7 @@
 # frames from files, near-range labels and geometry, ground fit, evaluation, placement
 # into the cost grid, the J learners and the learner factory. Pure
 # algorithms: OpenCV, Eigen, yaml-cpp; no DDS header.
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
 
 # The N learner (distance-normalised pyramid) lives in its own library; the
 # factory offers it when it is there.
@@ -28,10 +28,11 @@ farsight_add_library(appearance_core
     near_range_geometry.cpp
     learner_factory.cpp
     combined_learner.cpp
+    superpixel_smoothing.cpp
   PUBLIC_DEPS
     farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS
-    opencv_imgproc opencv_imgcodecs yaml-cpp)
+    opencv_imgproc opencv_imgcodecs opencv_ximgproc yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(TARGET farsight_appearance_pyramid)

@@ -5,6 +5,7 @@
 
 #include "common/learn/model_io.hpp"
 #include "services/appearance/core/combined_learner.hpp"
+#include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/label_certainty.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
@@ -164,8 +165,10 @@ std::vector<std::string> appearanceLearnerNames() {
   return names;
 }
 
-Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name, const config::ConfigReader& section,
-                                                                 const LearnerContext& context) {
+namespace {
+
+Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name, const config::ConfigReader& section,
+                                                          const LearnerContext& context) {
   if (name.find('+') != std::string_view::npos) {
     // "h+n-rbf": each member from its own sub-section, `combine` the rule.
     CombinedLearner::Rule rule = CombinedLearner::Rule::kMin;
@@ -193,6 +196,18 @@ Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_vie
   std::string known;
   for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
   return makeError("appearance learner '" + std::string(name) + "': unknown (known: " + known + ")");
+}
+
+}  // namespace
+
+Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name, const config::ConfigReader& section,
+                                                                 const LearnerContext& context) {
+  SuperpixelSmoothingConfig superpixels;
+  superpixels.read(section.section("superpixels"));
+  if (Status s = superpixels.validate(); !s) return makeError("superpixels." + s.error().message);
+  auto learner = makeUnsmoothed(name, section, context);
+  if (!learner || !superpixels.enabled) return learner;
+  return std::unique_ptr<AppearanceLearner>(std::make_unique<SuperpixelSmoothedLearner>(std::move(*learner), superpixels));
 }
 
 }  // namespace farsight::appearance

@@ -12,6 +12,7 @@ farsight_add_test(appearance_core_test
     cell_fusion_test.cpp
     label_certainty_test.cpp
     horizon_prior_test.cpp
+    superpixel_smoothing_test.cpp
   DEPS farsight::appearance_core opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)
