@@ -128,14 +128,12 @@ std::vector<NamedLearner> makeLearners(const std::vector<std::string>& labels, c
 // The H learners learn from the near range's cells (features and geometric
 // cost), the others from the near-range height labels unless --labels geometry.
 bool learnsFromCells(const AppearanceLearner& learner) {
-  if (const auto* smoothed = dynamic_cast<const appearance::SuperpixelSmoothedLearner*>(&learner)) {
-    return learnsFromCells(smoothed->wrapped());
-  }
-  if (const auto* combined = dynamic_cast<const appearance::CombinedLearner*>(&learner)) {
+  const AppearanceLearner& kind = appearance::unsmoothed(learner);
+  if (const auto* combined = dynamic_cast<const appearance::CombinedLearner*>(&kind)) {
     return std::any_of(combined->members().begin(), combined->members().end(),
                        [](const auto& m) { return learnsFromCells(*m); });
   }
-  return dynamic_cast<const appearance::HistogramLearner*>(&learner) != nullptr;
+  return dynamic_cast<const appearance::HistogramLearner*>(&kind) != nullptr;
 }
 
 // The `near-geometry:` section (NearRangeGeometryConfig: near_range_m,
@@ -724,7 +722,7 @@ void addAppearanceCommands(CLI::App& predict, CLI::App& eval) {
     if (a->compare_h) {
       std::vector<LearnerScore*> h_learners;
       for (LearnerScore& s : scores) {
-        if (dynamic_cast<const appearance::HistogramLearner*>(s.learner.get()) != nullptr) h_learners.push_back(&s);
+        if (dynamic_cast<const appearance::HistogramLearner*>(&appearance::unsmoothed(*s.learner)) != nullptr) h_learners.push_back(&s);
       }
       if (h_learners.empty()) fail("--compare-h: no h learner among --learner");
       comparison.emplace(std::move(h_learners), geometry_config.geometry.above_ground_m, geometry->model());

@@ -79,4 +79,9 @@ cv::Mat SuperpixelSmoothedLearner::predict(const AppearanceFrame& frame) {
   return smoothOverSuperpixels(frame.image_bgr, learner_->predict(frame), config_);
 }
 
+const AppearanceLearner& unsmoothed(const AppearanceLearner& learner) {
+  const auto* smoothed = dynamic_cast<const SuperpixelSmoothedLearner*>(&learner);
+  return smoothed != nullptr ? smoothed->wrapped() : learner;
+}
+
 }  // namespace farsight::appearance

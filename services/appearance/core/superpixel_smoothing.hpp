@@ -26,7 +26,9 @@
 namespace farsight::appearance {
 
 struct SuperpixelSmoothingConfig {
-  bool enabled = false;
+  // The factory's default: on for the learner a caller names, off for a
+  // combination's members (learner_factory.hpp).
+  bool enabled = true;
   // SLIC's region size as a share of the image width, so that one setting
   // means the same at 320x240 and at 1280x720 (0.03: 10 px at 320 wide).
   double size_fraction = 0.03;
@@ -49,8 +51,8 @@ cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, con
 
 // A learner whose predictions are smoothOverSuperpixels of the wrapped
 // learner's over the frame's image; learning and reset are the wrapped
-// learner's. Built by makeAppearanceLearner for a section with
-// `superpixels: {enabled: true}`. Not thread safe (as the learners).
+// learner's. Built by makeAppearanceLearner unless the learner's section
+// says `superpixels: {enabled: false}`. Not thread safe (as the learners).
 class SuperpixelSmoothedLearner final : public AppearanceLearner {
  public:
   SuperpixelSmoothedLearner(std::unique_ptr<AppearanceLearner> learner, const SuperpixelSmoothingConfig& config);
@@ -66,5 +68,10 @@ class SuperpixelSmoothedLearner final : public AppearanceLearner {
   std::unique_ptr<AppearanceLearner> learner_;
   SuperpixelSmoothingConfig config_;
 };
+
+// The learner a SuperpixelSmoothedLearner wraps, else `learner` itself: for
+// callers that ask what kind of learner they hold (an H learner, a
+// combination).
+const AppearanceLearner& unsmoothed(const AppearanceLearner& learner);
 
 }  // namespace farsight::appearance

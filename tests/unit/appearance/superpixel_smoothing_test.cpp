@@ -1,8 +1,8 @@
 // Superpixel smoothing on a 120x90 image of two colours, left half red and
 // right half green (a straight edge at column 60): noisy costs become one cost
 // per superpixel, which never crosses the edge; what is not predicted stays
-// so; bad input comes back unchanged; and the factory wraps a learner for a
-// section that asks for it.
+// so; bad input comes back unchanged; and the factory smooths the learner
+// it is asked for unless its section says not.
 
 #include <cstdint>
 #include <random>
@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config/config_reader.hpp"
+#include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/superpixel_smoothing.hpp"
 
@@ -134,20 +135,33 @@ TEST(SuperpixelSmoothing, ConfigNamesItsBadField) {
   EXPECT_EQ(SuperpixelSmoothingConfig{}.regionSizePx(40), 4);  // never below 4 px
 }
 
-TEST(SuperpixelSmoothing, TheFactoryWrapsALearnerWhoseSectionAsksForIt) {
-  auto yaml = config::ConfigReader::fromString("superpixels: {enabled: true, size_fraction: 0.05}");
-  ASSERT_TRUE(yaml);
-  auto made = makeAppearanceLearner("j-kmeans", *yaml);
-  ASSERT_TRUE(made) << made.error().message;
-  EXPECT_NE(dynamic_cast<SuperpixelSmoothedLearner*>(made->get()), nullptr);
-  EXPECT_EQ((*made)->name(), "j-kmeans");
-  EXPECT_TRUE(yaml->finish());
-
+TEST(SuperpixelSmoothing, TheFactorySmoothsTheNamedLearnerUnlessItsSectionSaysNot) {
   auto plain = makeAppearanceLearner("j-kmeans");
-  ASSERT_TRUE(plain);
-  EXPECT_EQ(dynamic_cast<SuperpixelSmoothedLearner*>(plain->get()), nullptr);
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_NE(dynamic_cast<SuperpixelSmoothedLearner*>(plain->get()), nullptr);
+  EXPECT_EQ((*plain)->name(), "j-kmeans");
 
-  auto bad_yaml = config::ConfigReader::fromString("superpixels: {enabled: true, size_fraction: 2}");
+  auto off_yaml = config::ConfigReader::fromString("superpixels: {enabled: false}");
+  ASSERT_TRUE(off_yaml);
+  auto off = makeAppearanceLearner("j-kmeans", *off_yaml);
+  ASSERT_TRUE(off);
+  EXPECT_EQ(dynamic_cast<SuperpixelSmoothedLearner*>(off->get()), nullptr);
+  EXPECT_TRUE(off_yaml->finish());
+
+  // A combination is smoothed once, as a whole: its members are not, unless their sections say so.
+  auto pair_yaml = config::ConfigReader::fromString("j-mog: {superpixels: {enabled: true, size_fraction: 0.05}}");
+  ASSERT_TRUE(pair_yaml);
+  auto pair = makeAppearanceLearner("j-kmeans+j-mog", *pair_yaml);
+  ASSERT_TRUE(pair) << pair.error().message;
+  const auto* smoothed = dynamic_cast<const SuperpixelSmoothedLearner*>(pair->get());
+  ASSERT_NE(smoothed, nullptr);
+  const auto* combined = dynamic_cast<const CombinedLearner*>(&smoothed->wrapped());
+  ASSERT_NE(combined, nullptr);
+  EXPECT_EQ(dynamic_cast<const SuperpixelSmoothedLearner*>(combined->members()[0].get()), nullptr);
+  EXPECT_NE(dynamic_cast<const SuperpixelSmoothedLearner*>(combined->members()[1].get()), nullptr);
+  EXPECT_TRUE(pair_yaml->finish());
+
+  auto bad_yaml = config::ConfigReader::fromString("superpixels: {size_fraction: 2}");
   ASSERT_TRUE(bad_yaml);
   auto bad = makeAppearanceLearner("j-kmeans", *bad_yaml);
   ASSERT_FALSE(bad);

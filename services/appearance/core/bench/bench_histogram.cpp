@@ -17,7 +17,10 @@
 //                                 unchanged (per-pixel look-up)
 //   h_cycle_ms                    learn() + predict() of the next frame (the
 //                                 MLP on the bins that changed included)
-// and the same for h-direct, the paper's figure beside them.
+// and the same for h-direct, the paper's figure beside them; last
+//   superpixels_ms                smoothOverSuperpixels of one frame's h
+//                                 prediction (superpixel_smoothing.hpp, the
+//                                 last step of every learner the service runs)
 #include <time.h>
 
 #include <algorithm>
@@ -35,6 +38,7 @@
 #include "services/geometry/core/cell_classifier.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
+#include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/appearance/core/pyramid/sim/sim_frames.hpp"
 #include "services/sim/core/scenario.hpp"
 
@@ -204,6 +208,15 @@ int main(int argc, char** argv) {
               << key << "_populated_bins=" << h.populatedBins() << "\n";
     if (mode == HistogramLearner::Mode::kPredictedGeometry) {
       std::cout << "h_update_target_met=" << (median(update) >= 2e7 ? "true" : "false") << "\n";
+      std::vector<cv::Mat> costs;
+      for (const AppearanceFrame& f : seq) costs.push_back(h.predict(f));
+      std::vector<double> smoothing;
+      for (int r = 0; r < repeats; ++r) {
+        const double t0 = threadCpuS();
+        for (std::size_t i = 0; i < seq.size(); ++i) (void)smoothOverSuperpixels(seq[i].image_bgr, costs[i], SuperpixelSmoothingConfig{});
+        smoothing.push_back(1e3 * (threadCpuS() - t0) / static_cast<double>(seq.size()));
+      }
+      std::cout << "superpixels_ms=" << median(smoothing) << "\n";
     }
   }
   return 0;
