@@ -29,7 +29,8 @@ int SuperpixelSmoothingConfig::regionSizePx(int image_width) const {
 
 cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, const SuperpixelSmoothingConfig& config) {
   if (image_bgr.empty() || image_bgr.type() != CV_8UC3 || cost.type() != CV_8UC1 || cost.size() != image_bgr.size()) return cost;
-  if (cv::countNonZero(cost) == 0) return cost;
+  // OpenCV's SLIC crashes on an image one pixel high or wide.
+  if (image_bgr.rows < 2 || image_bgr.cols < 2 || cv::countNonZero(cost) == 0) return cost;
 
   // SLIC in CIE Lab, as Achanta et al.: its distance is perceptual there.
   cv::Mat lab;

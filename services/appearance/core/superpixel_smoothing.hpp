@@ -45,8 +45,8 @@ struct SuperpixelSmoothingConfig {
 };
 
 // `cost` (CV_8U, image_bgr's size) averaged over image_bgr's superpixels, as
-// above; a cost of another size or type, an empty image or a cost with no
-// prediction comes back unchanged. Deterministic (SLIC seeds on a grid).
+// above; a cost of another size or type, an empty image, one a pixel high
+// or wide, or a cost with no prediction comes back unchanged. Deterministic (SLIC seeds on a grid).
 cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, const SuperpixelSmoothingConfig& config);
 
 // A learner whose predictions are smoothOverSuperpixels of the wrapped

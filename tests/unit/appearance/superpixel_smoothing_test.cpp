@@ -93,6 +93,12 @@ TEST(SuperpixelSmoothing, CostsOfAnotherSizeOrTypeOrAnEmptyImageComeBackUnchange
   cv::Mat grey;
   cv::extractChannel(twoColourImage(), grey, 0);
   EXPECT_EQ(cv::countNonZero(smoothOverSuperpixels(grey, costs, enabled()) != costs), 0);
+  // One row or one column (where OpenCV's SLIC would crash); one pixel.
+  for (const cv::Size size : {cv::Size(kWidth, 1), cv::Size(1, kHeight), cv::Size(1, 1)}) {
+    const cv::Mat line_image = twoColourImage()(cv::Rect(cv::Point(0, 0), size)).clone();
+    const cv::Mat line_cost = costs(cv::Rect(cv::Point(0, 0), size)).clone();
+    EXPECT_EQ(cv::countNonZero(smoothOverSuperpixels(line_image, line_cost, enabled()) != line_cost), 0) << size;
+  }
 }
 
 // Predicts the noisy costs; counts what it is asked.
