@@ -110,10 +110,7 @@ std::string placedLines(const std::string& output) {
 // those pixels (coverage up, obstacle error down), and the cells placed
 // into the map are the same with and without it.
 TEST(AppearanceEval, TheHorizonPriorJudgesTheImageAboveTheHorizonAndLeavesTheMapAlone) {
-  // The prior alone: superpixel smoothing, which also fills unjudged pixels, off.
-  const std::string args =
-      "--sim forest_path --width 160 --height 120 --rate 2 --seconds 3 --learner h n-rbf"
-      " --set h.superpixels.enabled=false --set n-rbf.superpixels.enabled=false";
+  const std::string args = "--sim forest_path --width 160 --height 120 --rate 2 --seconds 3 --learner h n-rbf";
   const test::CommandResult with = runEval(args);
   ASSERT_EQ(with.exit_code, 0) << with.output;
   const test::CommandResult without = runEval(args + " --set horizon_prior.enabled=false");

@@ -167,9 +167,6 @@ std::vector<std::string> appearanceLearnerNames() {
 
 namespace {
 
-Result<std::unique_ptr<AppearanceLearner>> makeLearner(std::string_view name, const config::ConfigReader& section,
-                                                       const LearnerContext& context, bool smoothed_by_default);
-
 Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name, const config::ConfigReader& section,
                                                           const LearnerContext& context) {
   if (name.find('+') != std::string_view::npos) {
@@ -185,7 +182,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name,
       for (const auto& m : members) {
         if (m->name() == member) return makeError("appearance learner '" + std::string(name) + "': '" + std::string(member) + "' twice");
       }
-      auto made = makeLearner(member, section.section(std::string(member)), context, /*smoothed_by_default=*/false);
+      auto made = makeAppearanceLearner(member, section.section(std::string(member)), context);
       if (!made) return made.error();
       members.push_back(std::move(*made));
       if (plus == std::string_view::npos) break;
@@ -201,25 +198,16 @@ Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name,
   return makeError("appearance learner '" + std::string(name) + "': unknown (known: " + known + ")");
 }
 
-// The learner the caller names is smoothed over superpixels unless its
-// section says `superpixels: {enabled: false}`; a combination's members are
-// not unless theirs say so (the combination's costs are smoothed once).
-Result<std::unique_ptr<AppearanceLearner>> makeLearner(std::string_view name, const config::ConfigReader& section,
-                                                       const LearnerContext& context, bool smoothed_by_default) {
+}  // namespace
+
+Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name, const config::ConfigReader& section,
+                                                                 const LearnerContext& context) {
   SuperpixelSmoothingConfig superpixels;
-  superpixels.enabled = smoothed_by_default;
   superpixels.read(section.section("superpixels"));
   if (Status s = superpixels.validate(); !s) return makeError("superpixels." + s.error().message);
   auto learner = makeUnsmoothed(name, section, context);
   if (!learner || !superpixels.enabled) return learner;
   return std::unique_ptr<AppearanceLearner>(std::make_unique<SuperpixelSmoothedLearner>(std::move(*learner), superpixels));
-}
-
-}  // namespace
-
-Result<std::unique_ptr<AppearanceLearner>> makeAppearanceLearner(std::string_view name, const config::ConfigReader& section,
-                                                                 const LearnerContext& context) {
-  return makeLearner(name, section, context, /*smoothed_by_default=*/true);
 }
 
 }  // namespace farsight::appearance

@@ -43,10 +43,10 @@ struct LearnerContext {
 // keep their defaults), e.g. the `j-kmeans:` mapping of a service file.
 // Names joined by '+' ("h+n-rbf") make a CombinedLearner: each member is
 // built from the sub-section of its name (`h+n-rbf: {combine: min, h: {...},
-// n-rbf: {...}}`), `combine` is min (default) or mean. The learner is
-// smoothed over superpixels (`superpixels:`, superpixel_smoothing.hpp)
-// unless its section says `superpixels: {enabled: false}`; a combination's
-// members are not, unless their sections say so.
+// n-rbf: {...}}`), `combine` is min (default) or mean. A section with
+// `superpixels: {enabled: true}` smooths that learner's costs over the
+// image's superpixels (superpixel_smoothing.hpp; a combination's section
+// smooths the combined costs, a member's that member's).
 // Errors: an unknown name (the message lists the known ones), a member named
 // twice or empty, or a value that
 // fails validation (named by its key). Type errors and unknown keys are

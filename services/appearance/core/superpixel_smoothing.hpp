@@ -26,9 +26,9 @@
 namespace farsight::appearance {
 
 struct SuperpixelSmoothingConfig {
-  // The factory's default: on for the learner a caller names, off for a
-  // combination's members (learner_factory.hpp).
-  bool enabled = true;
+  // Off by default: the closed loop drives slower with it (README.md,
+  // "Superpixels"), though the pixels' error is lower.
+  bool enabled = false;
   // SLIC's region size as a share of the image width, so that one setting
   // means the same at 320x240 and at 1280x720 (0.03: 10 px at 320 wide).
   double size_fraction = 0.03;
@@ -51,8 +51,8 @@ cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, con
 
 // A learner whose predictions are smoothOverSuperpixels of the wrapped
 // learner's over the frame's image; learning and reset are the wrapped
-// learner's. Built by makeAppearanceLearner unless the learner's section
-// says `superpixels: {enabled: false}`. Not thread safe (as the learners).
+// learner's. Built by makeAppearanceLearner for a section with
+// `superpixels: {enabled: true}`. Not thread safe (as the learners).
 class SuperpixelSmoothedLearner final : public AppearanceLearner {
  public:
   SuperpixelSmoothedLearner(std::unique_ptr<AppearanceLearner> learner, const SuperpixelSmoothingConfig& config);

@@ -14,10 +14,9 @@
 //                                 under it: h+n-cnn: {combine: min, h: {...}, n-cnn: {...}};
 //                                 the N learners learn the height rule on the frame's points
 //                                 (`supervision: stereo`; near_range_labeler.hpp), not these cells,
-//                                 unless `supervision: cells`; the learner's costs are averaged over
-//                                 the image's superpixels (superpixels: {enabled: true, size_fraction:
-//                                 0.03, ruler: 10, iterations: 4}; superpixel_smoothing.hpp), a
-//                                 combination's once, not its members'
+//                                 unless `supervision: cells`; superpixels: {enabled: true} averages
+//                                 the learner's costs over the image's superpixels (off by default;
+//                                 size_fraction: 0.03, ruler: 10, iterations: 4; superpixel_smoothing.hpp)
 //   near_range_m: 12              stereo labels only this close (the cells', and the N learners'
 //                                 unless their stereo_labels.near_range_m says otherwise)
 //   placement: {max_range_m: 40, max_point_range_m: 0, obstacle_depth_m: 0, aggregate: max, ...}

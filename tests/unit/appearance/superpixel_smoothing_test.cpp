@@ -1,8 +1,8 @@
 // Superpixel smoothing on a 120x90 image of two colours, left half red and
 // right half green (a straight edge at column 60): noisy costs become one cost
 // per superpixel, which never crosses the edge; what is not predicted stays
-// so; bad input comes back unchanged; and the factory smooths the learner
-// it is asked for unless its section says not.
+// so; bad input comes back unchanged; and the factory wraps a learner whose
+// section asks for it.
 
 #include <cstdint>
 #include <random>
@@ -141,28 +141,29 @@ TEST(SuperpixelSmoothing, ConfigNamesItsBadField) {
   EXPECT_EQ(SuperpixelSmoothingConfig{}.regionSizePx(40), 4);  // never below 4 px
 }
 
-TEST(SuperpixelSmoothing, TheFactorySmoothsTheNamedLearnerUnlessItsSectionSaysNot) {
+TEST(SuperpixelSmoothing, TheFactoryWrapsALearnerWhoseSectionAsksForIt) {
   auto plain = makeAppearanceLearner("j-kmeans");
   ASSERT_TRUE(plain) << plain.error().message;
-  EXPECT_NE(dynamic_cast<SuperpixelSmoothedLearner*>(plain->get()), nullptr);
-  EXPECT_EQ((*plain)->name(), "j-kmeans");
+  EXPECT_EQ(dynamic_cast<SuperpixelSmoothedLearner*>(plain->get()), nullptr);  // off by default
 
-  auto off_yaml = config::ConfigReader::fromString("superpixels: {enabled: false}");
-  ASSERT_TRUE(off_yaml);
-  auto off = makeAppearanceLearner("j-kmeans", *off_yaml);
-  ASSERT_TRUE(off);
-  EXPECT_EQ(dynamic_cast<SuperpixelSmoothedLearner*>(off->get()), nullptr);
-  EXPECT_TRUE(off_yaml->finish());
+  auto on_yaml = config::ConfigReader::fromString("superpixels: {enabled: true, size_fraction: 0.05}");
+  ASSERT_TRUE(on_yaml);
+  auto on = makeAppearanceLearner("j-kmeans", *on_yaml);
+  ASSERT_TRUE(on) << on.error().message;
+  EXPECT_NE(dynamic_cast<SuperpixelSmoothedLearner*>(on->get()), nullptr);
+  EXPECT_EQ((*on)->name(), "j-kmeans");
+  EXPECT_EQ(&unsmoothed(**on), &dynamic_cast<SuperpixelSmoothedLearner&>(**on).wrapped());
+  EXPECT_EQ(&unsmoothed(**plain), plain->get());
+  EXPECT_TRUE(on_yaml->finish());
 
-  // A combination is smoothed once, as a whole: its members are not, unless their sections say so.
-  auto pair_yaml = config::ConfigReader::fromString("j-mog: {superpixels: {enabled: true, size_fraction: 0.05}}");
+  // A combination's section smooths the combined costs; a member's, that member's.
+  auto pair_yaml = config::ConfigReader::fromString("superpixels: {enabled: true}\nj-mog: {superpixels: {enabled: true}}");
   ASSERT_TRUE(pair_yaml);
   auto pair = makeAppearanceLearner("j-kmeans+j-mog", *pair_yaml);
   ASSERT_TRUE(pair) << pair.error().message;
-  const auto* smoothed = dynamic_cast<const SuperpixelSmoothedLearner*>(pair->get());
-  ASSERT_NE(smoothed, nullptr);
-  const auto* combined = dynamic_cast<const CombinedLearner*>(&smoothed->wrapped());
+  const auto* combined = dynamic_cast<const CombinedLearner*>(&unsmoothed(**pair));
   ASSERT_NE(combined, nullptr);
+  EXPECT_NE(dynamic_cast<const SuperpixelSmoothedLearner*>(pair->get()), nullptr);
   EXPECT_EQ(dynamic_cast<const SuperpixelSmoothedLearner*>(combined->members()[0].get()), nullptr);
   EXPECT_NE(dynamic_cast<const SuperpixelSmoothedLearner*>(combined->members()[1].get()), nullptr);
   EXPECT_TRUE(pair_yaml->finish());

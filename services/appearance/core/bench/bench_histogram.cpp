@@ -19,8 +19,8 @@
 //                                 MLP on the bins that changed included)
 // and the same for h-direct, the paper's figure beside them; last
 //   superpixels_ms                smoothOverSuperpixels of one frame's h
-//                                 prediction (superpixel_smoothing.hpp, the
-//                                 last step of every learner the service runs)
+//                                 prediction (superpixel_smoothing.hpp, a
+//                                 learner's last step with superpixels: on)
 #include <time.h>
 
 #include <algorithm>
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
       std::vector<double> smoothing;
       for (int r = 0; r < repeats; ++r) {
         const double t0 = threadCpuS();
-        for (std::size_t i = 0; i < seq.size(); ++i) (void)smoothOverSuperpixels(seq[i].image_bgr, costs[i], SuperpixelSmoothingConfig{});
+        for (std::size_t i = 0; i < seq.size(); ++i) (void)smoothOverSuperpixels(seq[i].image_bgr, costs[i], SuperpixelSmoothingConfig{true});
         smoothing.push_back(1e3 * (threadCpuS() - t0) / static_cast<double>(seq.size()));
       }
       std::cout << "superpixels_ms=" << median(smoothing) << "\n";
