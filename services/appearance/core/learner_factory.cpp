@@ -5,9 +5,9 @@
 
 #include "common/learn/model_io.hpp"
 #include "services/appearance/core/combined_learner.hpp"
-#include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/label_certainty.hpp"
+#include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 
 #ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
