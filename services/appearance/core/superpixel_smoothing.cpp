@@ -21,7 +21,6 @@ void SuperpixelSmoothingConfig::read(const config::ConfigReader& section) {
   section.read("size_fraction", size_fraction);
   section.read("ruler", ruler);
   section.read("iterations", iterations);
-  section.readChoice("statistic", statistic, {{"mean", Statistic::kMean}, {"median", Statistic::kMedian}});
 }
 
 int SuperpixelSmoothingConfig::regionSizePx(int image_width) const {
@@ -44,37 +43,14 @@ cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, con
   slic->getLabels(labels);
   const int regions = slic->getNumberOfSuperpixels();
 
-  // Per region: the histogram of its predicted pixels' costs, then its one
-  // cost (0 = no predicted pixel: the region stays unpredicted).
-  const auto n = static_cast<std::size_t>(regions);
-  std::vector<std::uint32_t> histogram(n * 256, 0), count(n, 0);
+  std::vector<std::uint32_t> sum(static_cast<std::size_t>(regions), 0), count(static_cast<std::size_t>(regions), 0);
   for (int r = 0; r < cost.rows; ++r) {
     const auto* k = cost.ptr<std::uint8_t>(r);
     const auto* l = labels.ptr<int>(r);
     for (int c = 0; c < cost.cols; ++c) {
       if (k[c] == kNoPrediction || l[c] < 0 || l[c] >= regions) continue;
-      ++histogram[static_cast<std::size_t>(l[c]) * 256 + k[c]];
+      sum[static_cast<std::size_t>(l[c])] += k[c];
       ++count[static_cast<std::size_t>(l[c])];
-    }
-  }
-  std::vector<std::uint8_t> region_cost(n, kNoPrediction);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (count[i] == 0) continue;
-    const std::uint32_t* h = &histogram[i * 256];
-    if (config.statistic == SuperpixelSmoothingConfig::Statistic::kMedian) {
-      // The lower median: a region whose pixels are split evenly keeps the lower verdict.
-      std::uint32_t seen = 0;
-      int k = 1;
-      for (; k < 256; ++k) {
-        seen += h[k];
-        if (2 * seen >= count[i]) break;
-      }
-      region_cost[i] = static_cast<std::uint8_t>(std::min(k, 255));
-    } else {
-      std::uint64_t sum = 0;
-      for (int k = 1; k < 256; ++k) sum += static_cast<std::uint64_t>(k) * h[k];
-      // Rounded mean, never 0 (0 is "no prediction").
-      region_cost[i] = static_cast<std::uint8_t>(std::max<std::uint64_t>(1, (sum + count[i] / 2) / count[i]));
     }
   }
   cv::Mat out(cost.size(), CV_8UC1, cv::Scalar(kNoPrediction));
@@ -82,7 +58,16 @@ cv::Mat smoothOverSuperpixels(const cv::Mat& image_bgr, const cv::Mat& cost, con
     auto* o = out.ptr<std::uint8_t>(r);
     const auto* l = labels.ptr<int>(r);
     const auto* k = cost.ptr<std::uint8_t>(r);
-    for (int c = 0; c < out.cols; ++c) o[c] = (l[c] < 0 || l[c] >= regions) ? k[c] : region_cost[static_cast<std::size_t>(l[c])];
+    for (int c = 0; c < out.cols; ++c) {
+      if (l[c] < 0 || l[c] >= regions) {
+        o[c] = k[c];
+        continue;
+      }
+      const auto i = static_cast<std::size_t>(l[c]);
+      if (count[i] == 0) continue;
+      // Rounded mean, never 0 (0 is "no prediction").
+      o[c] = static_cast<std::uint8_t>(std::max<std::uint32_t>(1, (sum[i] + count[i] / 2) / count[i]));
+    }
   }
   return out;
 }

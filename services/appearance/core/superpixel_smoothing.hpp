@@ -36,15 +36,9 @@ struct SuperpixelSmoothingConfig {
   // them follow colour.
   double ruler = 10.0;
   int iterations = 4;
-  // A region's one cost: the mean of its predicted pixels' costs, or their
-  // median, which keeps the learners' own cost levels (a region split
-  // between "ground" and "obstacle" takes one of them, not a cost between).
-  enum class Statistic { kMean, kMedian };
-  Statistic statistic = Statistic::kMean;
 
   Status validate() const;  // names the bad field
-  // Keys enabled, size_fraction, ruler, iterations, statistic (mean | median);
-  // type errors are recorded in the reader.
+  // Keys enabled, size_fraction, ruler, iterations; type errors are recorded in the reader.
   void read(const config::ConfigReader& section);
   // SLIC's region size [px] for an image this wide (at least 4).
   int regionSizePx(int image_width) const;

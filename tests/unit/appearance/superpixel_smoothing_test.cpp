@@ -76,37 +76,6 @@ TEST(SuperpixelSmoothing, PixelsOfARegionWithoutPredictionsStayUnpredicted) {
   EXPECT_EQ(cv::countNonZero(smoothOverSuperpixels(twoColourImage(), nothing, enabled())), 0);
 }
 
-TEST(SuperpixelSmoothing, TheMedianKeepsTheLearnersCostLevelsWhereTheMeanBlendsThem) {
-  // Left half: four pixels in five say 40 (ground), one says 220 (obstacle); right half 200.
-  cv::Mat cost(kHeight, kWidth, CV_8UC1, cv::Scalar(200));
-  for (int r = 0; r < kHeight; ++r) {
-    for (int c = 0; c < kEdge; ++c) cost.at<std::uint8_t>(r, c) = (r * kWidth + c) % 5 < 4 ? 40 : 220;
-  }
-  SuperpixelSmoothingConfig median = enabled();
-  median.statistic = SuperpixelSmoothingConfig::Statistic::kMedian;
-  const cv::Mat by_median = smoothOverSuperpixels(twoColourImage(), cost, median);
-  const cv::Mat by_mean = smoothOverSuperpixels(twoColourImage(), cost, enabled());
-  for (int r = 0; r < kHeight; ++r) {
-    for (int c = 0; c < kWidth; ++c) {
-      if (c < kEdge) {
-        EXPECT_EQ(by_median.at<std::uint8_t>(r, c), 40) << "(" << r << ", " << c << ")";
-        EXPECT_NEAR(by_mean.at<std::uint8_t>(r, c), 76, 16) << "(" << r << ", " << c << ")";  // 0.8 * 40 + 0.2 * 220
-      } else {
-        EXPECT_EQ(by_median.at<std::uint8_t>(r, c), 200) << "(" << r << ", " << c << ")";
-      }
-    }
-  }
-  auto yaml = config::ConfigReader::fromString("statistic: median");
-  ASSERT_TRUE(yaml);
-  SuperpixelSmoothingConfig read;
-  read.read(*yaml);
-  EXPECT_EQ(read.statistic, SuperpixelSmoothingConfig::Statistic::kMedian);
-  auto bad = config::ConfigReader::fromString("statistic: mode");
-  ASSERT_TRUE(bad);
-  read.read(*bad);
-  EXPECT_NE(bad->finish().error().message.find("statistic"), std::string::npos);
-}
-
 TEST(SuperpixelSmoothing, IsDeterministic) {
   const cv::Mat a = smoothOverSuperpixels(twoColourImage(), noisyCosts(), enabled());
   const cv::Mat b = smoothOverSuperpixels(twoColourImage(), noisyCosts(), enabled());
