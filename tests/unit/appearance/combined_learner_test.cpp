@@ -5,7 +5,6 @@
 
 #include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/learner_factory.hpp"
-#include "services/appearance/core/superpixel_smoothing.hpp"
 
 namespace farsight::appearance {
 namespace {
@@ -56,7 +55,7 @@ TEST(CombinedLearner, TheFactoryBuildsMembersFromTheirOwnSections) {
   ASSERT_TRUE(config.ok());
   auto made = makeAppearanceLearner("j-kmeans+j-mog", config->section("j-kmeans+j-mog"));
   ASSERT_TRUE(made.ok()) << made.error().message;
-  const auto* combined = dynamic_cast<const CombinedLearner*>(&unsmoothed(**made));
+  const auto* combined = dynamic_cast<const CombinedLearner*>(made->get());
   ASSERT_NE(combined, nullptr);
   EXPECT_EQ(combined->name(), "j-kmeans+j-mog");
   EXPECT_EQ(combined->rule(), CombinedLearner::Rule::kMean);

@@ -16,7 +16,6 @@
 #include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/learner_factory.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
-#include "services/appearance/core/superpixel_smoothing.hpp"
 
 namespace farsight::appearance {
 namespace {
@@ -160,17 +159,17 @@ TEST(CertainLabelsLearner, TheFactoryWrapsTheNLearnersUnlessSigmaIsZero) {
   ASSERT_TRUE(config.ok());
   auto wrapped = makeAppearanceLearner("n-rbf", config->section("n-rbf"));
   ASSERT_TRUE(wrapped.ok()) << wrapped.error().message;
-  const auto* certain = dynamic_cast<const CertainLabelsLearner*>(&unsmoothed(**wrapped));
+  const auto* certain = dynamic_cast<const CertainLabelsLearner*>(wrapped->get());
   ASSERT_NE(certain, nullptr);
   EXPECT_EQ(certain->name(), "n-rbf");
   EXPECT_EQ(certain->config().disparity_sigma_px, LabelCertaintyConfig{}.disparity_sigma_px);
   auto plain = makeAppearanceLearner("n-rbf", config->section("n-rbf@plain"));
   ASSERT_TRUE(plain.ok()) << plain.error().message;
-  EXPECT_EQ(dynamic_cast<const CertainLabelsLearner*>(&unsmoothed(**plain)), nullptr);
+  EXPECT_EQ(dynamic_cast<const CertainLabelsLearner*>(plain->get()), nullptr);
   // In a combination only the N member gets the rule: h learns every cell.
   auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"));
   ASSERT_TRUE(combined.ok()) << combined.error().message;
-  const auto& members = dynamic_cast<const CombinedLearner&>(unsmoothed(**combined)).members();
+  const auto& members = dynamic_cast<const CombinedLearner&>(**combined).members();
   ASSERT_EQ(members.size(), 2u);
   EXPECT_EQ(dynamic_cast<const CertainLabelsLearner*>(members[0].get()), nullptr);
   const auto* member = dynamic_cast<const CertainLabelsLearner*>(members[1].get());
@@ -214,29 +213,29 @@ TEST(StereoLabelsLearner, TheFactoryWrapsEveryNLearnerUnlessItsSectionAsksForThe
   // The section's near range wins over the caller's (LearnerContext).
   auto stereo = makeAppearanceLearner("n-rbf", config->section("n-rbf"), LearnerContext{15.0});
   ASSERT_TRUE(stereo.ok()) << stereo.error().message;
-  const auto* wrapped = dynamic_cast<const StereoLabelsLearner*>(&unsmoothed(**stereo));
+  const auto* wrapped = dynamic_cast<const StereoLabelsLearner*>(stereo->get());
   ASSERT_NE(wrapped, nullptr);
   EXPECT_EQ(wrapped->name(), "n-rbf");
   EXPECT_EQ(wrapped->labeler().config().near_range_m, 20.0);
   auto cells = makeAppearanceLearner("n-rbf", config->section("n-rbf@cells"));
   ASSERT_TRUE(cells.ok()) << cells.error().message;
-  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(&unsmoothed(**cells)), nullptr);
+  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(cells->get()), nullptr);
   // A caller that asks for its frames' labels (eval --labels geometry) gets
   // them, unless the section asks for stereo labels.
   auto plain = config::ConfigReader::fromString("n-rbf: {model_path: none}\nn-rbf@stereo: {model_path: none, supervision: stereo}\n");
   ASSERT_TRUE(plain.ok());
   auto framed = makeAppearanceLearner("n-rbf", plain->section("n-rbf"), LearnerContext{12.0, true});
   ASSERT_TRUE(framed.ok()) << framed.error().message;
-  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(&unsmoothed(**framed)), nullptr);
+  EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(framed->get()), nullptr);
   auto asked = makeAppearanceLearner("n-rbf", plain->section("n-rbf@stereo"), LearnerContext{12.0, true});
   ASSERT_TRUE(asked.ok()) << asked.error().message;
-  EXPECT_NE(dynamic_cast<const StereoLabelsLearner*>(&unsmoothed(**asked)), nullptr);
+  EXPECT_NE(dynamic_cast<const StereoLabelsLearner*>(asked->get()), nullptr);
   EXPECT_TRUE(plain->finish().ok());
   // In a combination only the N member: h learns the cells' features. Its
   // labels end at the caller's near range.
   auto combined = makeAppearanceLearner("h+n-rbf", config->section("h+n-rbf"), LearnerContext{15.0});
   ASSERT_TRUE(combined.ok()) << combined.error().message;
-  const auto& members = dynamic_cast<const CombinedLearner&>(unsmoothed(**combined)).members();
+  const auto& members = dynamic_cast<const CombinedLearner&>(**combined).members();
   EXPECT_EQ(dynamic_cast<const StereoLabelsLearner*>(members[0].get()), nullptr);
   const auto* member = dynamic_cast<const StereoLabelsLearner*>(members[1].get());
   ASSERT_NE(member, nullptr);
