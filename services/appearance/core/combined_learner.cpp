@@ -1,13 +1,65 @@
 #include "services/appearance/core/combined_learner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
 
 namespace farsight::appearance {
 
-CombinedLearner::CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule)
-    : members_(std::move(members)), rule_(rule) {
+namespace {
+
+// Lowest (kMin) or rounded mean (kMean) of the costs that are predictions.
+cv::Mat combineCosts(const std::vector<cv::Mat>& costs, CombinedLearner::Rule rule) {
+  cv::Mat out(costs.front().size(), CV_8UC1, cv::Scalar(kNoPrediction));
+  for (int r = 0; r < out.rows; ++r) {
+    auto* o = out.ptr<std::uint8_t>(r);
+    for (int c = 0; c < out.cols; ++c) {
+      int lowest = 256, sum = 0, n = 0;
+      for (const cv::Mat& m : costs) {
+        const std::uint8_t k = m.ptr<std::uint8_t>(r)[c];
+        if (k == kNoPrediction) continue;
+        lowest = std::min<int>(lowest, k);
+        sum += k;
+        ++n;
+      }
+      if (n == 0) continue;
+      o[c] = static_cast<std::uint8_t>(rule == CombinedLearner::Rule::kMean ? (sum + n / 2) / n : lowest);
+    }
+  }
+  return out;
+}
+
+// The coarse verdict, with the fine member's traversable pixels kept near the
+// coarse traversable ones, and the fine member alone where the coarse is silent.
+cv::Mat refineCosts(const cv::Mat& fine, const cv::Mat& coarse, double radius_fraction) {
+  const int radius = std::max(1, static_cast<int>(std::lround(radius_fraction * coarse.cols)));
+  const cv::Mat coarse_low = (coarse > kNoPrediction) & (coarse < kTraversableBelow);
+  cv::Mat near_low;
+  cv::dilate(coarse_low, near_low, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
+  cv::Mat out = coarse.clone();
+  for (int r = 0; r < out.rows; ++r) {
+    const auto* f = fine.ptr<std::uint8_t>(r);
+    const auto* near = near_low.ptr<std::uint8_t>(r);
+    auto* o = out.ptr<std::uint8_t>(r);
+    for (int c = 0; c < out.cols; ++c) {
+      if (f[c] == kNoPrediction) continue;
+      if (o[c] == kNoPrediction || (near[c] != 0 && f[c] < kTraversableBelow)) o[c] = f[c];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+CombinedLearner::CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule,
+                                 double refine_radius_fraction)
+    : members_(std::move(members)), rule_(rule), refine_radius_fraction_(refine_radius_fraction) {
   if (members_.size() < 2) throw std::invalid_argument("CombinedLearner: needs two or more members");
+  if (!(refine_radius_fraction_ > 0.0 && refine_radius_fraction_ <= 0.25)) {
+    throw std::invalid_argument("CombinedLearner: refine_radius_fraction must lie in (0, 0.25]");
+  }
   for (const auto& m : members_) name_ += (name_.empty() ? "" : "+") + std::string(m->name());
 }
 
@@ -25,23 +77,11 @@ cv::Mat CombinedLearner::predict(const AppearanceFrame& frame) {
     }
     costs.push_back(std::move(c));
   }
-  cv::Mat out(costs.front().size(), CV_8UC1, cv::Scalar(kNoPrediction));
-  for (int r = 0; r < out.rows; ++r) {
-    auto* o = out.ptr<std::uint8_t>(r);
-    for (int c = 0; c < out.cols; ++c) {
-      int lowest = 256, sum = 0, n = 0;
-      for (const cv::Mat& m : costs) {
-        const std::uint8_t k = m.ptr<std::uint8_t>(r)[c];
-        if (k == kNoPrediction) continue;
-        lowest = std::min<int>(lowest, k);
-        sum += k;
-        ++n;
-      }
-      if (n == 0) continue;
-      o[c] = static_cast<std::uint8_t>(rule_ == Rule::kMin ? lowest : (sum + n / 2) / n);
-    }
-  }
-  return out;
+  if (rule_ != Rule::kRefine) return combineCosts(costs, rule_);
+  const cv::Mat fine = costs.front();
+  costs.erase(costs.begin());
+  const cv::Mat coarse = costs.size() == 1 ? costs.front() : combineCosts(costs, Rule::kMin);
+  return refineCosts(fine, coarse, refine_radius_fraction_);
 }
 
 void CombinedLearner::reset() {

@@ -7,7 +7,15 @@
 //          from different causes (H's colour bins, N's windows and
 //          propagated labels), so agreement removes most of them, and what
 //          one member cannot judge the others still do;
-//   mean - the rounded mean cost.
+//   mean - the rounded mean cost;
+//   refine - the first member is the fine one (H: a verdict per pixel), the
+//          others the coarse ones (N: a verdict per window), combined by
+//          min. The coarse verdict stands, except that the fine member's
+//          traversable verdict is kept within refine_radius_fraction of the
+//          image width of a coarse traversable pixel: a window straddling
+//          a boundary (grass at a tree line's foot) is judged by its pixels
+//          there, while the fine member's scattered low costs inside the
+//          coarse obstacles (H's speckle in canopy) are not taken.
 // A pixel no member predicts stays kNoPrediction. Built by
 // makeAppearanceLearner("h+n-rbf") (learner_factory.hpp). Not thread safe.
 
@@ -21,9 +29,12 @@ namespace farsight::appearance {
 
 class CombinedLearner final : public AppearanceLearner {
  public:
-  enum class Rule { kMin, kMean };
+  enum class Rule { kMin, kMean, kRefine };
+  static constexpr double kDefaultRefineRadiusFraction = 0.02;
   // Two or more members; name is their names joined by '+'.
-  CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule);
+  // refine_radius_fraction (kRefine only) must lie in (0, 0.25].
+  CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule,
+                  double refine_radius_fraction = kDefaultRefineRadiusFraction);
 
   std::string_view name() const override { return name_; }
   void learn(const AppearanceFrame& frame) override;
@@ -32,10 +43,12 @@ class CombinedLearner final : public AppearanceLearner {
 
   const std::vector<std::unique_ptr<AppearanceLearner>>& members() const { return members_; }
   Rule rule() const { return rule_; }
+  double refineRadiusFraction() const { return refine_radius_fraction_; }
 
  private:
   std::vector<std::unique_ptr<AppearanceLearner>> members_;
   Rule rule_;
+  double refine_radius_fraction_;
   std::string name_;
 };
 

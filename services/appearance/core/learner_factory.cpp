@@ -172,7 +172,13 @@ Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name,
   if (name.find('+') != std::string_view::npos) {
     // "h+n-rbf": each member from its own sub-section, `combine` the rule.
     CombinedLearner::Rule rule = CombinedLearner::Rule::kMin;
-    section.readChoice("combine", rule, {{"min", CombinedLearner::Rule::kMin}, {"mean", CombinedLearner::Rule::kMean}});
+    section.readChoice("combine", rule,
+                       {{"min", CombinedLearner::Rule::kMin}, {"mean", CombinedLearner::Rule::kMean}, {"refine", CombinedLearner::Rule::kRefine}});
+    double refine_radius_fraction = CombinedLearner::kDefaultRefineRadiusFraction;
+    section.read("refine_radius_fraction", refine_radius_fraction);
+    if (!(refine_radius_fraction > 0.0 && refine_radius_fraction <= 0.25)) {
+      return makeError("appearance learner '" + std::string(name) + "': refine_radius_fraction must lie in (0, 0.25]");
+    }
     std::vector<std::unique_ptr<AppearanceLearner>> members;
     std::string_view rest = name;
     while (true) {
@@ -188,7 +194,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name,
       if (plus == std::string_view::npos) break;
       rest = rest.substr(plus + 1);
     }
-    return std::unique_ptr<AppearanceLearner>(std::make_unique<CombinedLearner>(std::move(members), rule));
+    return std::unique_ptr<AppearanceLearner>(std::make_unique<CombinedLearner>(std::move(members), rule, refine_radius_fraction));
   }
   for (const Entry& e : registry()) {
     if (e.name == name) return e.make(section, context);

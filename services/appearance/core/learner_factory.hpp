@@ -43,7 +43,8 @@ struct LearnerContext {
 // keep their defaults), e.g. the `j-kmeans:` mapping of a service file.
 // Names joined by '+' ("h+n-rbf") make a CombinedLearner: each member is
 // built from the sub-section of its name (`h+n-rbf: {combine: min, h: {...},
-// n-rbf: {...}}`), `combine` is min (default) or mean. A section with
+// n-rbf: {...}}`), `combine` is min (default), mean or refine (with
+// refine_radius_fraction; combined_learner.hpp). A section with
 // `superpixels: {enabled: true}` smooths that learner's costs over the
 // image's superpixels (superpixel_smoothing.hpp; a combination's section
 // smooths the combined costs, a member's that member's).

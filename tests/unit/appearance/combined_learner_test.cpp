@@ -1,5 +1,7 @@
 // CombinedLearner: members learn every frame; a pixel's cost is the lowest
-// (or mean) of the members that predict it; made from "a+b" by the factory.
+// (or mean) of the members that predict it, or the coarse members' verdict
+// refined by the first member's near their boundaries; made from "a+b" by
+// the factory.
 
 #include <gtest/gtest.h>
 
@@ -49,6 +51,33 @@ TEST(CombinedLearner, APixelIsHighOnlyWhereEveryMemberThatJudgesItSaysSo) {
   EXPECT_EQ(rowOf(mean.predict(frame)), (std::vector<std::uint8_t>{226, 115, 90, kNoPrediction}));
 }
 
+TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoarseTraversableOnes) {
+  std::vector<std::uint8_t> fine(40, 60), coarse(40, 200), other(40, 230);
+  fine[5] = 220;
+  fine[30] = 50;  // H's speckle inside an obstacle: not taken
+  std::fill(coarse.begin(), coarse.begin() + 10, 40);
+  coarse[39] = kNoPrediction;
+  other[39] = kNoPrediction;
+  other[20] = 100;  // the coarse members combine by min: a second coarse boundary at 20
+  fine[39] = 70;
+  std::vector<std::unique_ptr<AppearanceLearner>> members;
+  members.push_back(std::make_unique<FixedLearner>("fine", fine));
+  members.push_back(std::make_unique<FixedLearner>("coarse", coarse));
+  members.push_back(std::make_unique<FixedLearner>("other", other));
+  CombinedLearner refine(std::move(members), CombinedLearner::Rule::kRefine, 0.05);  // 2 px of 40
+  std::vector<std::uint8_t> expected(40, 200);
+  std::fill(expected.begin(), expected.begin() + 12, 60);  // coarse low 0-9, and 2 px beyond
+  expected[5] = 40;   // the fine member's obstacle does not overrule a coarse traversable pixel
+  expected[18] = expected[19] = expected[21] = expected[22] = 60;
+  expected[20] = 60;  // fine's 60 within the coarse low pixel at 20
+  expected[39] = 70;  // the coarse members are silent: the fine member alone
+  EXPECT_EQ(rowOf(refine.predict(AppearanceFrame{})), expected);
+  std::vector<std::unique_ptr<AppearanceLearner>> pair;
+  pair.push_back(std::make_unique<FixedLearner>("fine", fine));
+  pair.push_back(std::make_unique<FixedLearner>("coarse", coarse));
+  EXPECT_THROW(CombinedLearner(std::move(pair), CombinedLearner::Rule::kRefine, 0.0), std::invalid_argument);
+}
+
 TEST(CombinedLearner, TheFactoryBuildsMembersFromTheirOwnSections) {
   auto config = config::ConfigReader::fromString(
       "j-kmeans+j-mog: {combine: mean, j-kmeans: {clusters: 3}, j-mog: {components: 2}}\n");
@@ -80,7 +109,20 @@ TEST(CombinedLearner, TheFactoryBuildsMembersFromTheirOwnSections) {
   auto rule = config::ConfigReader::fromString("j-kmeans+j-mog: {combine: max}\n");
   ASSERT_TRUE(rule.ok());
   (void)makeAppearanceLearner("j-kmeans+j-mog", rule->section("j-kmeans+j-mog"));
-  EXPECT_FALSE(rule->finish().ok());  // `combine` names min or mean
+  EXPECT_FALSE(rule->finish().ok());  // `combine` names min, mean or refine
+  auto radius = config::ConfigReader::fromString("j-kmeans+j-mog: {combine: refine, refine_radius_fraction: 0.3}\n");
+  ASSERT_TRUE(radius.ok());
+  auto wide = makeAppearanceLearner("j-kmeans+j-mog", radius->section("j-kmeans+j-mog"));
+  ASSERT_FALSE(wide.ok());
+  EXPECT_NE(wide.error().message.find("refine_radius_fraction"), std::string::npos);
+  auto refine = config::ConfigReader::fromString("j-kmeans+j-mog: {combine: refine, refine_radius_fraction: 0.05}\n");
+  ASSERT_TRUE(refine.ok());
+  auto refined = makeAppearanceLearner("j-kmeans+j-mog", refine->section("j-kmeans+j-mog"));
+  ASSERT_TRUE(refined.ok()) << refined.error().message;
+  const auto& made_refine = dynamic_cast<const CombinedLearner&>(**refined);
+  EXPECT_EQ(made_refine.rule(), CombinedLearner::Rule::kRefine);
+  EXPECT_DOUBLE_EQ(made_refine.refineRadiusFraction(), 0.05);
+  EXPECT_TRUE(refine->finish().ok());
 }
 
 }  // namespace
