@@ -57,7 +57,7 @@ CombinedLearner::CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>>
                                  double refine_radius_fraction)
     : members_(std::move(members)), rule_(rule), refine_radius_fraction_(refine_radius_fraction) {
   if (members_.size() < 2) throw std::invalid_argument("CombinedLearner: needs two or more members");
-  if (!(refine_radius_fraction_ > 0.0 && refine_radius_fraction_ <= 0.25)) {
+  if (!isValidRefineRadiusFraction(refine_radius_fraction_)) {
     throw std::invalid_argument("CombinedLearner: refine_radius_fraction must lie in (0, 0.25]");
   }
   for (const auto& m : members_) name_ += (name_.empty() ? "" : "+") + std::string(m->name());

@@ -31,6 +31,7 @@ class CombinedLearner final : public AppearanceLearner {
  public:
   enum class Rule { kMin, kMean, kRefine };
   static constexpr double kDefaultRefineRadiusFraction = 0.02;
+  static constexpr bool isValidRefineRadiusFraction(double f) { return f > 0.0 && f <= 0.25; }
   // Two or more members; name is their names joined by '+'.
   // refine_radius_fraction (kRefine only) must lie in (0, 0.25].
   CombinedLearner(std::vector<std::unique_ptr<AppearanceLearner>> members, Rule rule,

@@ -176,7 +176,7 @@ Result<std::unique_ptr<AppearanceLearner>> makeUnsmoothed(std::string_view name,
                        {{"min", CombinedLearner::Rule::kMin}, {"mean", CombinedLearner::Rule::kMean}, {"refine", CombinedLearner::Rule::kRefine}});
     double refine_radius_fraction = CombinedLearner::kDefaultRefineRadiusFraction;
     section.read("refine_radius_fraction", refine_radius_fraction);
-    if (!(refine_radius_fraction > 0.0 && refine_radius_fraction <= 0.25)) {
+    if (!CombinedLearner::isValidRefineRadiusFraction(refine_radius_fraction)) {
       return makeError("appearance learner '" + std::string(name) + "': refine_radius_fraction must lie in (0, 0.25]");
     }
     std::vector<std::unique_ptr<AppearanceLearner>> members;
