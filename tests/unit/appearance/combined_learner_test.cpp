@@ -68,8 +68,7 @@ TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoars
   std::vector<std::uint8_t> expected(40, 200);
   std::fill(expected.begin(), expected.begin() + 12, 60);  // coarse low 0-9, and 2 px beyond
   expected[5] = 40;   // the fine member's obstacle does not overrule a coarse traversable pixel
-  expected[18] = expected[19] = expected[21] = expected[22] = 60;
-  expected[20] = 60;  // fine's 60 within the coarse low pixel at 20
+  std::fill(expected.begin() + 18, expected.begin() + 23, 60);  // within 2 px of the coarse low pixel at 20
   expected[39] = 70;  // the coarse members are silent: the fine member alone
   EXPECT_EQ(rowOf(refine.predict(AppearanceFrame{})), expected);
   std::vector<std::unique_ptr<AppearanceLearner>> pair;
