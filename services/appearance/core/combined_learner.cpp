@@ -32,7 +32,9 @@ cv::Mat combineCosts(const std::vector<cv::Mat>& costs, CombinedLearner::Rule ru
 }
 
 // The coarse verdict, with the fine member's traversable pixels kept near the
-// coarse traversable ones, and the fine member alone where the coarse is silent.
+// coarse traversable ones; where the coarse members are silent, the fine
+// member's obstacle pixels (its traversable ones only near coarse traversable
+// pixels, as everywhere).
 cv::Mat refineCosts(const cv::Mat& fine, const cv::Mat& coarse, double radius_fraction) {
   const int radius = std::max(1, static_cast<int>(std::lround(radius_fraction * coarse.cols)));
   const cv::Mat coarse_low = (coarse > kNoPrediction) & (coarse < kTraversableBelow);
@@ -45,7 +47,8 @@ cv::Mat refineCosts(const cv::Mat& fine, const cv::Mat& coarse, double radius_fr
     auto* o = out.ptr<std::uint8_t>(r);
     for (int c = 0; c < out.cols; ++c) {
       if (f[c] == kNoPrediction) continue;
-      if (o[c] == kNoPrediction || (near[c] != 0 && f[c] < kTraversableBelow)) o[c] = f[c];
+      const bool fine_low = f[c] < kTraversableBelow;
+      if (fine_low ? near[c] != 0 : o[c] == kNoPrediction) o[c] = f[c];
     }
   }
   return out;

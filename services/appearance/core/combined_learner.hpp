@@ -15,7 +15,12 @@
 //          image width of a coarse traversable pixel: a window straddling
 //          a boundary (grass at a tree line's foot) is judged by its pixels
 //          there, while the fine member's scattered low costs inside the
-//          coarse obstacles (H's speckle in canopy) are not taken.
+//          coarse obstacles (H's speckle in canopy) are not taken. Where the
+//          coarse members are silent (a hole between N's windows) the fine
+//          member's obstacle verdict stands, and its traversable verdict
+//          only within the same radius of a coarse traversable pixel (on
+//          ORFD such holes lie in the orchard, whose leaves H takes for the
+//          near range's grass).
 // A pixel no member predicts stays kNoPrediction. Built by
 // makeAppearanceLearner("h+n-rbf") (learner_factory.hpp). Not thread safe.
 

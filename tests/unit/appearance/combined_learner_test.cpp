@@ -58,6 +58,9 @@ TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoars
   std::fill(coarse.begin(), coarse.begin() + 10, 40);
   coarse[39] = kNoPrediction;
   other[39] = kNoPrediction;
+  coarse[11] = coarse[25] = kNoPrediction;  // holes in the coarse members' verdict
+  other[11] = other[25] = kNoPrediction;
+  fine[25] = 240;
   other[20] = 100;  // the coarse members combine by min: a second coarse boundary at 20
   fine[39] = 70;
   std::vector<std::unique_ptr<AppearanceLearner>> members;
@@ -69,7 +72,9 @@ TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoars
   std::fill(expected.begin(), expected.begin() + 12, 60);  // coarse low 0-9, and 2 px beyond
   expected[5] = 40;   // the fine member's obstacle does not overrule a coarse traversable pixel
   std::fill(expected.begin() + 18, expected.begin() + 23, 60);  // within 2 px of the coarse low pixel at 20
-  expected[39] = 70;  // the coarse members are silent: the fine member alone
+  expected[25] = 240;  // the coarse members are silent: the fine member's obstacle stands,
+  // and its traversable verdict within 2 px of a coarse traversable pixel (11); far from one (39), none
+  expected[39] = kNoPrediction;
   EXPECT_EQ(rowOf(refine.predict(AppearanceFrame{})), expected);
   std::vector<std::unique_ptr<AppearanceLearner>> pair;
   pair.push_back(std::make_unique<FixedLearner>("fine", fine));
