@@ -72,8 +72,9 @@ TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoars
   std::fill(expected.begin(), expected.begin() + 12, 60);  // coarse low 0-9, and 2 px beyond
   expected[5] = 40;   // the fine member's obstacle does not overrule a coarse traversable pixel
   std::fill(expected.begin() + 18, expected.begin() + 23, 60);  // within 2 px of the coarse low pixel at 20
-  expected[25] = 240;  // the coarse members are silent: the fine member's obstacle stands,
-  // and its traversable verdict within 2 px of a coarse traversable pixel (11); far from one (39), none
+  // The coarse members are silent at 11, 25 and 39: the fine member's obstacle stands (25), its
+  // traversable verdict only within 2 px of a coarse traversable pixel (11, in the fill above; not 39).
+  expected[25] = 240;
   expected[39] = kNoPrediction;
   EXPECT_EQ(rowOf(refine.predict(AppearanceFrame{})), expected);
   std::vector<std::unique_ptr<AppearanceLearner>> pair;
