@@ -21,7 +21,9 @@
 //          only within the same radius of a coarse traversable pixel (on
 //          ORFD such holes lie in the orchard, whose leaves H takes for the
 //          near range's grass).
-// A pixel no member predicts stays kNoPrediction. Built by
+// A pixel no member predicts stays kNoPrediction (under refine, so does one
+// only the fine member judges, traversable, far from any coarse traversable
+// pixel). Built by
 // makeAppearanceLearner("h+n-rbf") (learner_factory.hpp). Not thread safe.
 
 #include <memory>
