@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -31,13 +34,39 @@ cv::Mat combineCosts(const std::vector<cv::Mat>& costs, CombinedLearner::Rule ru
   return out;
 }
 
+// The coarse traversable pixels connected (8-neighbourhood) to a column's
+// lowest coarse prediction: the ground in front of the robot and what joins
+// it in the image without crossing a coarse obstacle. A coarse traversable
+// island inside obstacles (stray windows in ORFD's canopy) is left out.
+cv::Mat groundConnected(const cv::Mat& coarse_low, const cv::Mat& coarse) {
+  cv::Mat component;
+  const int components = cv::connectedComponents(coarse_low, component, 8, CV_32S);
+  std::vector<std::uint8_t> seeded(static_cast<std::size_t>(components), 0);
+  for (int c = 0; c < coarse.cols; ++c) {
+    for (int r = coarse.rows - 1; r >= 0; --r) {
+      if (coarse.at<std::uint8_t>(r, c) == kNoPrediction) continue;
+      seeded[static_cast<std::size_t>(component.at<int>(r, c))] = 1;
+      break;
+    }
+  }
+  seeded[0] = 0;  // component 0 is everything not coarse traversable
+  cv::Mat out(coarse.size(), CV_8UC1);
+  for (int r = 0; r < out.rows; ++r) {
+    const int* k = component.ptr<int>(r);
+    auto* o = out.ptr<std::uint8_t>(r);
+    for (int c = 0; c < out.cols; ++c) o[c] = seeded[static_cast<std::size_t>(k[c])] ? 255 : 0;
+  }
+  return out;
+}
+
 // The coarse verdict, with the fine member's traversable pixels kept near the
-// coarse traversable ones; where the coarse members are silent, the fine
-// member's obstacle pixels (its traversable ones only near coarse traversable
-// pixels, as everywhere).
+// coarse traversable ones that join the ground in front of the robot; where
+// the coarse members are silent, the fine member's obstacle pixels (its
+// traversable ones only near those pixels, as everywhere).
 cv::Mat refineCosts(const cv::Mat& fine, const cv::Mat& coarse, double radius_fraction) {
+  if (coarse.empty()) return coarse.clone();  // an empty frame: nothing to refine (OpenCV's filters reject it)
   const int radius = std::max(1, static_cast<int>(std::lround(radius_fraction * coarse.cols)));
-  const cv::Mat coarse_low = (coarse > kNoPrediction) & (coarse < kTraversableBelow);
+  const cv::Mat coarse_low = groundConnected((coarse > kNoPrediction) & (coarse < kTraversableBelow), coarse);
   cv::Mat near_low;
   cv::dilate(coarse_low, near_low, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * radius + 1, 2 * radius + 1)));
   cv::Mat out = coarse.clone();

@@ -12,18 +12,21 @@
 //          others the coarse ones (N: a verdict per window), combined by
 //          min. The coarse verdict stands, except that the fine member's
 //          traversable verdict is kept within refine_radius_fraction of the
-//          image width of a coarse traversable pixel: a window straddling
-//          a boundary (grass at a tree line's foot) is judged by its pixels
-//          there, while the fine member's scattered low costs inside the
-//          coarse obstacles (H's speckle in canopy) are not taken. Where the
-//          coarse members are silent (a hole between N's windows) the fine
-//          member's obstacle verdict stands, and its traversable verdict
-//          only within the same radius of a coarse traversable pixel (on
-//          ORFD such holes lie in the orchard, whose leaves H takes for the
-//          near range's grass).
+//          image width of a coarse traversable pixel that joins the ground
+//          in front of the robot (connected in the image to some column's
+//          lowest coarse prediction): a window straddling a boundary (grass
+//          at a tree line's foot) is judged by its pixels there, while the
+//          fine member's scattered low costs inside the coarse obstacles
+//          (H's speckle in canopy) are not taken, nor those around a stray
+//          coarse traversable island there (N's windows in ORFD's orchard
+//          canopy). Where the coarse members are silent (a hole between N's
+//          windows) the fine member's obstacle verdict stands, and its
+//          traversable verdict only within the same radius of such a pixel
+//          (on ORFD such holes lie in the orchard, whose leaves H takes for
+//          the near range's grass).
 // A pixel no member predicts stays kNoPrediction (under refine, so does one
 // only the fine member judges, traversable, far from any coarse traversable
-// pixel). Built by
+// pixel that joins the ground). Built by
 // makeAppearanceLearner("h+n-rbf") (learner_factory.hpp). Not thread safe.
 
 #include <memory>
@@ -37,7 +40,7 @@ namespace farsight::appearance {
 class CombinedLearner final : public AppearanceLearner {
  public:
   enum class Rule { kMin, kMean, kRefine };
-  static constexpr double kDefaultRefineRadiusFraction = 0.02;
+  static constexpr double kDefaultRefineRadiusFraction = 0.04;
   static constexpr bool isValidRefineRadiusFraction(double f) { return f > 0.0 && f <= 0.25; }
   // Two or more members; name is their names joined by '+'.
   // refine_radius_fraction (kRefine only) must lie in (0, 0.25].

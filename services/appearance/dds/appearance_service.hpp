@@ -12,7 +12,7 @@
 //                                 joined by '+' (CombinedLearner: high where all that predict say so)
 //   <learner name>: {...}         that learner's own keys; a combination's members' keys nest
 //                                 under it: h+n-cnn: {combine: min, h: {...}, n-cnn: {...}}
-//                                 (combine: min | mean | refine, refine_radius_fraction: 0.02);
+//                                 (combine: min | mean | refine, refine_radius_fraction: 0.04);
 //                                 the N learners learn the height rule on the frame's points
 //                                 (`supervision: stereo`; near_range_labeler.hpp), not these cells,
 //                                 unless `supervision: cells`; superpixels: {enabled: true} averages

@@ -11,19 +11,21 @@
 namespace farsight::appearance {
 namespace {
 
-// A member that predicts a fixed 1x4 row and counts its calls.
+// A member that predicts a fixed image (one row, or any CV_8U image) and counts its calls.
 class FixedLearner final : public AppearanceLearner {
  public:
-  FixedLearner(std::string name, std::vector<std::uint8_t> row) : name_(std::move(name)), row_(std::move(row)) {}
+  FixedLearner(std::string name, const std::vector<std::uint8_t>& row)
+      : FixedLearner(std::move(name), cv::Mat(row, true).reshape(1, 1)) {}
+  FixedLearner(std::string name, cv::Mat image) : name_(std::move(name)), image_(std::move(image)) {}
   std::string_view name() const override { return name_; }
   void learn(const AppearanceFrame&) override { ++learned; }
-  cv::Mat predict(const AppearanceFrame&) override { return cv::Mat(row_, true).reshape(1, 1); }
+  cv::Mat predict(const AppearanceFrame&) override { return image_.clone(); }
   void reset() override { ++resets; }
   int learned = 0, resets = 0;
 
  private:
   std::string name_;
-  std::vector<std::uint8_t> row_;
+  cv::Mat image_;
 };
 
 std::vector<std::uint8_t> rowOf(const cv::Mat& m) { return std::vector<std::uint8_t>(m.begin<std::uint8_t>(), m.end<std::uint8_t>()); }
@@ -81,6 +83,32 @@ TEST(CombinedLearner, RefineKeepsTheFineMembersTraversablePixelsOnlyNearTheCoars
   pair.push_back(std::make_unique<FixedLearner>("fine", fine));
   pair.push_back(std::make_unique<FixedLearner>("coarse", coarse));
   EXPECT_THROW(CombinedLearner(std::move(pair), CombinedLearner::Rule::kRefine, 0.0), std::invalid_argument);
+}
+
+TEST(CombinedLearner, RefineTakesTheFineMembersTraversablePixelsOnlyNearCoarseGroundJoiningTheRobots) {
+  // Coarse: obstacles in rows 0-3 with a traversable island at (1, 7); traversable ground in row 4;
+  // silent in row 5, so each column's lowest coarse prediction is in row 4. Fine: traversable everywhere.
+  cv::Mat coarse(6, 10, CV_8UC1, cv::Scalar(200));
+  coarse.row(4).setTo(40);
+  coarse.row(5).setTo(kNoPrediction);
+  coarse.at<std::uint8_t>(1, 7) = 40;
+  const cv::Mat fine(6, 10, CV_8UC1, cv::Scalar(60));
+  std::vector<std::unique_ptr<AppearanceLearner>> members;
+  members.push_back(std::make_unique<FixedLearner>("fine", fine));
+  members.push_back(std::make_unique<FixedLearner>("coarse", coarse));
+  CombinedLearner refine(std::move(members), CombinedLearner::Rule::kRefine, 0.1);  // 1 px of 10
+  cv::Mat expected(6, 10, CV_8UC1, cv::Scalar(200));
+  expected.rowRange(3, 6).setTo(60);  // the ground, and 1 px either side of it (row 5: coarse silent)
+  expected.at<std::uint8_t>(1, 7) = 40;  // the island keeps its coarse verdict, but lets no fine pixel through
+  const cv::Mat got = refine.predict(AppearanceFrame{});
+  EXPECT_EQ(cv::countNonZero(got != expected), 0) << got;
+
+  // Members predicting an empty image refine to an empty image, not an OpenCV error.
+  std::vector<std::unique_ptr<AppearanceLearner>> empty_members;
+  empty_members.push_back(std::make_unique<FixedLearner>("fine", cv::Mat()));
+  empty_members.push_back(std::make_unique<FixedLearner>("coarse", cv::Mat()));
+  CombinedLearner empty_refine(std::move(empty_members), CombinedLearner::Rule::kRefine);
+  EXPECT_TRUE(empty_refine.predict(AppearanceFrame{}).empty());
 }
 
 TEST(CombinedLearner, TheFactoryBuildsMembersFromTheirOwnSections) {
