@@ -2,6 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <sstream>
+#include <vector>
+
 namespace farsight::config {
 namespace {
 
@@ -38,6 +42,33 @@ Result<std::string> overlayYaml(const std::string& base, const std::string& extr
   overlay(*base_node, *extra_node);
   YAML::Emitter out;
   out << *base_node;
+  return std::string(out.c_str()) + "\n";
+}
+
+Result<std::string> setItemToYaml(const std::string& item) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos) return makeError("--set " + item + ": expected key=value (section.key=value)");
+  std::vector<std::string> path;
+  std::stringstream keys(item.substr(0, eq));
+  for (std::string key; std::getline(keys, key, '.');) path.push_back(key);
+  if (path.empty() || item[eq - 1] == '.' ||
+      std::any_of(path.begin(), path.end(), [](const std::string& k) { return k.empty(); })) {
+    return makeError("--set " + item + ": empty key in '" + item.substr(0, eq) + "'");
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(item.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    return makeError("--set " + item + ": invalid YAML value: " + e.what());
+  }
+  // Innermost first: {key: value}, then {section: {key: value}}, ...
+  for (auto key = path.rbegin(); key != path.rend(); ++key) {
+    YAML::Node parent(YAML::NodeType::Map);
+    parent[*key] = value;
+    value = parent;
+  }
+  YAML::Emitter out;
+  out << YAML::Flow << value;
   return std::string(out.c_str()) + "\n";
 }
 

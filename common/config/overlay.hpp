@@ -17,4 +17,11 @@ namespace farsight::config {
 // mapping. An empty or null `extra` gives `base` back as it is.
 Result<std::string> overlayYaml(const std::string& base, const std::string& extra, const std::string& extra_origin);
 
+// One command-line override "section.key=value" (any depth of dotted keys;
+// the value is read as YAML: 3, 1e-4, true, [1, 2], text) as the YAML mapping
+// it stands for ({section: {key: value}}), to lay over a config with
+// overlayYaml. Errors name the item: no '=', an empty key or path part, a
+// value that is not YAML.
+Result<std::string> setItemToYaml(const std::string& item);
+
 }  // namespace farsight::config

@@ -16,6 +16,7 @@ farsight_add_library(map_plan_check
 farsight_add_executable(farsight
   SOURCES
     main.cpp
+    cli_options.cpp
     cmd_demo.cpp
     cmd_eval_stereo.cpp
     cmd_geometry.cpp

@@ -142,6 +142,39 @@ TEST(OverlayYaml, EmptyExtraKeepsTheBaseAndBadExtraNamesItsOrigin) {
   EXPECT_NE(list.error().message.find("--planner-yaml: must be a mapping"), std::string::npos) << list.error().message;
 }
 
+// --set section.sub.key=value as a mapping laid over the file's config:
+// the named key changes, its siblings stay; bad items are named.
+TEST(ConfigOverlay, SetItemsBecomeNestedMappings) {
+  auto item = config::setItemToYaml("j-mog.chroma.blur_radius_px=2");
+  ASSERT_TRUE(item.ok()) << item.error().message;
+  auto merged = overlayYaml("j-mog: {components: 5, chroma: {blur_radius_px: 1, space: rg}}\n", *item, "--set");
+  ASSERT_TRUE(merged.ok()) << merged.error().message;
+  auto config = ConfigReader::fromString(*merged);
+  ASSERT_TRUE(config.ok());
+  int components = 0, blur = 0;
+  std::string space;
+  config->section("j-mog").read("components", components);
+  config->section("j-mog").section("chroma").read("blur_radius_px", blur);
+  config->section("j-mog").section("chroma").read("space", space);
+  EXPECT_EQ(components, 5);
+  EXPECT_EQ(blur, 2);
+  EXPECT_EQ(space, "rg");
+
+  auto top = config::setItemToYaml("preset=quality");
+  ASSERT_TRUE(top.ok());
+  auto top_config = ConfigReader::fromString(*top);
+  ASSERT_TRUE(top_config.ok());
+  std::string preset;
+  top_config->read("preset", preset);
+  EXPECT_EQ(preset, "quality");
+
+  for (const std::string bad : {"no-equals", "a..b=1", ".a=1", "a.=1", "=1", "a=[1, 2"}) {
+    auto r = config::setItemToYaml(bad);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find(bad), std::string::npos) << r.error().message;
+  }
+}
+
 TEST(ConfigReader, ValidationFailuresNameTheKey) {
   auto config = ConfigReader::fromString("sgbm:\n  block_size: 4\n");
   ASSERT_TRUE(config.ok());
