@@ -24,3 +24,11 @@ farsight_add_library(offline_hand_labels
   SOURCES hand_labels.cpp
   PUBLIC_DEPS farsight::learn
   PRIVATE_DEPS farsight::config)
+
+# farsight::offline_near_geometry - what farsight-geometry would give the
+# appearance pipeline, for frames that come without it (files, the
+# simulator in-process): the cells of a frame's near-range points, H's
+# features and the geometry MLP's cost, per pixel.
+farsight_add_library(offline_near_geometry
+  SOURCES near_range_geometry.cpp
+  PUBLIC_DEPS farsight::appearance_core farsight::geometry_core farsight::learn)

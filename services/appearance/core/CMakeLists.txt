@@ -25,12 +25,13 @@ farsight_add_library(appearance_core
     kmeans_learner.cpp
     mog_learner.cpp
     histogram_learner.cpp
-    near_range_geometry.cpp
     learner_factory.cpp
     combined_learner.cpp
     superpixel_smoothing.cpp
+    frame_assembly.cpp
+    appearance_pipeline.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
+    farsight::core farsight::disparity farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs opencv_ximgproc yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})

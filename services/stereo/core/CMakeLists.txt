@@ -12,7 +12,7 @@ farsight_add_library(stereo_core
     stereo_config.cpp
     stereo_head.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
+    farsight::core farsight::config farsight::disparity Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d
   PRIVATE_DEPS
     opencv_imgcodecs opencv_ximgproc)
 

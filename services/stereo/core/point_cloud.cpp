@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/disparity/disparity_points.hpp"
+
 namespace farsight::stereo {
 
 void ColoredPointCloud::clear() {
@@ -120,10 +122,9 @@ Status disparityToPointClouds(const cv::Mat& disparity_px, const cv::Mat& colour
     const float vy = static_cast<float>(v) - cy;
     const Eigen::Vector3f row_dir = vy * col_y + col_z;
     for (int u = 0; u < disparity_px.cols; u += config.stride_px) {
-      const float d = drow[u] + doffs;
-      if (!(d > min_disp) || !std::isfinite(d)) continue;  // NaN, inf and too small all skip
+      float z = 0.0F;
+      if (!disparity::depthFromDisparity(drow[u], doffs, min_disp, fx_baseline, z)) continue;
       if (mrow != nullptr && mrow[u] == 0) continue;
-      const float z = fx_baseline / d;
       // p_base = R * (ux * z / fx, vy * z / fy, z) + t
       const Eigen::Vector3f p = z * ((static_cast<float>(u) - cx) * col_x + row_dir) + t;
       const std::uint8_t* c = crow + static_cast<std::ptrdiff_t>(u) * channels;

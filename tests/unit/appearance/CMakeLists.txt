@@ -13,6 +13,8 @@ farsight_add_test(appearance_core_test
     label_certainty_test.cpp
     horizon_prior_test.cpp
     superpixel_smoothing_test.cpp
-  DEPS farsight::appearance_core opencv_imgcodecs
+    frame_assembly_test.cpp
+    appearance_pipeline_test.cpp
+  DEPS farsight::appearance_core farsight::offline_near_geometry opencv_imgcodecs
   LABELS unit
   TIMEOUT 120)

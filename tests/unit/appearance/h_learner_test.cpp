@@ -11,12 +11,16 @@
 
 #include "services/appearance/core/evaluation.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
-#include "services/appearance/core/near_range_geometry.hpp"
+#include "tools/offline/near_range_geometry.hpp"
 #include "services/geometry/core/cell_record.hpp"
 #include "tests/unit/appearance/synthetic_scene.hpp"
 
 namespace farsight::appearance {
 namespace {
+
+using offline::NearRangeGeometry;
+using offline::NearRangeGeometryConfig;
+using offline::NearRangeGeometryResult;
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 

@@ -1,4 +1,4 @@
-#include "services/appearance/core/near_range_geometry.hpp"
+#include "tools/offline/near_range_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "common/learn/model_io.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 
-namespace farsight::appearance {
+namespace farsight::offline {
 
 namespace {
 
@@ -31,7 +31,7 @@ struct GroundFrame {
   float camera_height_m = 0.0f;
 };
 
-bool groundFrame(const CameraGroundPlane& plane, GroundFrame& out) {
+bool groundFrame(const appearance::CameraGroundPlane& plane, GroundFrame& out) {
   if (!plane.valid || !plane.normal.allFinite() || !std::isfinite(plane.offset_m)) return false;
   const double norm = plane.normal.norm();
   if (!(norm > 1e-9)) return false;
@@ -88,7 +88,7 @@ NearRangeGeometry::NearRangeGeometry(const NearRangeGeometryConfig& config,
                                      geometry::GeometryFrameProcessor processor)
     : config_(config), model_(std::move(model)), processor_(std::move(processor)) {}
 
-NearRangeGeometryResult NearRangeGeometry::compute(const AppearanceFrame& frame) {
+NearRangeGeometryResult NearRangeGeometry::compute(const appearance::AppearanceFrame& frame) {
   NearRangeGeometryResult out;
   const cv::Size size = frame.image_bgr.empty() ? frame.points_camera.size() : frame.image_bgr.size();
   out.cell_features.create(size, CV_32FC(geometry::kCellFeatureCount));
@@ -186,11 +186,11 @@ NearRangeGeometryResult NearRangeGeometry::compute(const AppearanceFrame& frame)
   return out;
 }
 
-NearRangeGeometryResult NearRangeGeometry::apply(AppearanceFrame& frame) {
+NearRangeGeometryResult NearRangeGeometry::apply(appearance::AppearanceFrame& frame) {
   NearRangeGeometryResult r = compute(frame);
   frame.cell_features = r.cell_features;
   frame.label_cost = r.cost;
   return r;
 }
 
-}  // namespace farsight::appearance
+}  // namespace farsight::offline

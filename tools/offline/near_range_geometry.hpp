@@ -44,7 +44,7 @@
 #include "services/geometry/core/geometry_config.hpp"
 #include "services/geometry/core/geometry_frame_processor.hpp"
 
-namespace farsight::appearance {
+namespace farsight::offline {
 
 struct NearRangeGeometryConfig {
   double near_range_m = 12.0;    // depth [m] below which points act as stereo range
@@ -86,11 +86,11 @@ class NearRangeGeometry {
                                           std::shared_ptr<const learn::MlpModel> model);
 
   // The frame's near-range cells; never fails (see skip_reason).
-  NearRangeGeometryResult compute(const AppearanceFrame& frame);
+  NearRangeGeometryResult compute(const appearance::AppearanceFrame& frame);
   // frame.cell_features and frame.label_cost from compute() (the live
   // service's supervision: the cell's geometric cost); returns its result
   // (with the Mats shared with the frame).
-  NearRangeGeometryResult apply(AppearanceFrame& frame);
+  NearRangeGeometryResult apply(appearance::AppearanceFrame& frame);
 
   const NearRangeGeometryConfig& config() const { return config_; }
   const learn::MlpModel& model() const { return *model_; }
@@ -109,4 +109,4 @@ class NearRangeGeometry {
   std::unordered_map<grid::CellIndex, int, grid::CellIndexHash> cell_slot_;
 };
 
-}  // namespace farsight::appearance
+}  // namespace farsight::offline
