@@ -5,3 +5,5 @@ add_subdirectory(bench)
 
 add_test(NAME lint.no_direct_dds_outside_bus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/no_direct_dds.sh)
 set_tests_properties(lint.no_direct_dds_outside_bus PROPERTIES LABELS lint)
+add_test(NAME lint.docs_are_user_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/docs_are_user_docs.sh)
+set_tests_properties(lint.docs_are_user_docs PROPERTIES LABELS lint)
