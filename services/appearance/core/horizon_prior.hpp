@@ -10,7 +10,7 @@
 // its colour says: H's histograms, taught by
 // the near range's grass, call a sunlit canopy of the same green traversable
 // (ORFD 20-45 m: 37 % of the obstacle pixels are above the horizon; figures
-// in README.md, "Horizon prior").
+// in docs/results.md, why 1°: docs/decisions.md, "The horizon prior").
 //
 // The prior is for the image (the service's cost image, the evaluation's
 // per-pixel scores, `farsight predict appearance`), not for the map: the
@@ -37,7 +37,7 @@ struct HorizonPriorConfig {
   // over far ground (its pitch error, the ground's gentle undulation): with
   // 0, tall_grass's 12-40 m ground just above the fitted horizon (1.9-3.7
   // deg below the true one for a 1.3 m camera) was called not traversable.
-  // Figures in README.md, "Horizon prior".
+  // Why 1°: docs/decisions.md, "The horizon prior, at 1°, in the cost image only".
   double min_elevation_deg = 1.0;
 
   Status validate() const;  // names the bad field

@@ -10,8 +10,8 @@
 // stereo put it, at 10-12 m, where it lands more than 0.3 m above the plane.
 // Those labels are rare (0.3 % of the labelled ground) but the pyramid
 // learner's balanced ring buffers give the obstacle class half of every
-// epoch, so they turn its far ground to "not traversable" (README "The N
-// learners on courses their model never saw").
+// epoch, so they turn its far ground to "not traversable" (docs/decisions.md,
+// "Obstacle labels must survive stereo's range error").
 //
 // The rule: a pixel whose own point is more than obstacle_height_m above the
 // ground plane keeps its obstacle label (label_cost >= 128) only if the point
@@ -34,7 +34,7 @@
 // by the factory, alone or in a combination): it learns from the frame with
 // the uncertain obstacle labels cleared. H's learners do not get it: they
 // learn the geometry's features per colour, not a class, and with the rule
-// h alone lost on two of five held-out courses (README).
+// h alone lost on two of five held-out courses.
 
 #include <memory>
 
@@ -47,10 +47,10 @@ namespace farsight::appearance {
 
 struct LabelCertaintyConfig {
   // Disparity uncertainty [px] the label must survive; 0 disables the rule.
-  // Measured on held-out simulator courses at 320x240 (README): 0.5 to 4 px
+  // Measured on held-out simulator courses at 320x240 (docs/decisions.md): 0.5 to 4 px
   // all lower the N learners' mean far error, 2 px most; but with 2 px the
   // live system's h+n-rbf marked culdesac's walls late (3 and 9.7 m in two
-  // of three sim-test runs, with the rule's first form, README); with 1 px
+  // of three sim-test runs, with the rule's first form); with 1 px
   // at 13.4-19.3 m in ten, as without the rule.
   double disparity_sigma_px = 1.0;
   double obstacle_height_m = HeightRule{}.obstacle_height_m;  // the height rule's obstacle threshold

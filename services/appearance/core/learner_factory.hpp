@@ -17,7 +17,7 @@
 
 namespace farsight::appearance {
 
-// The service's default learner (why: README.md, "Default learner"): H's
+// The service's default learner (why: docs/decisions.md, "The default is h+n-cnn, combined by min"): H's
 // colour-predicted geometry and N's pyramid with the offline-trained
 // convolutional features (taught by stereo labels, as every N learner by
 // default), combined.

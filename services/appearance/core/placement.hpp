@@ -119,7 +119,7 @@ struct PlacementConfig {
   // the simulator's 320x240 heads), and with the appearance grid's latest-wins
   // rule it would clear the obstacle that earlier views marked there.
   // culdesac, 10 runs with h+n-cnn: entered 1 at 0, 2 at 1, none at 2 or 3
-  // (README.md, "Low pixels under a foot"). 0: every pixel is placed.
+  // (docs/decisions.md, "The low pixels just under a foot are not placed"). 0: every pixel is placed.
   int foot_margin_px = 2;
   // Pixels placed more than this above the ground plane [m] are dropped:
   // the robot (1.0 m tall) passes under them. Canopies overhang

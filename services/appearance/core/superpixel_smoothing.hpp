@@ -8,7 +8,7 @@
 // of one colour that follow the image's edges) are what an object's surface
 // is made of at this scale, so one cost per superpixel, the mean of its
 // pixels' costs, removes the speckle and puts the blocks' edges on the
-// image's. Figures in README.md, "Superpixels".
+// image's. Figures in docs/results.md, "Appearance (far field)".
 //
 // A pixel the learner does not predict takes its superpixel's mean when
 // another pixel of it is predicted, and stays kNoPrediction when none is: a
@@ -26,8 +26,8 @@
 namespace farsight::appearance {
 
 struct SuperpixelSmoothingConfig {
-  // Off by default: the closed loop drives slower with it (README.md,
-  // "Superpixels"), though the pixels' error is lower.
+  // Off by default: the closed loop drives slower with it (docs/decisions.md,
+  // "Superpixel smoothing is an option, off by default"), though the pixels' error is lower.
   bool enabled = false;
   // SLIC's region size as a share of the image width, so that one setting
   // means the same at 320x240 and at 1280x720 (0.03: 10 px at 320 wide).

@@ -4,7 +4,7 @@
 // behind this class and out of the IDL).
 //
 // insertCloud() approximates OcTree::insertPointCloud(cloud, origin,
-// max_range) (measured agreement in services/map/core/README.md), faster:
+// max_range) (measured agreement in docs/results.md, "Map"), faster:
 //   - one ray per endpoint voxel, to the first point that fell in it (rays
 //     clipped at max_range_m: one per voxel they end in), so a cloud with at
 //     most one point per voxel gives exactly insertPointCloud's tree;

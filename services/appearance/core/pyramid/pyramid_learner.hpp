@@ -88,7 +88,7 @@ struct PyramidLearnerConfig {
   // Ring buffers and SGD (N §IV-C, §IV-D).
   int buffer_capacity = 3000;    // per class
   int min_samples_per_class = 20;
-  // Chosen on simulator drives (README): with offline-trained defaults, near
+  // Chosen on simulator drives (docs/decisions.md, "Strong weight decay"): with offline-trained defaults, near
   // labels alone pull far predictions off unless the decay keeps them close.
   double learning_rate = 0.005;
   double weight_decay = 0.05;    // towards the default weights (trained ones, from the model)
