@@ -51,10 +51,10 @@ add_dependencies(map_process_tests farsight-map)
 farsight_add_test(appearance_process_tests
   SOURCES appearance_process_test.cpp
   DEPS farsight::bus farsight::runtime farsight::convert farsight::geometry_dds farsight::geometry_core farsight::learn
-       farsight::test_support opencv_core
+       farsight::appearance_dds farsight::test_support opencv_core opencv_imgcodecs opencv_imgproc
   LABELS integration
-  TIMEOUT 120)
-add_dependencies(appearance_process_tests farsight-appearance)
+  TIMEOUT 180)
+add_dependencies(appearance_process_tests farsight-appearance farsight)
 
 # The eval and predict commands' output, without DDS (they run the learners in-process).
 farsight_add_test(appearance_eval_tests

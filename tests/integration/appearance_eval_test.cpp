@@ -55,7 +55,7 @@ TEST(AppearanceEval, TruthLabelsReplaceTheHeightRulesInsideTheNearRange) {
 // and a near range the user sets wins.
 TEST(AppearanceEval, NLearnersLearnStereoLabelsToTheEvalsNearRange) {
   const test::CommandResult run = runEval(
-      "--sim culdesac --width 160 --height 120 --rate 2 --seconds 2 --near-range 8 --learner n-rbf n-rbf@cells "
+      "--sim culdesac --width 160 --height 120 --rate 2 --seconds 2 --near-range 8 --labels height --learner n-rbf n-rbf@cells "
       "n-rbf@own --set n-rbf@cells.supervision=cells --set n-rbf@own.stereo_labels.near_range_m=12");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const double stereo = bandError(run.output, "n-rbf"), cells = bandError(run.output, "n-rbf@cells");

@@ -25,6 +25,8 @@
 #include <map>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/bus/messages.hpp"
 #include "common/bus/reader.hpp"
@@ -34,13 +36,17 @@
 #include "common/convert/camera_info.hpp"
 #include "common/convert/image.hpp"
 #include "common/convert/pose.hpp"
+#include "common/convert/transforms.hpp"
 #include "common/grid/cell_index.hpp"
 #include "common/grid/cost.hpp"
 #include "common/learn/model_io.hpp"
 #include "common/runtime/clock.hpp"
+#include "services/appearance/core/frame_assembly.hpp"
+#include "services/appearance/dds/appearance_messages.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 #include "services/geometry/dds/geometry_messages.hpp"
 #include "tests/support/binary_path.hpp"
+#include "tests/support/shell_command.hpp"
 #include "tests/support/level_camera.hpp"
 #include "tests/unit/bus/bus_test_util.hpp"
 
@@ -231,6 +237,43 @@ class AppearanceProcessTest : public ::testing::Test {
   }
   void sendGood(double stamp_s) { send(stamp_s, scene_.rgb, "rgb8", disparity_); }
 
+  // What the service assembles from the messages send() writes at stamp_s,
+  // as a frame file's content: every field through the same message
+  // conversions the service applies.
+  appearance::StereoFrameInput frameFileInput(double stamp_s) const {
+    appearance::StereoFrameInput in;
+    in.stamp_s = runtime::toSeconds(runtime::toTime(stamp_s));
+    cv::cvtColor(scene_.rgb, in.image_bgr, cv::COLOR_RGB2BGR);
+    in.disparity_px = disparity_.clone();
+    in.focal_px = static_cast<float>(kFocalPx);
+    in.baseline_m = static_cast<float>(kBaselineM);
+    std::vector<double> distortion;
+    const convert::RectifiedCamera rectified{kWidth, kHeight, kFocalPx, kFocalPx, kCx, kCy, 0.0};
+    const auto cam = convert::fromCameraInfoMsg(convert::toCameraInfoMsg(rectified, optical_frame_, runtime::toTime(stamp_s), distortion));
+    in.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, static_cast<int>(cam.width), static_cast<int>(cam.height)};
+    in.T_odom_base = *convert::fromMsg(convert::toMsg(Eigen::Isometry3d::Identity()));
+    // publishLevelCamera's tf_static, looked up as the service does.
+    Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+    T_base_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    T_base_camera.translation() = Eigen::Vector3d(0.0, 0.0, kCameraHeightM);
+    msg::TransformStamped transform = convert::toTransformMsg(T_base_camera, base_link_, optical_frame_, runtime::toTime(0.0));
+    msg::TFMessage tf{};
+    bus::borrow(tf.transforms, &transform, 1);
+    convert::StaticTransforms transforms;
+    EXPECT_TRUE(transforms.update(tf).ok());
+    in.T_base_camera = *transforms.lookup(base_link_, optical_frame_);
+    msg::GroundPlane plane{};
+    plane.normal[2] = 1.0;
+    plane.valid = true;
+    in.ground_base = appearance::groundPlaneFromMsg(plane);
+    geometry::CellFeaturesStorage storage;
+    const msg::CellFeatures cells = geometry::toMsg(nearCells(), kResolutionM, Eigen::Isometry3d::Identity(),
+                                                    runtime::toTime(stamp_s), "geometry:left", storage);
+    in.cells = appearance::geometryCellsFromMsg(cells);
+    in.cell_resolution_m = cells.resolution_m;
+    return in;
+  }
+
   // Takes what the service published; true once the cost image and the grid of stamp_s are in.
   bool collect(double stamp_s) {
     cost_image_.take([&](const msg::Image& m) {
@@ -399,7 +442,7 @@ TEST_F(AppearanceProcessTest, MalformedInputIsLoggedAndLaterFramesAreAnswered) {
 
   // A disparity image of half the size: the frame is refused, named in the log.
   const cv::Mat small(kHeight / 2, kWidth / 2, CV_32F, cv::Scalar(4.0F));
-  EXPECT_TRUE(logged("disparity and image sizes differ", [&] { send(2.0, scene_.rgb, "rgb8", small); }));
+  EXPECT_TRUE(logged("disparity 160x120 and image 320x240 sizes differ", [&] { send(2.0, scene_.rgb, "rgb8", small); }));
   ASSERT_TRUE(appearance_->running());
   ASSERT_TRUE(answered(3.0));
 
@@ -415,6 +458,40 @@ TEST_F(AppearanceProcessTest, MalformedInputIsLoggedAndLaterFramesAreAnswered) {
   const auto code = appearance_->wait(seconds(10));
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << "a clean stop after the bad input";
+}
+
+// Issue #37: the evaluation measures what ships. The same three frames go to
+// the service over DDS and, as frame files, to `farsight predict appearance`
+// with the service's own config file; the last frame's cost images must be
+// identical, byte for byte (the default learner, h+n-cnn, learns online from
+// all three, so the learners' state must match too).
+TEST_F(AppearanceProcessTest, PredictAppearanceGivesTheServicesCostImage) {
+  start("");
+  const std::string farsight = test::binaryPath("farsight") + " predict appearance --config " + dir_ + "/appearance.yaml";
+  std::string frames;
+  for (double t = 1.0; t <= 3.0; t += 1.0) {
+    ASSERT_TRUE(answered(t));
+    const std::string path = dir_ + "/frame_" + std::to_string(static_cast<int>(t)) + ".yml.gz";
+    ASSERT_TRUE(appearance::saveStereoFrameInput(frameFileInput(t), path).ok());
+    frames += " --frame " + path;
+  }
+  const std::string out = dir_ + "/predicted.png";
+  const test::CommandResult run = test::runShellCommand(farsight + frames + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("learner=h+n-cnn frames=3 ground_plane=valid"), std::string::npos) << run.output;
+
+  const cv::Mat predicted = cv::imread(out, cv::IMREAD_UNCHANGED);
+  const cv::Mat& published = costs_.at(3.0);
+  ASSERT_EQ(predicted.type(), CV_8UC1);
+  ASSERT_EQ(predicted.size(), published.size());
+  EXPECT_EQ(cv::countNonZero(predicted != published), 0) << "pixels that differ between the service and the tool";
+  // Not vacuous: the image holds both verdicts (far ground low, wall and sky high).
+  EXPECT_GT(cv::countNonZero((published > 0) & (published < 128)), 2000);
+  EXPECT_GT(cv::countNonZero(published >= 128), 2000);
+  // And a different frame sequence gives a different image (the test can fail).
+  const test::CommandResult once = test::runShellCommand(farsight + " --frame " + dir_ + "/frame_1.yml.gz --out " + dir_ + "/once.png");
+  ASSERT_EQ(once.exit_code, 0) << once.output;
+  EXPECT_GT(cv::countNonZero(cv::imread(dir_ + "/once.png", cv::IMREAD_UNCHANGED) != published), 0);
 }
 
 }  // namespace

@@ -25,11 +25,14 @@ farsight_add_executable(farsight
     cmd_sim_snapshot.cpp
     cmd_sim_test.cpp
     closed_loop.cpp
-    cmd_appearance.cpp
+    cmd_predict_appearance.cpp
+    cmd_eval_appearance.cpp
+    appearance_run.cpp
+    appearance_report.cpp
     appearance_sim_frames.cpp
     local_system.cpp
   DEPS farsight::runtime farsight::sim_test_scoring farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
-    farsight::map_core farsight::appearance_core farsight::map_plan_check farsight::planner_dds opencv_imgcodecs opencv_imgproc)
+    farsight::map_core farsight::appearance_core farsight::offline_near_geometry farsight::map_plan_check farsight::planner_dds opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
 add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-appearance farsight-map

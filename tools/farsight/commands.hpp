@@ -29,6 +29,7 @@ void addMapCommands(CLI::App& app);         // farsight map export
 void addEvalStereoCommands(CLI::App& eval);  // farsight eval stereo, stereo-middlebury
 // farsight label, train geometry, cv geometry, saliency geometry, eval geometry
 void addGeometryCommands(CLI::App& app, const CommandGroups& groups);
-void addAppearanceCommands(CLI::App& predict, CLI::App& eval);  // farsight predict/eval appearance
+void addPredictAppearanceCommand(CLI::App& predict);  // farsight predict appearance
+void addEvalAppearanceCommand(CLI::App& eval);        // farsight eval appearance
 
 }  // namespace farsight::cli

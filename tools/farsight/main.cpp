@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   farsight::cli::addGeometryCommands(app, groups);
   groups.predict = app.add_subcommand("predict", "Run a component offline on recorded frames");
   groups.predict->require_subcommand(1);
-  farsight::cli::addAppearanceCommands(*groups.predict, *groups.eval);
+  farsight::cli::addPredictAppearanceCommand(*groups.predict);
+  farsight::cli::addEvalAppearanceCommand(*groups.eval);
   farsight::cli::addHealthCommand(app);
   farsight::cli::addSimSnapshotCommand(app);
   farsight::cli::addSimTestCommand(app);

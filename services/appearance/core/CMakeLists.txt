@@ -46,5 +46,5 @@ endif()
 if(TARGET farsight_appearance_pyramid_sim)
   farsight_add_executable(farsight-bench-histogram
     SOURCES bench/bench_histogram.cpp
-    DEPS farsight::appearance_core farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
+    DEPS farsight::appearance_core farsight::offline_near_geometry farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
 endif()

@@ -13,37 +13,9 @@
 #include "common/convert/camera_info.hpp"
 #include "common/convert/image.hpp"
 #include "common/runtime/clock.hpp"
+#include "services/appearance/dds/appearance_messages.hpp"
 
 namespace farsight::appearance {
-namespace {
-
-// msg -> core: the cells' index, cost and H features.
-std::vector<GeometryCell> geometryCellsOf(const msg::CellFeatures& m) {
-  const auto cells = bus::view(m.cells);
-  std::vector<GeometryCell> out;
-  out.reserve(cells.size());
-  for (const msg::Cell& c : cells) {
-    GeometryCell g;
-    g.index = grid::CellIndex{c.ix, c.iy};
-    g.cost = c.cost;
-    std::copy(std::begin(c.features), std::end(c.features), g.features.begin());
-    out.push_back(g);
-  }
-  return out;
-}
-
-std::optional<BaseGroundPlane> groundOf(const msg::GroundPlane& m) {
-  if (!m.valid) return std::nullopt;
-  return BaseGroundPlane{Eigen::Vector3d(m.normal[0], m.normal[1], m.normal[2]), m.offset_m};
-}
-
-// The head a CellFeatures sample belongs to: its source is "<instance>:<head>".
-std::string headOfSource(const std::string& source) {
-  const auto colon = source.rfind(':');
-  return colon == std::string::npos ? source : source.substr(colon + 1);
-}
-
-}  // namespace
 
 void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("heads", heads);
@@ -89,7 +61,7 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
       const auto cam = convert::fromCameraInfoMsg(m);
       h.camera = PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, static_cast<int>(cam.width), static_cast<int>(cam.height)};
     });
-    d.subscribe(*h.plane, [&h](const msg::GroundPlane& m) { h.ground_base = groundOf(m); });
+    d.subscribe(*h.plane, [&h](const msg::GroundPlane& m) { h.ground_base = groundPlaneFromMsg(m); });
     d.subscribe(*h.image, [this, &h](const msg::Image& m) {
       auto view = convert::imageView(m);
       if (!view) throw std::runtime_error(view.error().message);
@@ -122,8 +94,8 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
     });
   }
   d.subscribe(*cells_reader_, [this](const msg::CellFeatures& m) {
-    HeadInput& in = input(runtime::toSeconds(m.header.stamp), headOfSource(std::string(bus::view(m.source))));
-    in.cells = geometryCellsOf(m);
+    HeadInput& in = input(runtime::toSeconds(m.header.stamp), headOfCellSource(std::string(bus::view(m.source))));
+    in.cells = geometryCellsFromMsg(m);
     in.cell_resolution_m = m.resolution_m;
     tryProcess();
   });

@@ -37,7 +37,7 @@
 #include "common/learn/model_io.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 #include "services/appearance/core/histogram_learner.hpp"
-#include "services/appearance/core/near_range_geometry.hpp"
+#include "tools/offline/near_range_geometry.hpp"
 #include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/appearance/core/pyramid/sim/sim_frames.hpp"
 #include "services/sim/core/scenario.hpp"
@@ -132,9 +132,9 @@ int main(int argc, char** argv) {
     std::cerr << source.error().message << "\n";
     return 2;
   }
-  NearRangeGeometryConfig gc;
+  offline::NearRangeGeometryConfig gc;
   gc.near_range_m = near_range;
-  auto geometry = NearRangeGeometry::create(gc);
+  auto geometry = offline::NearRangeGeometry::create(gc);
   if (!geometry) {
     std::cerr << geometry.error().message << "\n";
     return 2;
