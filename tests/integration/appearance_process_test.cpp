@@ -192,7 +192,7 @@ class AppearanceProcessTest : public ::testing::Test {
     std::ofstream(config) << "heads: [left]\n" << (learner.empty() ? "" : "learner: " + learner + "\n")
                           << "near_range_m: " << kNearRangeM
                           << "\nplacement: {max_range_m: 40, obstacle_depth_m: " << kObstacleDepthM
-                          << "}\nruntime: {health_period_ms: 200}\n";
+                          << "}\nruntime: {health_period_ms: 200}\nrecord_frames_dir: " << dir_ << "/recorded\n";
     appearance_ = std::make_unique<test::ChildProcess>(
         test::binaryPath("farsight-appearance"),
         std::vector<std::string>{"--domain", std::to_string(domain_.id()), "--config", config},
@@ -206,6 +206,10 @@ class AppearanceProcessTest : public ::testing::Test {
     ASSERT_TRUE(grid_reader_.waitForWriters(1, seconds(30)));
     // The camera kCameraHeightM above the control point, looking along x, not tilted; flat ground.
     ASSERT_TRUE(test::publishLevelCamera(tf_, plane_, kCameraHeightM, base_link_, optical_frame_));
+    // Both reached the service before any frame: a first frame without the
+    // plane would be learnt without it (the frame-file test needs it in every frame).
+    ASSERT_TRUE(tf_.waitForAcks(seconds(10)).ok());
+    ASSERT_TRUE(plane_.waitForAcks(seconds(10)).ok());
   }
 
   // Sends the frame at stamp_s: pose and camera_info first, then the image
@@ -488,6 +492,16 @@ TEST_F(AppearanceProcessTest, PredictAppearanceGivesTheServicesCostImage) {
   // Not vacuous: the image holds both verdicts (far ground low, wall and sky high).
   EXPECT_GT(cv::countNonZero((published > 0) & (published < 128)), 2000);
   EXPECT_GT(cv::countNonZero(published >= 128), 2000);
+  // The service's own recording of what it received gives the same image again.
+  std::string recorded;
+  for (const char* name : {"left_1000.yml.gz", "left_2000.yml.gz", "left_3000.yml.gz"}) {
+    ASSERT_TRUE(std::filesystem::exists(dir_ + "/recorded/" + name)) << name;
+    recorded += " --frame " + dir_ + "/recorded/" + name;
+  }
+  const test::CommandResult replayed = test::runShellCommand(farsight + recorded + " --out " + dir_ + "/replayed.png");
+  ASSERT_EQ(replayed.exit_code, 0) << replayed.output;
+  EXPECT_EQ(cv::countNonZero(cv::imread(dir_ + "/replayed.png", cv::IMREAD_UNCHANGED) != published), 0);
+
   // And a different frame sequence gives a different image (the test can fail).
   const test::CommandResult once = test::runShellCommand(farsight + " --frame " + dir_ + "/frame_1.yml.gz --out " + dir_ + "/once.png");
   ASSERT_EQ(once.exit_code, 0) << once.output;

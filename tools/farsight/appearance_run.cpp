@@ -23,8 +23,10 @@ appearance::AppearancePipelineConfig readPipelineConfig(const config::ConfigRead
   c.read(config);
   // The service's adapter and runtime keys: a service file is accepted as it is.
   std::vector<std::string> heads;
+  std::string record_frames_dir;
   int max_pending_frames = 0, health_period_ms = 0;
   config.read("heads", heads);
+  config.read("record_frames_dir", record_frames_dir);
   config.read("max_pending_frames", max_pending_frames);
   config.section("runtime").read("health_period_ms", health_period_ms);
   if (near_range_m > 0.0) c.near_range_m = near_range_m;

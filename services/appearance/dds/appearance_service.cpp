@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "common/bus/sequence.hpp"
@@ -20,6 +21,7 @@ namespace farsight::appearance {
 void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
   c.read("heads", heads);
   c.readInRange("max_pending_frames", max_pending_frames, 1, 1000);
+  c.read("record_frames_dir", record_frames_dir);
   pipeline.read(c);
   if (heads.empty()) c.fail("heads", "at least one head is needed");
 }
@@ -36,6 +38,11 @@ void AppearanceService::configure(const runtime::ConfigReader& config) {
 
 Status AppearanceService::activate(runtime::ServiceContext& context) {
   instance_ = context.instance();
+  if (!config_.record_frames_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(config_.record_frames_dir, ec);
+    if (ec) return makeError("record_frames_dir " + config_.record_frames_dir + ": " + ec.message());
+  }
   auto& p = context.participant();
   const bus::ReaderOptions sensor{bus::QosOptions{bus::QosProfile::kSensor, 8}};
   const bus::QosOptions state{bus::QosProfile::kState};
@@ -152,7 +159,14 @@ StereoFrameInput AppearanceService::frameInput(const Head& head, HeadInput& in, 
 }
 
 void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
-  auto frame = assembleStereoFrame(frameInput(head, in, stamp_s), config_.pipeline.near_range_m);
+  const StereoFrameInput input = frameInput(head, in, stamp_s);
+  if (!config_.record_frames_dir.empty()) {
+    const std::string path = config_.record_frames_dir + "/" + head.name + "_" +
+                             std::to_string(std::llround(stamp_s * 1000.0)) + ".yml.gz";
+    // A frame that cannot be saved is still processed: recording is for debugging.
+    if (Status s = saveStereoFrameInput(input, path); !s) spdlog::warn("record_frames_dir: {}", s.error().message);
+  }
+  auto frame = assembleStereoFrame(input, config_.pipeline.near_range_m);
   if (!frame) throw std::runtime_error("head " + head.name + ": " + frame.error().message);
   auto result = pipeline_->process(head.name, *frame);
   if (!result) throw std::runtime_error("head " + head.name + ": " + result.error().message);

@@ -15,6 +15,9 @@
 // learner's own section), and
 //   heads: [left, right]          the stereo heads to learn from and predict for
 //   max_pending_frames: 8         incomplete stamps kept waiting; the oldest is dropped beyond
+//   record_frames_dir: ""         when set, every head frame's input is also saved there as
+//                                 <head>_<stamp_ms>.yml.gz (frame_assembly.hpp), which
+//                                 `farsight predict appearance --frame` runs again
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,6 +37,7 @@ namespace farsight::appearance {
 struct AppearanceServiceConfig {
   std::vector<std::string> heads{"left", "right"};
   int max_pending_frames = 8;
+  std::string record_frames_dir;  // empty: frames are not saved
   AppearancePipelineConfig pipeline;
 
   void read(const runtime::ConfigReader& reader);
