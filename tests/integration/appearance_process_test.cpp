@@ -257,10 +257,8 @@ class AppearanceProcessTest : public ::testing::Test {
     in.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, static_cast<int>(cam.width), static_cast<int>(cam.height)};
     in.T_odom_base = *convert::fromMsg(convert::toMsg(Eigen::Isometry3d::Identity()));
     // publishLevelCamera's tf_static, looked up as the service does.
-    Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
-    T_base_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-    T_base_camera.translation() = Eigen::Vector3d(0.0, 0.0, kCameraHeightM);
-    msg::TransformStamped transform = convert::toTransformMsg(T_base_camera, base_link_, optical_frame_, runtime::toTime(0.0));
+    msg::TransformStamped transform =
+        convert::toTransformMsg(test::levelCameraPose(kCameraHeightM), base_link_, optical_frame_, runtime::toTime(0.0));
     msg::TFMessage tf{};
     bus::borrow(tf.transforms, &transform, 1);
     convert::StaticTransforms transforms;

@@ -16,13 +16,19 @@
 
 namespace farsight::test {
 
-// True when both samples were written.
-inline bool publishLevelCamera(bus::Writer<msg::TFMessage>& tf_static, bus::Writer<msg::GroundPlane>& ground_plane,
-                               double height_m, std::string base_frame, std::string optical_frame) {
+// The camera height_m above base_link, optical z along base x.
+inline Eigen::Isometry3d levelCameraPose(double height_m) {
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
   T_base_camera.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   T_base_camera.translation() = Eigen::Vector3d(0.0, 0.0, height_m);
-  msg::TransformStamped transform = convert::toTransformMsg(T_base_camera, base_frame, optical_frame, runtime::toTime(0.0));
+  return T_base_camera;
+}
+
+// True when both samples were written.
+inline bool publishLevelCamera(bus::Writer<msg::TFMessage>& tf_static, bus::Writer<msg::GroundPlane>& ground_plane,
+                               double height_m, std::string base_frame, std::string optical_frame) {
+  msg::TransformStamped transform =
+      convert::toTransformMsg(levelCameraPose(height_m), base_frame, optical_frame, runtime::toTime(0.0));
   msg::TFMessage tf{};
   bus::borrow(tf.transforms, &transform, 1);
   msg::GroundPlane plane{};
