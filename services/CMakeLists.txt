@@ -1,8 +1,10 @@
 # One folder per service: core/ (pure algorithms, no DDS), dds/ (message
-# adapters), app/ (main). Folders are added as their services land.
-set(FARSIGHT_SERVICES echo sim stereo replay geometry appearance map planner)
-foreach(service IN LISTS FARSIGHT_SERVICES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${service}/CMakeLists.txt)
-    add_subdirectory(${service})
-  endif()
-endforeach()
+# adapters), app/ (main). Every folder is listed: a missing one is an error.
+add_subdirectory(echo)
+add_subdirectory(sim)
+add_subdirectory(stereo)
+add_subdirectory(replay)
+add_subdirectory(geometry)
+add_subdirectory(appearance)
+add_subdirectory(map)
+add_subdirectory(planner)

@@ -1,8 +1,5 @@
-# farsight-map: core/ is the pure map-fusion library (no DDS); the DDS
-# adapter and app are added by their own folders when they land.
+# farsight-map: core/ is the pure map-fusion library (no DDS); dds/ adapts
+# it to the bus and app/ holds main().
 add_subdirectory(core)
-foreach(part dds app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(dds)
+add_subdirectory(app)
