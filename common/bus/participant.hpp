@@ -49,6 +49,8 @@ class Participant {
   dds_entity_t topic(const dds_topic_descriptor_t* descriptor, const std::string& dds_name);
 
   StatsRegistry& stats() { return stats_; }
+  // Rate-limited warnings of this participant's readers, writers and timers:
+  // rejected samples, failed writes, failed timer callbacks.
   RateLimitedLog& rejectionLog() { return rejection_log_; }
 
  private:

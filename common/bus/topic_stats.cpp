@@ -33,6 +33,17 @@ LatencyWindow::Summary LatencyWindow::summarize() const {
   return summary;
 }
 
+void TopicStats::recordWriteFailure(const std::string& reason) {
+  write_failures.fetch_add(1, std::memory_order_relaxed);
+  std::lock_guard lock(failure_mutex_);
+  last_write_failure_ = reason;
+}
+
+std::string TopicStats::lastWriteFailure() const {
+  std::lock_guard lock(failure_mutex_);
+  return last_write_failure_;
+}
+
 std::shared_ptr<TopicStats> StatsRegistry::forTopic(const std::string& topic) {
   std::lock_guard lock(mutex_);
   auto& entry = stats_[topic];
@@ -50,6 +61,8 @@ std::vector<TopicStatsSnapshot> StatsRegistry::snapshot() const {
     s.samples_in = stats->samples_in.load();
     s.samples_out = stats->samples_out.load();
     s.rejected = stats->rejected.load();
+    s.write_failures = stats->write_failures.load();
+    s.last_write_failure = stats->lastWriteFailure();
     s.latency = stats->latency.summarize();
     out.push_back(std::move(s));
   }

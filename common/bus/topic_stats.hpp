@@ -34,15 +34,25 @@ class LatencyWindow {
 };
 
 struct TopicStats {
-  std::atomic<std::uint64_t> samples_in{0};   // valid samples taken
-  std::atomic<std::uint64_t> samples_out{0};  // samples written
-  std::atomic<std::uint64_t> rejected{0};     // taken but refused (invalid, oversized, handler error)
+  std::atomic<std::uint64_t> samples_in{0};      // valid samples taken
+  std::atomic<std::uint64_t> samples_out{0};     // samples written
+  std::atomic<std::uint64_t> rejected{0};        // taken but refused (invalid, oversized, handler error)
+  std::atomic<std::uint64_t> write_failures{0};  // write() calls that sent nothing
   LatencyWindow latency;
+
+  // Counts one failed write and keeps its reason as the last one.
+  void recordWriteFailure(const std::string& reason);
+  std::string lastWriteFailure() const;  // "" when none failed
+
+ private:
+  mutable std::mutex failure_mutex_;
+  std::string last_write_failure_;
 };
 
 struct TopicStatsSnapshot {
   std::string topic;
-  std::uint64_t samples_in = 0, samples_out = 0, rejected = 0;
+  std::uint64_t samples_in = 0, samples_out = 0, rejected = 0, write_failures = 0;
+  std::string last_write_failure;  // reason of the last failed write, "" when none
   LatencyWindow::Summary latency;
 };
 

@@ -1,6 +1,10 @@
 #pragma once
 // Writer<T>: publishes bus type T on one topic with a named QoS profile and
-// counts what it writes in the participant's topic stats.
+// counts what it writes in the participant's topic stats. A write that fails
+// is never silent: it is counted (TopicStats::write_failures and the last
+// reason, both in the health report) and logged, rate-limited, with the
+// topic and the reason, by the writer itself. Callers with nothing to add
+// call publish(); write() returns the Status for those that act on it.
 //
 // Thread safe (dds_write is).
 
@@ -27,7 +31,7 @@ class Writer {
  public:
   // `topic` is a ROS-style name ("map", "farsight/health"); it is published as "rt/<topic>".
   Writer(Participant& participant, std::string_view topic, const QosOptions& qos = {})
-      : topic_(topicName(topic)), stats_(participant.stats().forTopic(topic_)) {
+      : topic_(topicName(topic)), stats_(participant.stats().forTopic(topic_)), log_(&participant.rejectionLog()) {
     const dds_entity_t t = participant.topic(MessageTraits<T>::descriptor(), topic_);
     writer_ = Entity(checkDds(dds_create_writer(participant.handle(), t, makeQos(qos).get(), nullptr),
                               "creating writer on " + topic_));
@@ -42,13 +46,24 @@ class Writer {
   Writer(Writer&&) noexcept = default;
   Writer& operator=(Writer&&) noexcept = default;
 
-  // Serialises and sends `sample`; sequences may borrow caller memory (sequence.hpp).
+  // Serialises and sends `sample`; sequences may borrow caller memory
+  // (sequence.hpp). On failure the writer has already counted and logged it
+  // (see above); the error says "writing <topic>: <reason>".
   Status write(const T& sample) {
     const dds_return_t rc = dds_write(writer_.get(), &sample);
-    if (rc < 0) return makeError("writing " + topic_ + ": " + dds_strretcode(rc));
+    if (rc < 0) {
+      const std::string reason = dds_strretcode(rc);
+      stats_->recordWriteFailure(reason);
+      log_->warn("writing " + topic_, reason);
+      return makeError("writing " + topic_ + ": " + reason);
+    }
     stats_->samples_out.fetch_add(1, std::memory_order_relaxed);
     return okStatus();
   }
+
+  // write() for a caller with nothing more to do when it fails: the failure
+  // is counted and logged all the same, so no Status is dropped at the call site.
+  void publish(const T& sample) { static_cast<void>(write(sample)); }
 
   // Sends what write batching (enableWriteBatching) still holds back.
   void flush() { dds_write_flush(writer_.get()); }
@@ -83,6 +98,7 @@ class Writer {
  private:
   std::string topic_;
   std::shared_ptr<TopicStats> stats_;
+  RateLimitedLog* log_;
   Entity writer_;
 };
 

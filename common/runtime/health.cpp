@@ -1,7 +1,5 @@
 #include "common/runtime/health.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include <vector>
 
 #include "common/bus/sequence.hpp"
@@ -29,6 +27,8 @@ void HealthPublisher::publish() {
     e.samples_in = t.samples_in;
     e.samples_out = t.samples_out;
     e.rejected = t.rejected;
+    e.write_failures = t.write_failures;
+    e.last_write_failure = bus::borrow(t.last_write_failure);
     e.latency_samples = t.latency.count;
     e.latency_p50_ms = t.latency.p50_ms;
     e.latency_p90_ms = t.latency.p90_ms;
@@ -47,7 +47,7 @@ void HealthPublisher::publish() {
   health.detail = bus::borrow(detail);
   health.uptime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   bus::borrow(health.topics, entries);
-  if (Status s = writer_.write(health); !s) spdlog::warn("health: {}", s.error().message);
+  writer_.publish(health);
 }
 
 }  // namespace farsight::runtime

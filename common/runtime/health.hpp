@@ -1,9 +1,10 @@
 #pragma once
 // HealthPublisher: publishes farsight/health (rt/farsight/health) once a
 // period: the service's name, instance, lifecycle state, uptime, and per topic
-// the samples in / out / rejected and handler-latency percentiles from the
-// participant's topic stats. State QoS, so a monitor that starts late sees
-// every service's latest report at once.
+// from the participant's topic stats the samples in / out / rejected, the
+// failed writes with the last one's reason, and handler-latency percentiles.
+// State QoS, so a monitor that starts late sees every service's latest
+// report at once.
 
 #include <chrono>
 #include <string>

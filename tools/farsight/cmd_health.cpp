@@ -22,7 +22,8 @@ namespace {
 
 struct TopicLine {
   std::string topic;
-  std::uint64_t in = 0, out = 0, rejected = 0;
+  std::uint64_t in = 0, out = 0, rejected = 0, write_failures = 0;
+  std::string last_write_failure;
   float p50 = 0, p99 = 0;
 };
 struct Report {
@@ -48,13 +49,14 @@ int runHealth(double duration_s, std::optional<int> domain) {
       r.uptime_s = h.uptime_s;
       for (const auto& t : bus::view(h.topics)) {
         r.topics.push_back({std::string(bus::view(t.topic)), t.samples_in, t.samples_out, t.rejected,
-                            t.latency_p50_ms, t.latency_p99_ms});
+                            t.write_failures, std::string(bus::view(t.last_write_failure)), t.latency_p50_ms,
+                            t.latency_p99_ms});
       }
       reports[r.service + "/" + r.instance] = std::move(r);
     });
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  std::uint64_t rejected = 0;
+  std::uint64_t rejected = 0, write_failures = 0;
   for (const auto& [key, r] : reports) {
     std::printf("%-32s %-13s up %8.1f s  %s\n", key.c_str(),
                 runtime::stateName(static_cast<runtime::LifecycleState>(r.state)), r.uptime_s, r.detail.c_str());
@@ -62,10 +64,16 @@ int runHealth(double duration_s, std::optional<int> domain) {
       std::printf("    %-40s in %10llu  out %10llu  rejected %6llu  p50 %7.2f ms  p99 %7.2f ms\n", t.topic.c_str(),
                   static_cast<unsigned long long>(t.in), static_cast<unsigned long long>(t.out),
                   static_cast<unsigned long long>(t.rejected), static_cast<double>(t.p50), static_cast<double>(t.p99));
+      if (t.write_failures > 0) {
+        std::printf("    %-40s write failures %llu, last: %s\n", "", static_cast<unsigned long long>(t.write_failures),
+                    t.last_write_failure.c_str());
+      }
       rejected += t.rejected;
+      write_failures += t.write_failures;
     }
   }
-  std::printf("services=%zu\nrejected_total=%llu\n", reports.size(), static_cast<unsigned long long>(rejected));
+  std::printf("services=%zu\nrejected_total=%llu\nwrite_failures_total=%llu\n", reports.size(),
+              static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(write_failures));
   return 0;
 }
 

@@ -165,9 +165,9 @@ void GeometryService::classifyPending(Head& head) {
   }
   // One message per head frame, even with no cells: the map counts frames.
   const std::string source = instance_ + ":" + head.name;
-  (void)cells_writer_->write(toMsg(classified_, config_.core.resolution_m, cloud.T_odom_base, cloud.stamp,
+  cells_writer_->publish(toMsg(classified_, config_.core.resolution_m, cloud.T_odom_base, cloud.stamp,
                                    source, cells_storage_));
-  (void)grid_writer_->write(toCostGrid(classified_, config_.core.resolution_m, cloud.stamp, source, grid_storage_));
+  grid_writer_->publish(toCostGrid(classified_, config_.core.resolution_m, cloud.stamp, source, grid_storage_));
   if (cloud.skipped > 0 || frame_.counters.non_finite > 0) {
     throw std::runtime_error(std::to_string(cloud.skipped + frame_.counters.non_finite) +
                              " non-finite point(s) dropped from stereo/" + head.name + "/points");
@@ -208,7 +208,7 @@ void GeometryService::publishThreshold(double stamp_s) {
   m.floor = static_cast<float>(config_.lethal.floor);
   m.bumper_hits = static_cast<std::uint32_t>(lethal_->state().bumper_events);
   m.last_blamed = bus::borrow(last_blamed_);
-  (void)threshold_writer_->write(m);
+  threshold_writer_->publish(m);
 }
 
 void GeometryService::persistThreshold() const {

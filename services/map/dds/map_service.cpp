@@ -282,7 +282,7 @@ void MapService::publish(double stamp_s) {
   grid.info.height = static_cast<std::uint32_t>(window.height());
   grid.info.origin = originPose(origin);
   bus::borrow(grid.data, occupancy);
-  (void)map_writer_->write(grid);
+  map_writer_->publish(grid);
 
   std::vector<std::uint8_t> costs = window.empty() ? std::vector<std::uint8_t>{} : layers_->nav2Costmap(window);
   static const std::string kLayer = "master";
@@ -296,7 +296,7 @@ void MapService::publish(double stamp_s) {
   costmap.metadata.size_y = grid.info.height;
   costmap.metadata.origin = grid.info.origin;
   bus::borrow(costmap.data, costs);
-  (void)costmap_writer_->write(costmap);
+  costmap_writer_->publish(costmap);
 
   static const std::string kMerged = "merged", kSource = "map";
   for (const CostTile& tile : layers_->takeChangedTiles()) {
@@ -311,7 +311,7 @@ void MapService::publish(double stamp_s) {
     m.height = static_cast<std::uint32_t>(tile.height);
     bus::borrow(m.cost, tile.cost);
     bus::borrow(m.flags, tile.flags);
-    (void)tiles_writer_->write(m);
+    tiles_writer_->publish(m);
   }
   snapshotIfDue(stamp_s);
 }
@@ -326,7 +326,7 @@ void MapService::publishOctomap(double stamp_s) {
   m.id = bus::borrow(kId);
   m.resolution = octree_->resolution();
   bus::borrow(m.data, data);
-  (void)octomap_writer_->write(m);
+  octomap_writer_->publish(m);
 }
 
 void MapService::snapshotIfDue(double stamp_s) {

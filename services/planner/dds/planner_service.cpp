@@ -150,7 +150,7 @@ Status PlannerService::activate(runtime::ServiceContext& context) {
 
 void PlannerService::shutdown() {
   // Leave the robot standing.
-  if (cmd_writer_) (void)cmd_writer_->write(toTwistMsg({}));
+  if (cmd_writer_) cmd_writer_->publish(toTwistMsg({}));
 }
 
 void PlannerService::checkFrame(const char* frame_id, const char* what) const {
@@ -242,12 +242,12 @@ void PlannerService::replan(double now_s, msg::Time plan_stamp) {
     }
   }
   const std::string frame = frame_.empty() ? "map" : frame_;
-  (void)plan_writer_->write(toPathMsg(navigator_->path(), frame, plan_stamp, path_storage_));
+  plan_writer_->publish(toPathMsg(navigator_->path(), frame, plan_stamp, path_storage_));
 }
 
 void PlannerService::control(double now_s) {
   const NavCommand command = navigator_->control(now_s);
-  (void)cmd_writer_->write(toTwistMsg(command.cmd));
+  cmd_writer_->publish(toTwistMsg(command.cmd));
   report(command);
 }
 

@@ -82,7 +82,7 @@ Status ReplayService::activate(runtime::ServiceContext& context) {
   for (const auto& child : children) transforms.push_back(convert::toTransformMsg(T_base_optical, base, child, msg::Time{}));
   msg::TFMessage tf{};
   bus::borrow(tf.transforms, transforms);
-  (void)tf_static_->write(tf);
+  tf_static_->publish(tf);
 
   const auto period = std::chrono::milliseconds(std::max<long>(1, std::lround(1000.0 / config_.rate_hz)));
   context.dispatcher().every(period, "replay", [this] { publishNext(); });
@@ -135,30 +135,30 @@ void ReplayService::publishStereo(const StereoPairFrame& frame, double stamp_s) 
   std::vector<double> d1, d2;
   Intrinsics right_k = frame.intrinsics;
   right_k.cx += frame.doffs_px;
-  (void)left_info_->write(cameraInfo(frame.intrinsics, w, h, 0.0, left_frame, stamp_s, d1));
-  (void)right_info_->write(cameraInfo(right_k, w, h, -frame.intrinsics.fx * frame.baseline_m, left_frame, stamp_s, d2));
+  left_info_->publish(cameraInfo(frame.intrinsics, w, h, 0.0, left_frame, stamp_s, d1));
+  right_info_->publish(cameraInfo(right_k, w, h, -frame.intrinsics.fx * frame.baseline_m, left_frame, stamp_s, d2));
   auto left = convert::OutgoingImage::create(frame.left_bgr, "bgr8", left_frame, runtime::toTime(stamp_s));
   auto right = convert::OutgoingImage::create(frame.right_bgr, "bgr8", left_frame, runtime::toTime(stamp_s));
   if (left && right) {
-    (void)left_image_->write(left->message());
-    (void)right_image_->write(right->message());
+    left_image_->publish(left->message());
+    right_image_->publish(right->message());
   }
 }
 
 void ReplayService::publishRgbd(const RgbdFrame& frame, double stamp_s) {
   const std::string optical = kRgbdFrame;
   std::vector<double> d;
-  (void)rgbd_info_->write(cameraInfo(frame.intrinsics, frame.image_bgr.cols, frame.image_bgr.rows, 0.0, optical, stamp_s, d));
+  rgbd_info_->publish(cameraInfo(frame.intrinsics, frame.image_bgr.cols, frame.image_bgr.rows, 0.0, optical, stamp_s, d));
   if (auto image = convert::OutgoingImage::create(frame.image_bgr, "bgr8", optical, runtime::toTime(stamp_s))) {
-    (void)rgbd_image_->write(image->message());
+    rgbd_image_->publish(image->message());
   }
   if (auto depth = convert::OutgoingImage::create(frame.depth_m, "32FC1", optical, runtime::toTime(stamp_s))) {
-    (void)rgbd_depth_->write(depth->message());
+    rgbd_depth_->publish(depth->message());
   }
   const ColouredPoints points = depthToPoints(frame, config_.max_depth_m, config_.cloud_stride_px);
   convert::OutgoingCloud cloud(points.points_camera.size(), points.points_camera.data(), points.rgb.data(), optical,
                                runtime::toTime(stamp_s));
-  (void)rgbd_points_->write(cloud.message());
+  rgbd_points_->publish(cloud.message());
 }
 
 }  // namespace farsight::replay

@@ -147,13 +147,13 @@ void SimService::advanceTo(double target_time_s) {
   while (!finished_) {
     const double t = sim_->simTime();
     if (t + kEps >= next_odom_s_) {
-      (void)odom_writer_->write(toMsg(sim_->odometry(), kOdomFrame, kBaseFrame));
-      (void)pose_writer_->write(toMsg(sim_->estimatedPose(), kMapFrame));
-      (void)truth_writer_->write(toMsg(sim_->truePose(), kMapFrame));
+      odom_writer_->publish(toMsg(sim_->odometry(), kOdomFrame, kBaseFrame));
+      pose_writer_->publish(toMsg(sim_->estimatedPose(), kMapFrame));
+      truth_writer_->publish(toMsg(sim_->truePose(), kMapFrame));
       next_odom_s_ += 1.0 / config_.odom_rate_hz;
     }
     if (t + kEps >= next_imu_s_) {
-      (void)imu_writer_->write(toMsg(sim_->imu(), kBaseFrame));
+      imu_writer_->publish(toMsg(sim_->imu(), kBaseFrame));
       next_imu_s_ += 1.0 / config_.imu_rate_hz;
     }
     if (config_.ground_truth_rate_hz > 0 && t + kEps >= next_truth_s_) {
@@ -167,7 +167,7 @@ void SimService::advanceTo(double target_time_s) {
         msg::SimStep tick{};
         tick.step = frame_step_;
         tick.sim_time_s = t;
-        (void)tick_writer_->write(tick);
+        tick_writer_->publish(tick);
         step_granted_ = false;
       }
       ++frame_step_;
@@ -190,7 +190,7 @@ void SimService::stepPhysics() {
   sim_->step(config_.physics_dt_s, fresh ? cmd_ : VelocityCommand{});
   for (const BumperEvent& event : sim_->takeBumperEvents()) {
     spdlog::info("bumper hit at ({:.2f}, {:.2f}) in map", event.contact_map.x(), event.contact_map.y());
-    (void)bumper_writer_->write(toMsg(event, sim_->odometry(), kBaseFrame));
+    bumper_writer_->publish(toMsg(event, sim_->odometry(), kBaseFrame));
   }
 }
 
@@ -208,10 +208,10 @@ void SimService::publishFrames() {
       continue;
     }
     std::vector<double> d_left, d_right;
-    (void)head.left_info->write(toCameraInfo(head.frame.camera, false, left_frame, stamp, d_left));
-    (void)head.right_info->write(toCameraInfo(head.frame.camera, true, left_frame, stamp, d_right));
-    (void)head.left_image->write(left->message());
-    (void)head.right_image->write(right->message());
+    head.left_info->publish(toCameraInfo(head.frame.camera, false, left_frame, stamp, d_left));
+    head.right_info->publish(toCameraInfo(head.frame.camera, true, left_frame, stamp, d_right));
+    head.left_image->publish(left->message());
+    head.right_image->publish(right->message());
   }
 }
 
@@ -222,7 +222,7 @@ void SimService::publishGroundTruth() {
   const Eigen::Vector2d center(std::round(T.translation().x() / res) * res, std::round(T.translation().y() / res) * res);
   const CostGrid grid = sim_->groundTruthCostGrid(center, config_.ground_truth_extent_m, res);
   CostGridStorage storage;
-  (void)ground_truth_writer_->write(toMsg(grid, sim_->simTime(), storage));
+  ground_truth_writer_->publish(toMsg(grid, sim_->simTime(), storage));
 }
 
 void SimService::publishTfStatic() {
@@ -240,7 +240,7 @@ void SimService::publishTfStatic() {
   }
   msg::TFMessage message{};
   bus::borrow(message.transforms, transforms);
-  (void)tf_static_writer_->write(message);
+  tf_static_writer_->publish(message);
 }
 
 }  // namespace farsight::sim

@@ -164,13 +164,13 @@ void StereoService::processPair(PendingImage left, PendingImage right) {
   msg::Header base_header{left.stamp, bus::borrow(base)};
   // The plane before the cloud: farsight-geometry classifies a cloud with
   // the plane of the same frame, and waits for it otherwise.
-  (void)ground_writer_->write(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
-  (void)disparity_writer_->write(toMsg(frame->disparity.disparity_px, *calibration, camera_header));
+  ground_writer_->publish(toMsg(frame->ground_plane, config_.core.ground_plane.method, base_header));
+  disparity_writer_->publish(toMsg(frame->disparity.disparity_px, *calibration, camera_header));
   toCloud(clouds.in_range_base, base, left.stamp, near_cloud_);
-  (void)points_writer_->write(near_cloud_.message());
+  points_writer_->publish(near_cloud_.message());
   if (config_.core.point_cloud.build_full) {
     toCloud(clouds.full_base, base, left.stamp, full_cloud_);
-    (void)points_full_writer_->write(full_cloud_.message());
+    points_full_writer_->publish(full_cloud_.message());
   }
 }
 

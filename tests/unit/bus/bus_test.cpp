@@ -1,8 +1,10 @@
 // Bus layer: typed round trip, QoS matching, transient-local late joiners,
-// loans returned on every path, rejection of bad and oversized samples, the
-// dispatcher thread.
+// loans returned on every path, rejection of bad and oversized samples,
+// failed writes counted and logged, the dispatcher thread.
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <cstring>
@@ -205,6 +207,41 @@ TEST_F(BusTest, BadAndOversizedSamplesAreRejectedAndCounted) {
     }
   }
   EXPECT_TRUE(found);
+}
+
+// A write that sends nothing is counted in the topic stats with its reason
+// and logged with the topic, once per interval (STYLE.md §4), whether the
+// caller takes the Status (write) or not (publish). The failure here is
+// real: the writer's DDS entity is gone.
+TEST_F(BusTest, FailedWriteIsCountedAndLoggedRateLimited) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  const auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("bus_test", sink));
+  Writer<msg::Twist> writer(participant_, "test/write_failure");
+  ASSERT_EQ(dds_delete(writer.handle()), DDS_RETCODE_OK);
+  const msg::Twist twist{};
+  const Status failed = writer.write(twist);
+  writer.publish(twist);
+  spdlog::set_default_logger(previous);
+
+  ASSERT_FALSE(failed);
+  const std::string prefix = "writing rt/test/write_failure: ";
+  ASSERT_EQ(failed.error().message.rfind(prefix, 0), 0u) << failed.error().message;
+  const std::string reason = failed.error().message.substr(prefix.size());
+  EXPECT_FALSE(reason.empty());
+  bool found = false;
+  for (const auto& s : participant_.stats().snapshot()) {
+    if (s.topic != "rt/test/write_failure") continue;
+    found = true;
+    EXPECT_EQ(s.write_failures, 2u);
+    EXPECT_EQ(s.samples_out, 0u);
+    EXPECT_EQ(s.last_write_failure, reason);
+  }
+  EXPECT_TRUE(found);
+  // One line within the interval: the second failure is counted, its line suppressed.
+  const auto lines = sink->last_formatted();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find(prefix + reason), std::string::npos) << lines[0];
 }
 
 TEST_F(BusTest, OneTopicNameCannotCarryTwoTypes) {

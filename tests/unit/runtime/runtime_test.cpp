@@ -97,5 +97,33 @@ TEST(HealthPublisher, ReportsStateAndPerTopicCounters) {
   EXPECT_TRUE(got);
 }
 
+// A failed write reaches the health report: its count and last reason per topic.
+TEST(HealthPublisher, ReportsFailedWrites) {
+  test::DomainLease domain;
+  bus::Participant participant(bus::ParticipantOptions{domain.id(), "health_write_failure_test"});
+  Lifecycle lifecycle;
+  ASSERT_TRUE(lifecycle.transition(LifecycleState::kActive));
+  HealthPublisher health(participant, "farsight-test", "w", lifecycle);
+  bus::Writer<msg::Twist> writer(participant, "cmd_vel");
+  ASSERT_EQ(dds_delete(writer.handle()), DDS_RETCODE_OK);  // every write now fails
+  writer.publish(msg::Twist{});
+  writer.publish(msg::Twist{});
+  writer.publish(msg::Twist{});
+
+  health.publish();
+  bus::Reader<msg::Health> monitor(participant, kHealthTopic, bus::ReaderOptions{bus::QosOptions{bus::QosProfile::kState}});
+  bool found = false;
+  test::takeAtLeast(monitor, 1, [&](const msg::Health& h) {
+    for (const auto& t : bus::view(h.topics)) {
+      if (std::string_view(t.topic) != "rt/cmd_vel") continue;
+      found = true;
+      EXPECT_EQ(t.write_failures, 3u);
+      EXPECT_EQ(t.samples_out, 0u);
+      EXPECT_FALSE(bus::view(t.last_write_failure).empty());
+    }
+  });
+  EXPECT_TRUE(found);
+}
+
 }  // namespace
 }  // namespace farsight::runtime
