@@ -5,3 +5,6 @@ add_subdirectory(bench)
 
 add_test(NAME lint.no_direct_dds_outside_bus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/no_direct_dds.sh)
 set_tests_properties(lint.no_direct_dds_outside_bus PROPERTIES LABELS lint)
+
+add_test(NAME lint.core_dependencies COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/core_dependencies.sh)
+set_tests_properties(lint.core_dependencies PROPERTIES LABELS lint)

@@ -1,2 +1,3 @@
 add_subdirectory(offline)
+add_subdirectory(train)
 add_subdirectory(farsight)

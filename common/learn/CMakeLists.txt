@@ -27,8 +27,3 @@ farsight_add_library(learn
     farsight::core farsight::grid farsight::learn_proto Eigen3::Eigen
   PRIVATE_DEPS
     opencv_core opencv_ml)
-
-# MLP classification time for one and two frames next to the RBF SVM's (key=value).
-farsight_add_executable(farsight-bench-learn
-  SOURCES bench/bench_learn.cpp
-  DEPS farsight::learn opencv_core CLI11::CLI11)

@@ -5,10 +5,8 @@
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
 
 # The N learner (distance-normalised pyramid) lives in its own library; the
-# factory offers it when it is there.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pyramid/CMakeLists.txt)
-  add_subdirectory(pyramid)
-endif()
+# factory offers it.
+add_subdirectory(pyramid)
 
 farsight_add_library(appearance_core
   SOURCES
@@ -30,20 +28,10 @@ farsight_add_library(appearance_core
     combined_learner.cpp
     superpixel_smoothing.cpp
   PUBLIC_DEPS
-    farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core Eigen3::Eigen opencv_core
+    farsight::core farsight::config farsight::grid farsight::learn farsight::geometry_core
+    farsight::appearance_pyramid Eigen3::Eigen opencv_core
   PRIVATE_DEPS
     opencv_imgproc opencv_imgcodecs opencv_ximgproc yaml-cpp)
 target_include_directories(farsight_appearance_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-if(TARGET farsight_appearance_pyramid)
-  target_link_libraries(farsight_appearance_core PUBLIC farsight::appearance_pyramid)
-  target_compile_definitions(farsight_appearance_core PRIVATE FARSIGHT_HAVE_APPEARANCE_PYRAMID=1)
-endif()
-
-# The H learner's speed on simulator frames (key=value): histogram update
-# throughput, per-frame prediction; frames from the pyramid's simulator source.
-if(TARGET farsight_appearance_pyramid_sim)
-  farsight_add_executable(farsight-bench-histogram
-    SOURCES bench/bench_histogram.cpp
-    DEPS farsight::appearance_core farsight::appearance_pyramid_sim farsight::learn CLI11::CLI11)
-endif()
+target_compile_definitions(farsight_appearance_core PRIVATE FARSIGHT_HAVE_APPEARANCE_PYRAMID=1)

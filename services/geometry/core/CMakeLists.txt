@@ -17,8 +17,3 @@ target_compile_definitions(farsight_geometry_core PRIVATE
   FARSIGHT_DEFAULT_GEOMETRY_MODEL="${PROJECT_SOURCE_DIR}/models/geometry_mlp.pb")
 # The ray traces are the hot path: optimise fully even in RelWithDebInfo.
 target_compile_options(farsight_geometry_core PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
-
-# The whole per-head step on simulator stereo clouds (key=value output).
-farsight_add_executable(farsight-bench-geometry
-  SOURCES bench/bench_geometry.cpp
-  DEPS farsight::geometry_core farsight::sim_core farsight::stereo_core opencv_imgproc CLI11::CLI11)

@@ -20,8 +20,3 @@ farsight_add_library(map_core
     farsight::core farsight::config farsight::files farsight::grid farsight::map_proto Eigen3::Eigen octomap
   PRIVATE_DEPS
     ZLIB::ZLIB opencv_core opencv_imgproc opencv_imgcodecs)
-
-# GlobalMap insertion vs OcTree::insertPointCloud, and one frame's fusion.
-farsight_add_executable(farsight-bench-map
-  SOURCES bench/bench_map.cpp bench/synthetic_scene.cpp
-  DEPS farsight::map_core)

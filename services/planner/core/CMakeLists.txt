@@ -11,8 +11,3 @@ farsight_add_library(planner_core
     navigator.cpp
   PUBLIC_DEPS
     farsight::core farsight::grid Eigen3::Eigen)
-
-# A* and D* Lite replanning times on a large grid (key=value output).
-farsight_add_executable(farsight-bench-planner
-  SOURCES bench/bench_planner.cpp
-  DEPS farsight::planner_core)

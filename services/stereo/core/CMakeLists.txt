@@ -16,9 +16,5 @@ farsight_add_library(stereo_core
   PRIVATE_DEPS
     opencv_imgcodecs opencv_ximgproc)
 
-# Stage timings next to bare cv::StereoSGBM (key=value output).
-farsight_add_executable(farsight-bench-stereo
-  SOURCES bench/bench_stereo.cpp
-  DEPS farsight::stereo_core)
 target_compile_definitions(farsight_stereo_core PRIVATE
   FARSIGHT_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

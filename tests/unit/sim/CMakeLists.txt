@@ -9,8 +9,3 @@ farsight_add_test(farsight-test-sim-core
   DEPS farsight::sim_core opencv_imgproc
   LABELS unit sim
   TIMEOUT 300)
-
-# Render throughput (one head, single-threaded): prints key=value lines.
-farsight_add_executable(farsight-bench-sim-render
-  SOURCES ${PROJECT_SOURCE_DIR}/tests/bench/sim/render_bench.cpp
-  DEPS farsight::sim_core)

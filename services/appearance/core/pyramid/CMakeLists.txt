@@ -25,19 +25,3 @@ target_compile_definitions(farsight_appearance_pyramid PRIVATE
   FARSIGHT_DEFAULT_PYRAMID_MODEL="${PROJECT_SOURCE_DIR}/models/pyramid_model.pb")
 # The window features are the hot path (>= 15 Hz at 320x240 on one core).
 target_compile_options(farsight_appearance_pyramid PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
-
-# AppearanceFrames from the simulator core (offline training, benchmark, evaluation).
-farsight_add_library(appearance_pyramid_sim
-  SOURCES sim/sim_frames.cpp
-  PUBLIC_DEPS farsight::core farsight::grid farsight::sim_core Eigen3::Eigen opencv_core
-  PRIVATE_DEPS opencv_imgproc)
-
-# Cycle time per stage and accuracy on simulator frames (key=value).
-farsight_add_executable(farsight-bench-pyramid
-  SOURCES tools/bench_pyramid.cpp
-  DEPS farsight::appearance_pyramid farsight::appearance_pyramid_sim farsight::config yaml-cpp CLI11::CLI11 opencv_imgcodecs opencv_imgproc)
-
-# Builds the model file (CNN weights, RBF centres, default weights) from simulator data.
-farsight_add_executable(farsight-train-pyramid
-  SOURCES tools/train_pyramid.cpp
-  DEPS farsight::appearance_pyramid farsight::appearance_pyramid_sim farsight::config yaml-cpp CLI11::CLI11 opencv_imgcodecs opencv_imgproc)

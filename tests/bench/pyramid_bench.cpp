@@ -32,8 +32,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "services/appearance/core/pyramid/pyramid_learner.hpp"
-#include "services/appearance/core/pyramid/sim/sim_frames.hpp"
-#include "services/appearance/core/pyramid/tools/tool_options.hpp"
+#include "tools/train/training_frames.hpp"
+#include "tools/train/pyramid_tool_options.hpp"
 
 namespace {
 
@@ -275,19 +275,19 @@ int main(int argc, char** argv) {
       std::cerr << scenario.error().message << "\n";
       return 2;
     }
-    sim_frames::SimFrameConfig fc;
+    train::TrainingFrameConfig fc;
     fc.near_range_m = near_range;
     fc.width = width;
     fc.height = width * 3 / 4;
-    auto source = sim_frames::SimFrameSource::create(*scenario, fc);
+    auto source = train::TrainingFrameRenderer::create(*scenario, fc);
     if (!source) {
       std::cerr << source.error().message << "\n";
       return 2;
     }
-    const auto poses = sim_frames::planDrive(source->world(), speed, rate, frames);
+    const auto poses = train::planDrive(source->world(), speed, rate, frames);
     const auto t_render = Clock::now();
     for (const auto& pose : poses) {
-      sim_frames::SimTruth st;
+      train::TrainingFrameTruth st;
       seq.push_back(source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s, &st));
       // Canopies overhang the ground they are scored by: no truth of their own.
       st.cost.setTo(0, st.cls == static_cast<std::uint8_t>(sim::SemanticClass::Canopy));
@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
     cv::imwrite(dump_dir + "/truth.png", overlay(seq[dump_index].image_bgr, truths[dump_index].cost));
     cv::imwrite(dump_dir + "/labels.png", overlay(seq[dump_index].image_bgr, seq[dump_index].label_cost));
   }
-  for (const std::string& name : tools::splitList(learners)) {
+  for (const std::string& name : train::splitList(learners)) {
     PyramidLearnerConfig config;
     if (name == "n-cnn") {
       config.features = PyramidFeatureKind::kCnn;
@@ -319,7 +319,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     config.model_path = model_path;
-    if (Status s = tools::applyOverrides(overrides, config); !s) {
+    if (Status s = train::applyPyramidOverrides(overrides, config); !s) {
       std::cerr << s.error().message << "\n";
       return 2;
     }

@@ -29,7 +29,7 @@
 #include <octomap/OcTree.h>
 
 #include "common/grid/cost.hpp"
-#include "services/map/core/bench/synthetic_scene.hpp"
+#include "tests/bench/map_synthetic_scene.hpp"
 #include "services/map/core/global_map.hpp"
 #include "services/map/core/layered_map.hpp"
 #include "services/map/core/octree_compare.hpp"

@@ -39,7 +39,7 @@
 #include "services/appearance/core/histogram_learner.hpp"
 #include "services/appearance/core/near_range_geometry.hpp"
 #include "services/appearance/core/superpixel_smoothing.hpp"
-#include "services/appearance/core/pyramid/sim/sim_frames.hpp"
+#include "tools/train/training_frames.hpp"
 #include "services/sim/core/scenario.hpp"
 
 namespace {
@@ -123,11 +123,11 @@ int main(int argc, char** argv) {
     std::cerr << scenario.error().message << "\n";
     return 2;
   }
-  pyramid::sim_frames::SimFrameConfig fc;
+  train::TrainingFrameConfig fc;
   fc.near_range_m = near_range;
   fc.width = width;
   fc.height = width * 3 / 4;
-  auto source = pyramid::sim_frames::SimFrameSource::create(*scenario, fc);
+  auto source = train::TrainingFrameRenderer::create(*scenario, fc);
   if (!source) {
     std::cerr << source.error().message << "\n";
     return 2;
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::vector<AppearanceFrame> seq;
-  for (const auto& pose : pyramid::sim_frames::planDrive(source->world(), 1.0, 10.0, frames)) {
+  for (const auto& pose : train::planDrive(source->world(), 1.0, 10.0, frames)) {
     AppearanceFrame f = source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s);
     geometry->apply(f);
     seq.push_back(std::move(f));

@@ -35,8 +35,8 @@
 #include "services/appearance/core/pyramid/pyramid_cnn.hpp"
 #include "services/appearance/core/pyramid/pyramid_model.hpp"
 #include "services/appearance/core/pyramid/rbf_features.hpp"
-#include "services/appearance/core/pyramid/sim/sim_frames.hpp"
-#include "services/appearance/core/pyramid/tools/tool_options.hpp"
+#include "tools/train/training_frames.hpp"
+#include "tools/train/pyramid_tool_options.hpp"
 
 namespace {
 
@@ -47,7 +47,7 @@ using Clock = std::chrono::steady_clock;
 
 // Windows of one frame labelled by ground truth: appends up to per_class of
 // each class to `data` (copyWindow layout).
-void collect(const Pyramid& p, const sim_frames::SimTruth& truth, const WindowLayout& layout, int per_class,
+void collect(const Pyramid& p, const train::TrainingFrameTruth& truth, const WindowLayout& layout, int per_class,
              std::mt19937& rng, PatchDataset& data, std::vector<FeatureMatrix::Scalar>& buffer) {
   std::vector<int> cls[2];
   for (std::size_t i = 0; i < p.windows.size(); ++i) {
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   cnn_config.seed = static_cast<std::uint32_t>(seed);
 
   PyramidLearnerConfig config;
-  if (Status s = tools::applyOverrides(overrides, config); !s) {
+  if (Status s = train::applyPyramidOverrides(overrides, config); !s) {
     std::cerr << s.error().message << "\n";
     return 2;
   }
@@ -136,21 +136,21 @@ int main(int argc, char** argv) {
   int frame_count = 0;
   // Its own generator, so the poses and samples do not depend on --lighting.
   std::mt19937 light_rng(static_cast<std::uint32_t>(seed) ^ 0x9e3779b9u);
-  for (const std::string& name : tools::splitList(scenarios)) {
+  for (const std::string& name : train::splitList(scenarios)) {
     auto scenario = sim::loadScenarioByNameOrPath(name);
     if (!scenario) {
       std::cerr << scenario.error().message << "\n";
       return 2;
     }
-    sim_frames::SimFrameConfig fc;
+    train::TrainingFrameConfig fc;
     fc.noise_seed = static_cast<std::uint64_t>(seed);
-    auto source = sim_frames::SimFrameSource::create(*scenario, fc);
+    auto source = train::TrainingFrameRenderer::create(*scenario, fc);
     if (!source) {
       std::cerr << name << ": " << source.error().message << "\n";
       return 2;
     }
-    for (const auto& pose : sim_frames::randomPoses(source->world(), frames, static_cast<std::uint32_t>(seed) + 17u * frame_count)) {
-      sim_frames::SimTruth truth;
+    for (const auto& pose : train::randomPoses(source->world(), frames, static_cast<std::uint32_t>(seed) + 17u * frame_count)) {
+      train::TrainingFrameTruth truth;
       const sim::LightingKey light = lighting == "varied" ? randomLighting(light_rng)
                                                            : scenario->lightingAt(pose.stamp_s);
       const AppearanceFrame f = source->render(pose.x_m, pose.y_m, pose.yaw_rad, pose.stamp_s, light, &truth);

@@ -1,4 +1,4 @@
-#include "services/map/core/bench/synthetic_scene.hpp"
+#include "tests/bench/map_synthetic_scene.hpp"
 
 #include <algorithm>
 #include <array>

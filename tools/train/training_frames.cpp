@@ -1,13 +1,13 @@
-#include "services/appearance/core/pyramid/sim/sim_frames.hpp"
+#include "tools/train/training_frames.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
-namespace farsight::appearance::pyramid::sim_frames {
+namespace farsight::train {
 
-Result<SimFrameSource> SimFrameSource::create(const sim::Scenario& scenario, const SimFrameConfig& config) {
+Result<TrainingFrameRenderer> TrainingFrameRenderer::create(const sim::Scenario& scenario, const TrainingFrameConfig& config) {
   auto world = sim::World::build(scenario);
   if (!world) return world.error();
   sim::CameraRigConfig rig;
@@ -15,26 +15,26 @@ Result<SimFrameSource> SimFrameSource::create(const sim::Scenario& scenario, con
   rig.height = config.height;
   if (Status s = rig.validate(); !s) return s.error();
   const auto heads = sim::makeHeadModels(rig);
-  if (config.head < 0 || config.head >= static_cast<int>(heads.size())) return makeError("sim_frames.head: no such head");
-  if (!(config.near_range_m > 0.0)) return makeError("sim_frames.near_range_m: must be > 0");
-  return SimFrameSource(*world, config, heads[static_cast<std::size_t>(config.head)], sim::RenderConfig{});
+  if (config.head < 0 || config.head >= static_cast<int>(heads.size())) return makeError("training_frames.head: no such head");
+  if (!(config.near_range_m > 0.0)) return makeError("training_frames.near_range_m: must be > 0");
+  return TrainingFrameRenderer(*world, config, heads[static_cast<std::size_t>(config.head)], sim::RenderConfig{});
 }
 
-SimFrameSource::SimFrameSource(std::shared_ptr<const sim::World> world, const SimFrameConfig& config,
+TrainingFrameRenderer::TrainingFrameRenderer(std::shared_ptr<const sim::World> world, const TrainingFrameConfig& config,
                                sim::CameraModel camera, const sim::RenderConfig& render)
     : world_(std::move(world)),
       config_(config),
       camera_(std::move(camera)),
       renderer_(std::make_unique<sim::Renderer>(world_, render)) {}
 
-Eigen::Isometry3d SimFrameSource::cameraPose(double x_m, double y_m, double yaw_rad) const {
+Eigen::Isometry3d TrainingFrameRenderer::cameraPose(double x_m, double y_m, double yaw_rad) const {
   Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
   T_map_base.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T_map_base.translation() = Eigen::Vector3d(x_m, y_m, world_->groundHeight(x_m, y_m));
   return T_map_base * camera_.T_base_camera;
 }
 
-CameraGroundPlane SimFrameSource::fitGroundPlane(const Eigen::Isometry3d& T_map_camera) const {
+CameraGroundPlane TrainingFrameRenderer::fitGroundPlane(const Eigen::Isometry3d& T_map_camera) const {
   // Least squares z = a x + b y + c over the true ground 2-12 m ahead, +-30 deg
   // (what a stereo plane fit sees), expressed in the camera frame.
   const Eigen::Vector3d o = T_map_camera.translation();
@@ -63,12 +63,12 @@ CameraGroundPlane SimFrameSource::fitGroundPlane(const Eigen::Isometry3d& T_map_
   return g;
 }
 
-AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, double stamp_s, SimTruth* truth) {
+AppearanceFrame TrainingFrameRenderer::render(double x_m, double y_m, double yaw_rad, double stamp_s, TrainingFrameTruth* truth) {
   return render(x_m, y_m, yaw_rad, stamp_s, world_->scenario().lightingAt(stamp_s), truth);
 }
 
-AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, double stamp_s,
-                                       const sim::LightingKey& lighting, SimTruth* truth) {
+AppearanceFrame TrainingFrameRenderer::render(double x_m, double y_m, double yaw_rad, double stamp_s,
+                                       const sim::LightingKey& lighting, TrainingFrameTruth* truth) {
   const Eigen::Isometry3d T = cameraPose(x_m, y_m, yaw_rad);
   AppearanceFrame f;
   f.stamp_s = stamp_s;
@@ -85,7 +85,7 @@ AppearanceFrame SimFrameSource::render(double x_m, double y_m, double yaw_rad, d
   if (truth) {
     truth->cost = cv::Mat::zeros(h, w, CV_8UC1);
     truth->range_m = cv::Mat::zeros(h, w, CV_32FC1);
-    truth->cls = cv::Mat(h, w, CV_8UC1, cv::Scalar(SimTruth::kSky));
+    truth->cls = cv::Mat(h, w, CV_8UC1, cv::Scalar(TrainingFrameTruth::kSky));
   }
   const Eigen::Vector3d o = T.translation();
   const Eigen::Isometry3d T_camera_map = T.inverse();
@@ -183,4 +183,4 @@ std::vector<DrivePose> randomPoses(const sim::World& world, int count, std::uint
   return poses;
 }
 
-}  // namespace farsight::appearance::pyramid::sim_frames
+}  // namespace farsight::train

@@ -1,11 +1,15 @@
 #pragma once
-// AppearanceFrames rendered from the simulator core, for the N learner's
-// offline CNN training, its benchmark and evaluation: one camera head at any
-// pose in a scenario's world, per-pixel ray-cast ground truth (H cost of what
-// each pixel sees, and its range), "stereo" points and labels inside the near
-// range, and the ground plane fitted to the true terrain in front of the
-// camera. Also a deterministic drive through the world that steers around
-// ground-truth obstacles towards the goal (a stand-in for the planner).
+// Frames for offline training and benchmarks of the appearance learners
+// (farsight-train-pyramid, farsight-bench-pyramid, farsight-bench-histogram):
+// AppearanceFrames rendered from the simulator core for one camera head at
+// any pose in a scenario's world, with per-pixel ray-cast ground truth (H
+// cost of what each pixel sees, and its range), near-range points and
+// labels taken from that truth (no stereo: fast and exact), and the ground
+// plane fitted to the true terrain in front of the camera. Also a
+// deterministic drive through the world that steers around ground-truth
+// obstacles towards the goal (a stand-in for the planner), and random poses.
+// For frames as the running system sees them (the stereo core's points and
+// the near-range labeler's labels) use tools/farsight/appearance_sim_frames.hpp.
 // Not thread safe (one renderer).
 #include <cstdint>
 #include <memory>
@@ -22,9 +26,12 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/world.hpp"
 
-namespace farsight::appearance::pyramid::sim_frames {
+namespace farsight::train {
 
-struct SimFrameConfig {
+using appearance::AppearanceFrame;
+using appearance::CameraGroundPlane;
+
+struct TrainingFrameConfig {
   double near_range_m = 12.0;  // points and labels only this close (the stereo range)
   int head = 0;                // camera head of the rig (0 = left)
   int width = 320;
@@ -36,23 +43,24 @@ struct SimFrameConfig {
 // Per pixel: the H cost of the map point the pixel sees (0 = sky /
 // nothing; a canopy pixel gets the cost of the ground under it), the
 // horizontal range [m] to it and the class of the surface hit.
-struct SimTruth {
+struct TrainingFrameTruth {
   static constexpr std::uint8_t kSky = 255;
   cv::Mat cost;     // CV_8U
   cv::Mat range_m;  // CV_32F, 0 where nothing
   cv::Mat cls;      // CV_8U: sim::SemanticClass of the hit (terrain type for ground), kSky for none
 };
 
-class SimFrameSource {
+// One head's frames and their truth at any pose; see the file comment.
+class TrainingFrameRenderer {
  public:
-  static Result<SimFrameSource> create(const sim::Scenario& scenario, const SimFrameConfig& config);
+  static Result<TrainingFrameRenderer> create(const sim::Scenario& scenario, const TrainingFrameConfig& config);
 
   // Frame of the head mounted on a robot at planar pose (x, y, yaw) [m, rad]
   // standing on the terrain, at sim time stamp_s (sets the lighting).
-  AppearanceFrame render(double x_m, double y_m, double yaw_rad, double stamp_s, SimTruth* truth = nullptr);
+  AppearanceFrame render(double x_m, double y_m, double yaw_rad, double stamp_s, TrainingFrameTruth* truth = nullptr);
   // The same under a given light instead of the scenario's at stamp_s.
   AppearanceFrame render(double x_m, double y_m, double yaw_rad, double stamp_s, const sim::LightingKey& lighting,
-                         SimTruth* truth = nullptr);
+                         TrainingFrameTruth* truth = nullptr);
   // Pose of the camera's optical frame in the map for that robot pose.
   Eigen::Isometry3d cameraPose(double x_m, double y_m, double yaw_rad) const;
 
@@ -62,12 +70,12 @@ class SimFrameSource {
   std::uint8_t costAt(double x_m, double y_m) const { return world_->groundTruth(x_m, y_m).cost; }
 
  private:
-  SimFrameSource(std::shared_ptr<const sim::World> world, const SimFrameConfig& config, sim::CameraModel camera,
+  TrainingFrameRenderer(std::shared_ptr<const sim::World> world, const TrainingFrameConfig& config, sim::CameraModel camera,
                  const sim::RenderConfig& render);
   CameraGroundPlane fitGroundPlane(const Eigen::Isometry3d& T_map_camera) const;
 
   std::shared_ptr<const sim::World> world_;
-  SimFrameConfig config_;
+  TrainingFrameConfig config_;
   sim::CameraModel camera_;
   std::unique_ptr<sim::Renderer> renderer_;
   std::uint64_t frame_ = 0;
@@ -88,4 +96,4 @@ std::vector<DrivePose> planDrive(const sim::World& world, double speed_mps, doub
 // Seeded random robot poses inside the scenario bounds on traversable ground.
 std::vector<DrivePose> randomPoses(const sim::World& world, int count, std::uint32_t seed);
 
-}  // namespace farsight::appearance::pyramid::sim_frames
+}  // namespace farsight::train
