@@ -14,13 +14,13 @@ endfunction()
 # --- Google Benchmark: time per iteration ---------------------------------
 
 # Render time of one head (left + right) at 320x240 and 640x480, one thread.
-farsight_add_executable(farsight-bench-sim-render
+farsight_add_benchmark(farsight-bench-sim-render
   SOURCES sim_render_bench.cpp
   DEPS farsight::sim_core)
 
 # The H learner's update throughput (samples/s, against issue #7's target and
 # H's figure) and per-frame prediction, on simulator frames.
-farsight_add_executable(farsight-bench-histogram
+farsight_add_benchmark(farsight-bench-histogram
   SOURCES histogram_bench.cpp
   DEPS farsight::appearance_core farsight::training_frames farsight::learn CLI11::CLI11)
 
