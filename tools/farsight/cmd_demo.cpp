@@ -23,6 +23,7 @@
 #include "tools/farsight/closed_loop.hpp"
 #include "tools/farsight/local_system.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/cli_options.hpp"
 
 namespace farsight::cli {
 namespace {
@@ -37,8 +38,7 @@ struct DemoArgs {
 int runDemo(const DemoArgs& args) {
   auto scenario = sim::loadScenarioByNameOrPath(args.scenario);
   if (!scenario) {
-    std::fprintf(stderr, "farsight demo: %s\n", scenario.error().message.c_str());
-    return 1;
+    fail("demo: " + scenario.error().message);
   }
   std::filesystem::create_directories(args.out);
   if (Status s = sim::writeSnapshot(*scenario, args.out); !s) spdlog::warn("snapshot: {}", s.error().message);
@@ -49,14 +49,12 @@ int runDemo(const DemoArgs& args) {
   config.out_dir = args.out;
   auto domain = chooseDomain(args.domain);
   if (!domain) {
-    std::fprintf(stderr, "farsight demo: %s\n", domain.error().message.c_str());
-    return 1;
+    fail("demo: " + domain.error().message);
   }
   config.domain = domain->id;
   auto run = runClosedLoop(config);
   if (!run) {
-    std::fprintf(stderr, "farsight demo: %s\n", run.error().message.c_str());
-    return 1;
+    fail("demo: " + run.error().message);
   }
   {
     std::ofstream csv(args.out + "/path.csv");

@@ -12,7 +12,6 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "common/config/config_reader.hpp"
 #include "services/stereo/core/middlebury_eval.hpp"
@@ -21,6 +20,7 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/stereo/core/stereo_pipeline.hpp"
 #include "tools/farsight/appearance_sim_frames.hpp"
+#include "tools/farsight/cli_options.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/stereo_truth_score.hpp"
 
@@ -28,59 +28,20 @@ namespace farsight::cli {
 
 namespace {
 
-struct PipelineOptions {
-  std::string config_path;
-  std::vector<std::string> overrides;  // "sgbm.block_size=5"
-};
-
-void addPipelineOptions(CLI::App& cmd, PipelineOptions& options) {
-  cmd.add_option("--config", options.config_path, "stereo pipeline YAML (keys sgbm, lr_check, speckle, hole_fill, median)")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--set", options.overrides, "override one config key, e.g. --set median.method=none or --set preset=quality")
-      ->expected(1, -1);
+void addPipelineOptions(CLI::App& cmd, ConfigOptions& options) {
+  addConfigOptions(cmd, options, "stereo pipeline YAML (keys sgbm, lr_check, speckle, hole_fill, median)",
+                   "median.method=none or --set preset=quality");
 }
 
-// Builds the pipeline config: defaults, then the file, then each --set, read
-// as one document so that a preset (from either) applies before the other keys.
-Result<stereo::StereoPipelineConfig> buildConfig(const PipelineOptions& options) {
-  YAML::Node root(YAML::NodeType::Map);
-  if (!options.config_path.empty()) {
-    try {
-      root = YAML::LoadFile(options.config_path);
-    } catch (const YAML::Exception& e) {
-      return makeError("--config " + options.config_path + ": " + e.what());
-    }
-    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
-    if (!root.IsMap()) return makeError("--config " + options.config_path + ": the top level must be a mapping");
-  }
-  for (const std::string& item : options.overrides) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) return makeError("--set " + item + ": expected [section.]key=value");
-    const auto dot = item.find('.');
-    try {
-      const YAML::Node value = YAML::Load(item.substr(eq + 1));
-      if (dot == std::string::npos || dot > eq) {
-        root[item.substr(0, eq)] = value;
-      } else {
-        root[item.substr(0, dot)][item.substr(dot + 1, eq - dot - 1)] = value;  // throws if not a section
-      }
-    } catch (const YAML::Exception& e) {
-      return makeError("--set " + item + ": " + e.what());
-    }
-  }
-  std::string origin = options.config_path.empty() ? std::string("--set") : options.config_path;
-  if (!options.config_path.empty() && !options.overrides.empty()) origin += " with --set";
-  auto reader = config::ConfigReader::fromString(YAML::Dump(root), origin);
-  if (!reader) return reader.error();
+// The pipeline config: defaults, then the file with each --set laid over it,
+// read as one document so that a preset (from either) applies before the
+// other keys. Errors end the command (fail()).
+stereo::StereoPipelineConfig buildConfig(const ConfigOptions& options) {
+  config::ConfigReader reader = loadConfig(options);
   stereo::StereoPipelineConfig config;
-  stereo::readPipelineConfig(*reader, config);
-  if (Status s = reader->finish(); !s) return s.error();
+  stereo::readPipelineConfig(reader, config);
+  if (Status s = reader.finish(); !s) fail(s.error().message);
   return config;
-}
-
-[[noreturn]] void fail(const std::string& message) {
-  std::cerr << "error: " << message << "\n";
-  throw CLI::RuntimeError(1);
 }
 
 }  // namespace
@@ -88,7 +49,7 @@ Result<stereo::StereoPipelineConfig> buildConfig(const PipelineOptions& options)
 void addEvalStereoCommands(CLI::App& eval) {
   struct PairArgs {
     std::string left, right, calib, out;
-    PipelineOptions pipeline;
+    ConfigOptions pipeline;
   };
   auto pair = std::make_shared<PairArgs>();
   CLI::App* stereo_cmd = eval.add_subcommand("stereo", "disparity of one rectified pair, written as float PFM");
@@ -100,15 +61,14 @@ void addEvalStereoCommands(CLI::App& eval) {
   stereo_cmd->add_option("--out", pair->out, "output PFM (left reference, inf = no disparity)")->required();
   addPipelineOptions(*stereo_cmd, pair->pipeline);
   stereo_cmd->callback([pair] {
-    auto config = buildConfig(pair->pipeline);
-    if (!config) fail(config.error().message);
+    const stereo::StereoPipelineConfig config = buildConfig(pair->pipeline);
     auto calibration = stereo::loadCalibrationFile(pair->calib);
     if (!calibration) fail(calibration.error().message);
     const cv::Mat left = cv::imread(pair->left, cv::IMREAD_UNCHANGED);
     const cv::Mat right = cv::imread(pair->right, cv::IMREAD_UNCHANGED);
     if (left.empty()) fail("cannot decode " + pair->left);
     if (right.empty()) fail("cannot decode " + pair->right);
-    auto pipeline = stereo::StereoPipeline::create(*config);
+    auto pipeline = stereo::StereoPipeline::create(config);
     if (!pipeline) fail(pipeline.error().message);
     auto disparity = pipeline->compute(left, right, *calibration);
     if (!disparity) fail(disparity.error().message);
@@ -119,7 +79,7 @@ void addEvalStereoCommands(CLI::App& eval) {
 
   struct MiddleburyArgs {
     std::string data_dir = stereo::defaultDataDir();
-    PipelineOptions pipeline;
+    ConfigOptions pipeline;
   };
   auto mb = std::make_shared<MiddleburyArgs>();
   CLI::App* mb_cmd =
@@ -128,11 +88,10 @@ void addEvalStereoCommands(CLI::App& eval) {
       ->capture_default_str();
   addPipelineOptions(*mb_cmd, mb->pipeline);
   mb_cmd->callback([mb] {
-    auto config = buildConfig(mb->pipeline);
-    if (!config) fail(config.error().message);
+    const stereo::StereoPipelineConfig config = buildConfig(mb->pipeline);
     auto scenes = stereo::loadMiddleburyScenes(mb->data_dir);
     if (!scenes) fail(scenes.error().message);
-    auto evaluation = stereo::evaluateMiddlebury(*scenes, *config);
+    auto evaluation = stereo::evaluateMiddlebury(*scenes, config);
     if (!evaluation) fail(evaluation.error().message);
     stereo::printEvaluation(*evaluation, std::cout);
   });
@@ -144,7 +103,7 @@ void addEvalStereoCommands(CLI::App& eval) {
     int height = 240;
     double rate_hz = 2.0;
     std::string bands = "0-4,4-8,8-12,12-16,16-25";
-    PipelineOptions pipeline;
+    ConfigOptions pipeline;
   };
   auto sa = std::make_shared<SimArgs>();
   CLI::App* sim_cmd = eval.add_subcommand(
@@ -157,8 +116,7 @@ void addEvalStereoCommands(CLI::App& eval) {
   sim_cmd->add_option("--bands", sa->bands, "bands of true depth MIN-MAX,... [m]")->capture_default_str();
   addPipelineOptions(*sim_cmd, sa->pipeline);
   sim_cmd->callback([sa] {
-    auto config = buildConfig(sa->pipeline);
-    if (!config) fail(config.error().message);
+    const stereo::StereoPipelineConfig config = buildConfig(sa->pipeline);
     auto bands = appearance::parseBands(sa->bands);
     if (!bands) fail("--bands: " + bands.error().message);
     auto scenario = sim::loadScenarioByNameOrPath(sa->scenario);
@@ -167,7 +125,7 @@ void addEvalStereoCommands(CLI::App& eval) {
     options.width = sa->width;
     options.height = sa->height;
     options.rate_hz = sa->rate_hz;
-    options.disparity = *config;
+    options.disparity = config;
     auto frames = SimFrameSource::create(*scenario, options);
     if (!frames) fail(frames.error().message);
     std::unique_ptr<StereoTruthScore> score;

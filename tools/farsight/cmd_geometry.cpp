@@ -24,6 +24,7 @@
 #include "common/learn/saliency.hpp"
 #include "common/learn/train.hpp"
 #include "services/geometry/core/lethal_threshold.hpp"
+#include "tools/farsight/cli_options.hpp"
 #include "tools/farsight/cli_participant.hpp"
 #include "tools/farsight/commands.hpp"
 #include "tools/farsight/progress_bar.hpp"
@@ -34,11 +35,6 @@
 
 namespace farsight::cli {
 namespace {
-
-[[noreturn]] void fail(const std::string& command, const std::string& message) {
-  std::fprintf(stderr, "farsight %s: %s\n", command.c_str(), message.c_str());
-  throw CLI::RuntimeError(1);
-}
 
 // Feature columns a model is trained on: H's eight (the default, as H), J's
 // five voxel features, or all thirteen.
@@ -74,15 +70,15 @@ Result<learn::LabelledSet> withFeatures(const learn::LabelledSet& set, const std
 // One or more data sets (e.g. simulator cells and hand-labelled ones), joined.
 learn::LabelledSet loadSet(const std::string& command, const std::vector<std::string>& paths, const std::string& features) {
   auto set = learn::loadLabelledSet(paths.front());
-  if (!set) fail(command, set.error().message);
+  if (!set) fail(command + ": " + set.error().message);
   for (std::size_t i = 1; i < paths.size(); ++i) {
     auto more = learn::loadLabelledSet(paths[i]);
-    if (!more) fail(command, more.error().message);
-    if (Status s = set->append(*more); !s) fail(command, paths[i] + ": " + s.error().message);
+    if (!more) fail(command + ": " + more.error().message);
+    if (Status s = set->append(*more); !s) fail(command + ": " + paths[i] + ": " + s.error().message);
     set->name += "+" + more->name;
   }
   auto selected = withFeatures(*set, features);
-  if (!selected) fail(command, selected.error().message);
+  if (!selected) fail(command + ": " + selected.error().message);
   return std::move(*selected);
 }
 
@@ -180,34 +176,34 @@ void addLabel(CLI::App& app) {
   cmd->add_option("--out", args->out, "Data set to write (Protobuf)");
   cmd->callback([args] {
     const auto save = [&](const learn::LabelledSet& set) {
-      if (args->out.empty()) fail("label", "--out is required");
-      if (Status s = learn::saveLabelledSet(set, args->out); !s) fail("label", s.error().message);
+      if (args->out.empty()) fail("label: --out is required");
+      if (Status s = learn::saveLabelledSet(set, args->out); !s) fail("label: " + s.error().message);
       std::printf("out=%s\n", args->out.c_str());
       printClassCounts(set);
     };
     if (!args->list.empty()) {
       auto captured = learn::loadLabelledSet(args->list);
-      if (!captured) fail("label", captured.error().message);
+      if (!captured) fail("label: " + captured.error().message);
       std::fputs(offline::captureCsv(*captured).c_str(), stdout);
       return;
     }
     if (!args->relabel.empty()) {
-      if (args->labels.empty()) fail("label", "--relabel needs --labels");
+      if (args->labels.empty()) fail("label: --relabel needs --labels");
       auto captured = learn::loadLabelledSet(args->relabel);
-      if (!captured) fail("label", captured.error().message);
+      if (!captured) fail("label: " + captured.error().message);
       auto regions = offline::readLabelRegions(args->labels, captured->class_names);
-      if (!regions) fail("label", regions.error().message);
+      if (!regions) fail("label: " + regions.error().message);
       auto labelled = offline::applyHandLabels(*captured, *regions, args->labels);
-      if (!labelled) fail("label", labelled.error().message);
+      if (!labelled) fail("label: " + labelled.error().message);
       save(*labelled);
       return;
     }
     if (args->capture) {
-      if (args->out.empty()) fail("label", "--out is required");
+      if (args->out.empty()) fail("label: --out is required");
       save(captureCells(args->seconds, args->frames, args->domain));
       return;
     }
-    if (!args->sim) fail("label", "one of --sim, --capture, --list, --relabel is required");
+    if (!args->sim) fail("label: one of --sim, --capture, --list, --relabel is required");
     offline::SimLabelConfig config;
     if (!args->scenarios.empty()) config.scenarios = args->scenarios;
     config.seconds_per_scenario = args->seconds;
@@ -216,13 +212,13 @@ void addLabel(CLI::App& app) {
     config.seed = args->seed;
     config.sim_stereo.sim.cameras.width = args->width;
     config.sim_stereo.sim.cameras.height = args->height;
-    if (args->out.empty()) fail("label", "--out is required");
+    if (args->out.empty()) fail("label: --out is required");
     ProgressBar bar("label");
     auto set = offline::collectSimLabels(config, [&](const offline::SimLabelProgress& p) {
       bar.update(p.sim_time_s / p.scenario_seconds, p.scenario + " cells=" + std::to_string(p.cells));
     });
     bar.finish();
-    if (!set) fail("label", set.error().message);
+    if (!set) fail("label: " + set.error().message);
     save(*set);
   });
 }
@@ -251,8 +247,8 @@ void addTrain(CLI::App& train) {
       return true;
     });
     bar.finish();
-    if (!trained) fail("train geometry", trained.error().message);
-    if (Status s = learn::saveMlpModel(trained->model, args->out); !s) fail("train geometry", s.error().message);
+    if (!trained) fail("train geometry: " + trained.error().message);
+    if (Status s = learn::saveMlpModel(trained->model, args->out); !s) fail("train geometry: " + s.error().message);
     std::printf("%s", trained->report.text(set.class_names).c_str());
     std::printf("out=%s\ntraining_error_pct=%.2f\nerror_per_sample=%.4f\niterations=%d\n", args->out.c_str(),
                 trained->report.training_error_pct, trained->report.error_per_sample, trained->report.iterations);
@@ -280,7 +276,7 @@ void addCrossValidate(CLI::App& cv) {
       std::fprintf(stderr, "\r%-14s fold %d/%d", p.classifier.c_str(), p.fold + 1, p.folds);
     });
     std::fprintf(stderr, "\n");
-    if (!report) fail("cv geometry", report.error().message);
+    if (!report) fail("cv geometry: " + report.error().message);
     std::printf("%s%s", report->table().c_str(), report->keyValues().c_str());
   });
 }
@@ -297,10 +293,10 @@ void addSaliency(CLI::App& saliency) {
   cmd->add_option("--features", args->features, "Inputs the model was trained on")->capture_default_str();
   cmd->callback([args] {
     auto model = learn::loadMlpModel(args->model);
-    if (!model) fail("saliency geometry", model.error().message);
+    if (!model) fail("saliency geometry: " + model.error().message);
     const learn::LabelledSet set = loadSet("saliency geometry", args->data, args->features);
     auto s = learn::ocdSaliency(*model, set);
-    if (!s) fail("saliency geometry", s.error().message);
+    if (!s) fail("saliency geometry: " + s.error().message);
     std::printf("%s", s->keyValues().c_str());
   });
 }
@@ -327,14 +323,14 @@ void addEvalGeometry(CLI::App& eval) {
   cmd->add_option("--seed", args->seed, "Wandering seed")->capture_default_str();
   cmd->callback([args] {
     auto classifier = geometry::CellClassifier::load(args->model.empty() ? geometry::defaultGeometryModelPath() : args->model);
-    if (!classifier) fail("eval geometry", classifier.error().message);
+    if (!classifier) fail("eval geometry: " + classifier.error().message);
     offline::SimLabelConfig config;
     config.scenarios = args->scenarios;
     config.seconds_per_scenario = args->seconds;
     config.frame_period_s = args->period;
     config.seed = args->seed;
     auto e = offline::evaluateGeometryOnSim(config, *classifier, args->lethal_threshold, args->step_height);
-    if (!e) fail("eval geometry", e.error().message);
+    if (!e) fail("eval geometry: " + e.error().message);
     std::printf("lethal_threshold=%.1f\n", e->lethal_threshold);
     std::printf("step_height_m=%.3f\n", e->step_height_m);
     std::printf("equal_recall_height_m=%.3f\n", e->equal_recall_height_m);

@@ -20,6 +20,7 @@
 #include "services/planner/dds/planner_service.hpp"
 #include "tools/farsight/plan_on_map.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/cli_options.hpp"
 
 namespace farsight::cli {
 
@@ -40,19 +41,16 @@ void addMapCommands(CLI::App& app) {
     config.snapshots.directory = args->snapshots;
     auto store = map::SnapshotStore::open(config.snapshots);
     if (!store) {
-      std::fprintf(stderr, "farsight map export: %s\n", store.error().message.c_str());
-      throw CLI::RuntimeError(1);
+      fail("map export: " + store.error().message);
     }
     auto restore = store->restoreNewest(config.layers, config.octree);
     std::fprintf(stderr, "%s\n", restore.report.describe().c_str());
     if (!restore.map) {
-      std::fprintf(stderr, "farsight map export: no valid snapshot in %s\n", args->snapshots.c_str());
-      throw CLI::RuntimeError(1);
+      fail("map export: no valid snapshot in " + args->snapshots);
     }
     auto info = map::exportMap(args->out, restore.map->layers, restore.map->octree, config.export_map);
     if (!info) {
-      std::fprintf(stderr, "farsight map export: %s\n", info.error().message.c_str());
-      throw CLI::RuntimeError(1);
+      fail("map export: " + info.error().message);
     }
     std::printf("octree=%s\ncostmap_png=%s\ncostmap_yaml=%s\nlegend=%s\ncells=%zu\n", info->octree_path.c_str(),
                 info->image_path.c_str(), info->yaml_path.c_str(), info->legend_path.c_str(),
@@ -76,10 +74,6 @@ void addMapCommands(CLI::App& app) {
                    "farsight-planner config as YAML (e.g. the planner.yaml of a sim-test run)");
   plan->add_option("--path-csv", plan_args->path_csv, "Write the planned path here (x_m,y_m per line)");
   plan->callback([plan_args] {
-    const auto fail = [](const std::string& message) {
-      std::fprintf(stderr, "farsight map plan: %s\n", message.c_str());
-      throw CLI::RuntimeError(1);
-    };
     map::MapCoreConfig config;
     std::optional<map::RestoredMap> restored;
     if (!plan_args->snapshot.empty()) {

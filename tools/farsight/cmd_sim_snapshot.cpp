@@ -10,6 +10,7 @@
 #include "services/sim/core/world.hpp"
 #include "services/sim/core/snapshot.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/cli_options.hpp"
 #include "tools/farsight/truth_route.hpp"
 
 namespace farsight::cli {
@@ -26,21 +27,18 @@ void addSimSnapshotCommand(CLI::App& app) {
   cmd->callback([args] {
     auto scenario = sim::loadScenarioByNameOrPath(args->scenario);
     if (!scenario) {
-      std::fprintf(stderr, "farsight sim-snapshot: %s\n", scenario.error().message.c_str());
-      throw CLI::RuntimeError(1);
+      fail("sim-snapshot: " + scenario.error().message);
     }
     auto world = sim::World::build(*scenario);
     if (!world) {
-      std::fprintf(stderr, "farsight sim-snapshot: %s\n", world.error().message.c_str());
-      throw CLI::RuntimeError(1);
+      fail("sim-snapshot: " + world.error().message);
     }
     auto route = planTruthRoute(*scenario, **world, planner::NavigatorConfig{});
     if (!route) std::fprintf(stderr, "farsight sim-snapshot: %s\n", route.error().message.c_str());
     std::error_code ec;
     std::filesystem::create_directories(args->out, ec);
     if (Status s = sim::writeSnapshot(*scenario, args->out, route ? route->points_map : std::vector<Eigen::Vector2d>{}); !s) {
-      std::fprintf(stderr, "farsight sim-snapshot: %s\n", s.error().message.c_str());
-      throw CLI::RuntimeError(1);
+      fail("sim-snapshot: " + s.error().message);
     }
     std::printf("scenario=%s\nout=%s\nstraight_line_m=%.1f\ntruth_route_m=%.1f\n", scenario->name.c_str(), args->out.c_str(),
                 (scenario->goal_map - scenario->start_map).norm(), route ? route->length_m : -1.0);

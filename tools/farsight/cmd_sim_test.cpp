@@ -16,6 +16,7 @@
 #include "tools/farsight/local_system.hpp"
 #include "tools/farsight/pixel_score.hpp"
 #include "tools/farsight/commands.hpp"
+#include "tools/farsight/cli_options.hpp"
 #include "tools/farsight/truth_route.hpp"
 
 namespace farsight::cli {
@@ -81,10 +82,7 @@ void addSimTestCommand(CLI::App& app) {
                              : args->oracle_surfaces == "ground"  ? Surfaces::kGround
                                                                    : Surfaces::kAll;
     auto domain = chooseDomain(args->domain);
-    if (!domain) {
-      std::fprintf(stderr, "farsight sim-test: %s\n", domain.error().message.c_str());
-      throw CLI::RuntimeError(1);
-    }
+    if (!domain) fail("sim-test: " + domain.error().message);
     config.domain = domain->id;
     int reached = 0, bumps = 0, entered = 0, late = 0, marked_runs = 0, marked_far_runs = 0, lethal_ground_runs = 0;
     double time_sum = 0, length_sum = 0, wall_sum = 0, marked_sum_m = 0;
@@ -100,10 +98,7 @@ void addSimTestCommand(CLI::App& app) {
       config.run_seed = static_cast<std::uint64_t>(run);
       config.out_dir = base_out + "/run" + std::to_string(run);
       auto r = runClosedLoop(config);
-      if (!r) {
-        std::fprintf(stderr, "farsight sim-test: run %d: %s\n", run, r.error().message.c_str());
-        throw CLI::RuntimeError(1);
-      }
+      if (!r) fail("sim-test: run " + std::to_string(run) + ": " + r.error().message);
       std::printf("run=%d reached=%d outcome=\"%s\" time_s=%.1f path_length_m=%.1f bumper_hits=%d lethal_ground_s=%.1f "
                   "entered_trap=%d trap_marked_m=%.1f frames=%d late_frames=%d wall_s=%.1f\n",
                   run, r->reached ? 1 : 0, r->outcome.c_str(), r->time_to_goal_s, r->path_length_m, r->bumper_hits,
