@@ -7,3 +7,6 @@ add_test(NAME lint.no_direct_dds_outside_bus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(lint.no_direct_dds_outside_bus PROPERTIES LABELS lint)
 add_test(NAME lint.docs_are_user_docs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/docs_are_user_docs.sh)
 set_tests_properties(lint.docs_are_user_docs PROPERTIES LABELS lint)
+
+add_test(NAME lint.core_dependencies COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/core_dependencies.sh)
+set_tests_properties(lint.core_dependencies PROPERTIES LABELS lint)

@@ -284,7 +284,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
         oracle_config.surfaces = config.oracle_surfaces;
         oracle_config.noise_seed = sim::hashCombine(sim::hashCombine(config.run_seed, frame->step), head);
         const auto cells = farFieldOracleCells(world_sim->world(), heads[head], *T_truth, *T_estimate, oracle_config);
-        (void)oracle_grid->write(convert::toCostGridMsg(cells, oracle_config.cell_size_m, runtime::toTime(t), "map",
+        oracle_grid->publish(convert::toCostGridMsg(cells, oracle_config.cell_size_m, runtime::toTime(t), "map",
                                                         "appearance", "appearance:" + head_names[head], false,
                                                         oracle_storage));
       }
@@ -348,7 +348,7 @@ Result<ClosedLoopResult> runClosedLoop(const ClosedLoopConfig& config) {
     msg::SimStep reply{};
     reply.step = frame->step;
     reply.cmd_vel = last_cmd;
-    (void)step.write(reply);
+    step.publish(reply);
     result.time_to_goal_s = t;
   }
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();

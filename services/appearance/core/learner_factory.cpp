@@ -10,9 +10,7 @@
 #include "services/appearance/core/superpixel_smoothing.hpp"
 #include "services/geometry/core/cell_classifier.hpp"
 
-#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 #include "services/appearance/core/pyramid/pyramid_learner.hpp"
-#endif
 
 namespace farsight::appearance {
 
@@ -63,7 +61,6 @@ Result<std::unique_ptr<AppearanceLearner>> makeHistogram(const config::ConfigRea
   return upcast(HistogramLearner::create(c, kMode, std::move(model)));
 }
 
-#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
 // The name decides the window features, whatever the section's `features` says.
 // Supervision (`supervision:`): `stereo` (the default unless the caller asks
 // for frame_labels; N's own: N §III), the
@@ -99,7 +96,6 @@ Result<std::unique_ptr<AppearanceLearner>> makePyramid(const config::ConfigReade
   }
   return learner;
 }
-#endif
 
 struct Entry {
   std::string_view name;
@@ -113,10 +109,8 @@ const std::vector<Entry>& registry() {
       {"h-direct", &makeHistogram<HistogramLearner::Mode::kDirectCost>},
       {"j-kmeans", &makeKMeans},
       {"j-mog", &makeMog},
-#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
       {"n-rbf", &makePyramid<pyramid::PyramidFeatureKind::kRbf>},
       {"n-cnn", &makePyramid<pyramid::PyramidFeatureKind::kCnn>},
-#endif
   };
   return entries;
 }
@@ -159,9 +153,7 @@ MogLearnerConfig readMogLearnerConfig(const config::ConfigReader& s) {
 std::vector<std::string> appearanceLearnerNames() {
   std::vector<std::string> names;
   for (const Entry& e : registry()) names.emplace_back(e.name);
-#ifdef FARSIGHT_HAVE_APPEARANCE_PYRAMID
   names.emplace_back(kDefaultAppearanceLearner);
-#endif
   return names;
 }
 

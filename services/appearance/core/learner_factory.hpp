@@ -1,7 +1,7 @@
 #pragma once
 // Building an AppearanceLearner by its stable name from its YAML section
-// (STYLE.md §2): "j-kmeans", "j-mog", and "n-rbf"/"n-cnn" when this build
-// links the pyramid learner (farsight::appearance_pyramid). Not thread safe
+// (STYLE.md §2): "h", "h-direct", "j-kmeans", "j-mog", "n-rbf", "n-cnn"
+// (the last two from farsight::appearance_pyramid). Not thread safe
 // (reads the ConfigReader).
 
 #include <memory>
@@ -24,7 +24,7 @@ namespace farsight::appearance {
 inline constexpr std::string_view kDefaultAppearanceLearner = "h+n-cnn";
 
 // The single learners makeAppearanceLearner accepts, in report order, and
-// last the default combination (when this build has its members).
+// last the default combination.
 std::vector<std::string> appearanceLearnerNames();
 
 // What the caller knows that a learner's section does not say.

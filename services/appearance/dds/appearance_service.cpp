@@ -175,14 +175,14 @@ void AppearanceService::processHead(Head& head, HeadInput& in, double stamp_s) {
   auto image = convert::OutgoingImage::create(result->cost_image, "mono8", topics::opticalFrame(head.name, "left"),
                                               runtime::toTime(stamp_s));
   if (!image) throw std::runtime_error(image.error().message);
-  if (Status s = head.cost_image->write(image->message()); !s) spdlog::warn("{}", s.error().message);
+  head.cost_image->publish(image->message());
 
   std::vector<convert::GridCell> grid_cells;
   grid_cells.reserve(result->cells.size());
   for (const PlacedCell& c : result->cells) grid_cells.push_back({c.index, c.cost, 0, c.lethal});
   const msg::CostGrid m = convert::toCostGridMsg(grid_cells, config_.pipeline.placement.cell_size_m, runtime::toTime(stamp_s),
                                                  "map", "appearance", instance_ + ":" + head.name, false, grid_storage_);
-  if (Status s = grid_writer_->write(m); !s) spdlog::warn("{}", s.error().message);
+  grid_writer_->publish(m);
 }
 
 void AppearanceService::logTrustChange(const Head& head, const AppearanceResult& result) const {
