@@ -91,18 +91,52 @@ void SimFrameSource::drive() {
   }
 }
 
+Result<appearance::AppearanceFrame> SimFrameSource::serviceFrame(const appearance::StereoFrameInput& input) const {
+  auto frame = appearance::assembleStereoFrame(input, options_.near_range_m);
+  if (!frame) return makeError("frame: " + frame.error().message);
+  return frame;
+}
+
+appearance::AppearanceFrame SimFrameSource::cloudFrame(const appearance::StereoFrameInput& input,
+                                                       const stereo::StereoFrameResult& result,
+                                                       const sim::CameraModel& cam) const {
+  appearance::AppearanceFrame f;
+  f.stamp_s = input.stamp_s;
+  f.image_bgr = input.image_bgr;
+  f.camera = input.camera;
+  f.T_odom_camera = input.T_odom_base * input.T_base_camera;
+  f.stereo_baseline_m = cam.baseline_m;
+  // Stereo points back into the optical frame, one per matched pixel.
+  f.points_camera = cv::Mat(cam.height, cam.width, CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
+  const Eigen::Isometry3f T_camera_base = cam.T_base_camera.inverse().cast<float>();
+  const stereo::ColoredPointCloud& cloud = result.clouds->full_base;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f p = T_camera_base * cloud.points_base[i];
+    const auto idx = static_cast<int>(cloud.pixel_index[i]);
+    f.points_camera.at<cv::Vec3f>(idx / cam.width, idx % cam.width) = cv::Vec3f(p.x(), p.y(), p.z());
+  }
+  if (result.ground_plane.valid) f.ground = planeInCamera(result.ground_plane.plane, cam.T_base_camera);
+  fitter_.fitIfMissing(f);
+  return f;
+}
+
 Result<SimFrame> SimFrameSource::next() {
   sim::StereoFrame stereo_frame = simulator_.renderHead(options_.head);
   const sim::CameraModel& cam = stereo_frame.camera;
-  SimFrame out;
-  appearance::AppearanceFrame& f = out.frame;
-  f.stamp_s = stereo_frame.stamp_s;
-  cv::cvtColor(stereo_frame.left, f.image_bgr, cv::COLOR_RGB2BGR);
+  // What farsight-appearance receives for this head and stamp: the left
+  // image, farsight-stereo's disparity (f and t as floats, as DisparityImage
+  // carries them) and its current ground plane, the camera, the odometry
+  // pose and tf_static.
+  appearance::StereoFrameInput input;
+  input.stamp_s = stereo_frame.stamp_s;
+  cv::cvtColor(stereo_frame.left, input.image_bgr, cv::COLOR_RGB2BGR);
   cv::Mat right_bgr;
   cv::cvtColor(stereo_frame.right, right_bgr, cv::COLOR_RGB2BGR);
-  f.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height};
-  f.T_odom_camera = simulator_.odometry().T_odom_base * cam.T_base_camera;
-  f.stereo_baseline_m = cam.baseline_m;
+  input.camera = appearance::PinholeCamera{cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height};
+  input.focal_px = static_cast<float>(cam.fx);
+  input.baseline_m = static_cast<float>(cam.baseline_m);
+  input.T_odom_base = simulator_.odometry().T_odom_base;
+  input.T_base_camera = cam.T_base_camera;
 
   stereo::StereoCalibration calib;
   calib.fx_px = cam.fx;
@@ -111,20 +145,22 @@ Result<SimFrame> SimFrameSource::next() {
   calib.cy_px = cam.cy;
   calib.baseline_m = cam.baseline_m;
   calib.max_disparity_px = static_cast<int>(std::ceil(cam.fx * cam.baseline_m / 0.8));  // nearest depth 0.8 m
-  auto result = head_.process(f.image_bgr, right_bgr, calib, cam.T_base_camera.cast<float>(), f.stamp_s);
+  auto result = head_.process(input.image_bgr, right_bgr, calib, cam.T_base_camera.cast<float>(), input.stamp_s);
   if (!result) return makeError("stereo: " + result.error().message);
-
-  // Stereo points back into the optical frame, one per matched pixel.
-  f.points_camera = cv::Mat(cam.height, cam.width, CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
-  const Eigen::Isometry3f T_camera_base = cam.T_base_camera.inverse().cast<float>();
-  const stereo::ColoredPointCloud& cloud = result->clouds->full_base;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f p = T_camera_base * cloud.points_base[i];
-    const auto idx = static_cast<int>(cloud.pixel_index[i]);
-    f.points_camera.at<cv::Vec3f>(idx / cam.width, idx % cam.width) = cv::Vec3f(p.x(), p.y(), p.z());
+  input.disparity_px = result->disparity.disparity_px;
+  if (const auto plane = stereo::currentPlane(result->ground_plane)) {
+    input.ground_base = appearance::BaseGroundPlane{plane->normal_base.cast<double>(), plane->offset_m};
   }
-  if (result->ground_plane.valid) f.ground = planeInCamera(result->ground_plane.plane, cam.T_base_camera);
-  fitter_.fitIfMissing(f);
+
+  SimFrame out;
+  if (options_.frames == Options::Frames::kAsAppearanceService) {
+    auto frame = serviceFrame(input);
+    if (!frame) return frame.error();
+    out.frame = std::move(*frame);
+  } else {
+    out.frame = cloudFrame(input, *result, cam);
+  }
+  appearance::AppearanceFrame& f = out.frame;
   labeler_.apply(f);
 
   const Eigen::Isometry3d T_map_camera = simulator_.truePose().T_map_base * cam.T_base_camera;

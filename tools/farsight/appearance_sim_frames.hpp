@@ -1,9 +1,17 @@
 #pragma once
-// Simulator frames for `farsight eval appearance --sim`: the simulator core
-// driven offline in-process towards the scenario's goal, the left camera of
-// one stereo head (head 0 unless Options::head says) through the stereo core
-// (disparity -> points, ground plane), and
-// per-pixel ground truth by ray casting into the world.
+// Simulator frames for `farsight eval appearance --sim` and `eval
+// stereo-sim`: the simulator core driven offline in-process towards the
+// scenario's goal, the left camera of one stereo head (head 0 unless
+// Options::head says) through the stereo core, and per-pixel ground truth by
+// ray casting into the world. Two kinds of frame (Options::frames):
+//   - kAsAppearanceService: what farsight-appearance receives, assembled by
+//     its own code (assembleStereoFrame): every pixel of farsight-stereo's
+//     published disparity becomes a point, and the ground plane is stereo's
+//     current one or none;
+//   - kMeasuredCloud: stereo's measured point cloud (what farsight-geometry
+//     receives) back in the optical frame, stereo's plane of this frame or
+//     one fitted to the near points.
+// Both carry the near-range height rule's labels.
 
 #include <memory>
 
@@ -12,6 +20,7 @@
 
 #include "common/core/result.hpp"
 #include "services/appearance/core/appearance_learner.hpp"
+#include "services/appearance/core/frame_assembly.hpp"
 #include "services/appearance/core/ground_fit.hpp"
 #include "services/appearance/core/near_range_labeler.hpp"
 #include "services/sim/core/simulator.hpp"
@@ -38,6 +47,7 @@ class SimFrameSource {
     double speed_mps = 1.0;
     double near_range_m = 12.0;
     int head = 0;           // which of the robot's stereo heads (0 .. headCount() - 1)
+    enum class Frames { kAsAppearanceService, kMeasuredCloud } frames = Frames::kAsAppearanceService;
     stereo::StereoPipelineConfig disparity;  // the stereo service's defaults unless changed
   };
   static Result<std::unique_ptr<SimFrameSource>> create(const sim::Scenario& scenario, const Options& options);
@@ -52,6 +62,10 @@ class SimFrameSource {
   SimFrameSource(sim::Simulator simulator, stereo::StereoHead head, appearance::GroundPlaneFitter fitter,
                  appearance::NearRangeLabeler labeler, const Options& options);
   void drive();
+  // The frame from the stereo head's result, as Options::frames says.
+  Result<appearance::AppearanceFrame> serviceFrame(const appearance::StereoFrameInput& input) const;
+  appearance::AppearanceFrame cloudFrame(const appearance::StereoFrameInput& input, const stereo::StereoFrameResult& result,
+                                         const sim::CameraModel& camera) const;
 
   sim::Simulator simulator_;
   stereo::StereoHead head_;

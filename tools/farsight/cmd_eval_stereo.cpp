@@ -122,6 +122,7 @@ void addEvalStereoCommands(CLI::App& eval) {
     auto scenario = sim::loadScenarioByNameOrPath(sa->scenario);
     if (!scenario) fail(scenario.error().message);
     SimFrameSource::Options options;
+    options.frames = SimFrameSource::Options::Frames::kMeasuredCloud;  // what farsight-geometry receives
     options.width = sa->width;
     options.height = sa->height;
     options.rate_hz = sa->rate_hz;

@@ -81,6 +81,14 @@ struct GroundPlaneResult {
   int last_good_age_frames = 0;
 };
 
+// The plane a frame's consumers get: this frame's fit when valid, else the
+// last good one carried forward (its age in last_good_age_s), else none
+// (what farsight-stereo publishes as the head's ground plane).
+inline std::optional<Plane> currentPlane(const GroundPlaneResult& result) {
+  if (result.valid) return result.plane;
+  return result.last_good_plane;
+}
+
 class GroundPlaneEstimator {
  public:
   virtual ~GroundPlaneEstimator() = default;

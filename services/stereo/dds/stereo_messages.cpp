@@ -61,7 +61,8 @@ void toCloud(const ColoredPointCloud& cloud, const std::string& frame_id, msg::T
 msg::GroundPlane toMsg(const GroundPlaneResult& result, GroundPlaneMethod method, const msg::Header& header) {
   msg::GroundPlane m{};
   m.header = header;
-  const Plane plane = result.valid ? result.plane : result.last_good_plane.value_or(Plane{});
+  const std::optional<Plane> current = currentPlane(result);
+  const Plane plane = current.value_or(Plane{});
   m.normal[0] = plane.normal_base.x();
   m.normal[1] = plane.normal_base.y();
   m.normal[2] = plane.normal_base.z();
@@ -69,7 +70,7 @@ msg::GroundPlane toMsg(const GroundPlaneResult& result, GroundPlaneMethod method
   m.method = method == GroundPlaneMethod::kHough ? farsight_msg_GroundPlane_Constants_METHOD_HOUGH_LSQ
                                                  : farsight_msg_GroundPlane_Constants_METHOD_RANSAC_WEDGE;
   // Valid when this frame fitted one, or an earlier good plane is carried (its age says how old).
-  m.valid = result.valid || result.last_good_plane.has_value();
+  m.valid = current.has_value();
   m.inlier_ratio = static_cast<float>(result.inlier_ratio);
   m.inlier_count = static_cast<std::uint32_t>(result.inlier_count);
   m.age_s = result.valid ? 0.0 : result.last_good_age_s;
