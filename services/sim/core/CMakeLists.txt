@@ -5,6 +5,9 @@ farsight_add_library(sim_core
     noise.cpp
     scenario.cpp
     world.cpp
+    world_build.cpp
+    world_queries.cpp
+    world_ray_cast.cpp
     camera.cpp
     renderer.cpp
     robot.cpp

@@ -136,10 +136,22 @@ class World {
   // d(ground)/dx, d(ground)/dy.
   Eigen::Vector2d groundGradient(double x, double y) const;
   Eigen::Vector2d surfaceGradient(double x, double y) const;
-  // Region painted at the nearest raster node (-1 = base terrain).
-  int regionAt(double x, double y) const;
-  TerrainType terrainAt(double x, double y) const;
-  int variantAt(double x, double y) const;
+  // Region painted at the nearest raster node (-1 = base terrain). Inline:
+  // the tall-grass blade walk asks it per blade cell.
+  int regionAt(double x, double y) const {
+    // Nearest node; coordinates below the bounds clamp to node 0.
+    const int i = std::clamp(static_cast<int>((x - min_x_) * inv_res_ + 0.5), 0, nx_ - 1);
+    const int j = std::clamp(static_cast<int>((y - min_y_) * inv_res_ + 0.5), 0, ny_ - 1);
+    return region_[static_cast<std::size_t>(j) * nx_ + i];
+  }
+  TerrainType terrainAt(double x, double y) const {
+    const int r = regionAt(x, y);
+    return r < 0 ? scenario_.base_terrain : scenario_.regions[static_cast<std::size_t>(r)].terrain;
+  }
+  int variantAt(double x, double y) const {
+    const int r = regionAt(x, y);
+    return r < 0 ? scenario_.base_variant : scenario_.regions[static_cast<std::size_t>(r)].variant;
+  }
 
   // Full ground truth at a map point, including obstacles standing on it.
   GroundTruth groundTruth(double x, double y) const;
@@ -165,7 +177,16 @@ class World {
 
  private:
   World(const Scenario& scenario, const WorldConfig& config);
+  // World::build's steps, in order (world_build.cpp).
   void buildRasters();
+  void allocateRasters();  // sizes the rasters to the bounds
+  void rasterGround();     // ground_ from the closed-form terms
+  // Paints region_ and returns the signed distance [m] (<= 0) into the
+  // painted region at each node, which tapers the tall-grass canopy.
+  std::vector<float> paintRegions();
+  void rasterSurface(const std::vector<float>& region_sd);  // surface_ = ground_ + canopy
+  void buildMaxLevels();                                    // levels_ over surface_
+  double meanBorderGround() const;                          // far_height_m_
   void placeScatter();
   void buildPrimitives();
   void buildHash();
@@ -195,6 +216,14 @@ class World {
   bool inCanopy(const Eigen::Vector3d& p_map) const;
   template <typename Fn>
   void traverseHash(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, Fn&& visit) const;
+  // The one candidate culling of castRay and occluded: calls visit(item) for
+  // each primitive in hash cell c that the ray o + t d, crossing the cell for
+  // t in [t_enter, t_exit], may hit with t in [t_lo, t_hi] (z band, then
+  // bounding sphere). t_hi is read anew per item (castRay passes its nearest
+  // hit so far). Returns true as soon as visit does.
+  template <typename Fn>
+  bool forEachCandidate(std::size_t c, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_enter,
+                        double t_exit, double t_lo, const double& t_hi, Fn&& visit) const;
   std::uint8_t slopeCost(double slope_deg) const;
 
   Scenario scenario_;
@@ -214,6 +243,11 @@ class World {
     std::vector<float> max;
   };
   std::vector<MaxLevel> levels_;
+  // Max surface height of the level-lv cell the ray o + t d is in just after
+  // t; t_cell: where the ray leaves that cell (at most t_out). inv_dx, inv_dy:
+  // 1 / d.x(), 1 / d.y(), or 0 where the ray runs along the other axis.
+  double pyramidCellMax(const MaxLevel& lv, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t, double t_out,
+                        double inv_dx, double inv_dy, double& t_cell) const;
   double far_height_m_ = 0.0;  // ground plane assumed beyond the bounds
   std::vector<float> ground_;
   std::vector<float> surface_;

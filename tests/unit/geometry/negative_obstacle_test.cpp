@@ -52,7 +52,7 @@ GeometryFrameOutput run(const Points& points, const GeometryConfig& config = {})
   return out;
 }
 
-// The simulator's ditch (services/sim/core/world.cpp): centre line x = 3,
+// The simulator's ditch (services/sim/core/world_build.cpp): centre line x = 3,
 // 1.6 m wide, 0.5 m deep.
 float ditchHeight(float x) {
   const float d = std::fabs(x - 3.0f);
