@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace farsight::learn {
 
@@ -25,73 +26,65 @@ std::string_view toString(ScgStop stop) {
   return "unknown";
 }
 
-Result<ScgResult> minimiseScg(const Objective& objective, const Eigen::VectorXd& x0, const ScgConfig& config,
-                              const ScgCallback& callback) {
-  if (auto st = config.validate(); !st) return st.error();
-  if (x0.size() == 0) return makeError("scg: empty starting point");
-  if (!x0.allFinite()) return makeError("scg: starting point is not finite");
+namespace {
 
-  // Constants of NETLAB scg.m / Møller 1993.
-  constexpr double kSigma0 = 1.0e-4;  // finite-difference step scale
-  constexpr double kBetaMin = 1.0e-15;
-  constexpr double kBetaMax = 1.0e100;
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
+// Constants of NETLAB scg.m / Møller 1993.
+constexpr double kSigma0 = 1.0e-4;  // finite-difference step scale
+constexpr double kBetaMin = 1.0e-15;
+constexpr double kBetaMax = 1.0e100;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-  ScgResult r;
-  r.x = x0;
-  Eigen::VectorXd grad_new;
-  double f_old = objective(r.x, &grad_new);
-  ++r.gradient_evaluations;
-  if (!std::isfinite(f_old) || !grad_new.allFinite() || grad_new.size() != x0.size()) {
-    return makeError("scg: objective or gradient not finite (or wrong size) at the starting point");
-  }
-  double f_now = f_old;
-  Eigen::VectorXd grad_old = grad_new;
-  Eigen::VectorXd d = -grad_new;  // search direction
+// One minimisation's state, named as in scg.m; each method is one step of
+// its main loop, in the order minimiseScg calls them.
+struct ScgState {
+  ScgState(const Objective& objective_in, ScgResult& result) : objective(objective_in), r(result) {}
+
+  const Objective& objective;
+  ScgResult& r;
+  double f_old = 0.0, f_now = 0.0;
+  Eigen::VectorXd grad_new, grad_old;
+  Eigen::VectorXd d;  // search direction
   Eigen::VectorXd grad_plus, x_plus, x_new;
   bool success = true;  // forces the directional derivatives on the first pass
   int successes = 0;    // since the last restart
   double beta = 1.0;
   double mu = 0.0, kappa = 0.0, theta = 0.0;
-  const auto n_params = static_cast<int>(x0.size());
 
-  auto finish = [&](ScgStop stop) {
-    r.value = f_now;
-    r.stop = stop;
-    return r;
-  };
-
-  for (int j = 1; j <= config.max_iterations; ++j) {
-    r.iterations = j;
-    if (success) {
-      // First and second directional derivatives along d; the second by a
-      // finite difference of gradients at distance sigma.
+  // First and second directional derivatives along d; the second by a
+  // finite difference of gradients at distance sigma.
+  std::optional<ScgStop> directionalDerivatives() {
+    mu = d.dot(grad_new);
+    if (mu >= 0.0) {  // not a descent direction: restart along -g
+      d = -grad_new;
       mu = d.dot(grad_new);
-      if (mu >= 0.0) {  // not a descent direction: restart along -g
-        d = -grad_new;
-        mu = d.dot(grad_new);
-      }
-      kappa = d.squaredNorm();
-      if (kappa < kEps) return finish(ScgStop::kZeroDirection);
-      const double sigma = kSigma0 / std::sqrt(kappa);
-      x_plus = r.x + sigma * d;
-      objective(x_plus, &grad_plus);
-      ++r.gradient_evaluations;
-      if (!grad_plus.allFinite()) return finish(ScgStop::kNonFiniteGradient);
-      theta = d.dot(grad_plus - grad_new) / sigma;
     }
+    kappa = d.squaredNorm();
+    if (kappa < kEps) return ScgStop::kZeroDirection;
+    const double sigma = kSigma0 / std::sqrt(kappa);
+    x_plus = r.x + sigma * d;
+    objective(x_plus, &grad_plus);
+    ++r.gradient_evaluations;
+    if (!grad_plus.allFinite()) return ScgStop::kNonFiniteGradient;
+    theta = d.dot(grad_plus - grad_new) / sigma;
+    return std::nullopt;
+  }
 
-    // Scale the curvature so the quadratic model is positive definite.
+  // The step length along d, with the curvature scaled so the quadratic
+  // model is positive definite.
+  double stepLength() {
     double delta = theta + beta * kappa;
     if (delta <= 0.0) {
       delta = beta * kappa;
       beta = beta - theta / kappa;
     }
-    const double alpha = -mu / delta;
+    return -mu / delta;
+  }
 
-    // Comparison ratio: actual over predicted reduction.
+  // Tries x + alpha d: accepted when the comparison ratio (actual over
+  // predicted reduction) is >= 0. Returns the ratio; f_new: the value there.
+  double tryStep(double alpha, double& f_new) {
     x_new = r.x + alpha * d;
-    const double f_new = objective(x_new, nullptr);
+    f_new = objective(x_new, nullptr);
     ++r.function_evaluations;
     const double ratio = std::isfinite(f_new) ? 2.0 * (f_new - f_old) / (alpha * mu)
                                               : -std::numeric_limits<double>::infinity();
@@ -104,27 +97,31 @@ Result<ScgResult> minimiseScg(const Objective& objective, const Eigen::VectorXd&
       success = false;
       f_now = f_old;
     }
+    return ratio;
+  }
 
-    if (callback && !callback(ScgProgress{j, config.max_iterations, f_now, beta, success})) {
-      return finish(ScgStop::kCallback);
+  // After an accepted step: the tolerance test, then the gradient there.
+  std::optional<ScgStop> afterSuccess(double alpha, double f_new, const ScgConfig& config) {
+    if ((alpha * d).cwiseAbs().maxCoeff() < config.x_tolerance && std::abs(f_new - f_old) < config.f_tolerance) {
+      return ScgStop::kTolerance;
     }
+    f_old = f_new;
+    grad_old = grad_new;
+    objective(r.x, &grad_new);
+    ++r.gradient_evaluations;
+    if (!grad_new.allFinite()) return ScgStop::kNonFiniteGradient;
+    if (grad_new.squaredNorm() == 0.0) return ScgStop::kZeroGradient;
+    return std::nullopt;
+  }
 
-    if (success) {
-      if ((alpha * d).cwiseAbs().maxCoeff() < config.x_tolerance && std::abs(f_new - f_old) < config.f_tolerance) {
-        return finish(ScgStop::kTolerance);
-      }
-      f_old = f_new;
-      grad_old = grad_new;
-      objective(r.x, &grad_new);
-      ++r.gradient_evaluations;
-      if (!grad_new.allFinite()) return finish(ScgStop::kNonFiniteGradient);
-      if (grad_new.squaredNorm() == 0.0) return finish(ScgStop::kZeroGradient);
-    }
-
-    // Trust-region style adaptation of beta.
+  // Trust-region style adaptation of beta.
+  void adaptBeta(double ratio) {
     if (ratio < 0.25) beta = std::min(4.0 * beta, kBetaMax);
     if (ratio > 0.75) beta = std::max(0.5 * beta, kBetaMin);
+  }
 
+  // Restart along -g every n_params successes, else conjugate.
+  void nextDirection(int n_params) {
     if (successes == n_params) {
       d = -grad_new;
       successes = 0;
@@ -132,6 +129,52 @@ Result<ScgResult> minimiseScg(const Objective& objective, const Eigen::VectorXd&
       const double gamma = (grad_old - grad_new).dot(grad_new) / mu;  // Polak-Ribiere, as scg.m
       d = gamma * d - grad_new;
     }
+  }
+};
+
+}  // namespace
+
+Result<ScgResult> minimiseScg(const Objective& objective, const Eigen::VectorXd& x0, const ScgConfig& config,
+                              const ScgCallback& callback) {
+  if (auto st = config.validate(); !st) return st.error();
+  if (x0.size() == 0) return makeError("scg: empty starting point");
+  if (!x0.allFinite()) return makeError("scg: starting point is not finite");
+
+  ScgResult r;
+  r.x = x0;
+  ScgState s(objective, r);
+  s.f_old = objective(r.x, &s.grad_new);
+  ++r.gradient_evaluations;
+  if (!std::isfinite(s.f_old) || !s.grad_new.allFinite() || s.grad_new.size() != x0.size()) {
+    return makeError("scg: objective or gradient not finite (or wrong size) at the starting point");
+  }
+  s.f_now = s.f_old;
+  s.grad_old = s.grad_new;
+  s.d = -s.grad_new;
+  const auto n_params = static_cast<int>(x0.size());
+
+  auto finish = [&](ScgStop stop) {
+    r.value = s.f_now;
+    r.stop = stop;
+    return r;
+  };
+
+  for (int j = 1; j <= config.max_iterations; ++j) {
+    r.iterations = j;
+    if (s.success) {
+      if (const auto stop = s.directionalDerivatives()) return finish(*stop);
+    }
+    const double alpha = s.stepLength();
+    double f_new = 0.0;
+    const double ratio = s.tryStep(alpha, f_new);
+    if (callback && !callback(ScgProgress{j, config.max_iterations, s.f_now, s.beta, s.success})) {
+      return finish(ScgStop::kCallback);
+    }
+    if (s.success) {
+      if (const auto stop = s.afterSuccess(alpha, f_new, config)) return finish(*stop);
+    }
+    s.adaptBeta(ratio);
+    s.nextDirection(n_params);
   }
   return finish(ScgStop::kIterationLimit);
 }

@@ -114,27 +114,55 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   out.timings = StageTimings{};
   out.plane_odom = resolvePlane(input, out);
   const GroundPlane& plane = out.plane_odom;
+  const FrameWindow window = frameWindow(input, plane);
+  clearWindow(window, input.T_odom_base.translation());
 
-  const int n = window_;
-  const int layers = layers_;
+  // 1. Range checks and binning.
+  CellBox occupied;
+  binPoints(input, window, occupied, out.counters);
+  groupPointsByCell(input, out.counters);
+  const double t_binned = threadCpuMs();
+  // 2. Ray traces.
+  if (offset_.back() > 0) traceRays(window, occupied, input.T_odom_camera.translation());
+  const double t_traced = threadCpuMs();
+  // 3. Features of every cell with points.
+  addCellRecords(input, window, plane, out.cells);
+  const double t_features = threadCpuMs();
+  addVoxelFeatures(out.cells);
+  const double t_voxel = threadCpuMs();
+  if (config_.negative_obstacle.enabled) {
+    findNegativeObstacles(plane, input.T_odom_camera.translation().head<2>(), out.cells, out.counters);
+  }
+  const double t_end = threadCpuMs();
+
+  out.timings.bin_ms = t_binned - t_start;
+  out.timings.trace_ms = t_traced - t_binned;
+  out.timings.cell_features_ms = t_features - t_traced;
+  out.timings.voxel_features_ms = t_voxel - t_features;
+  out.timings.negative_obstacles_ms = t_end - t_voxel;
+  out.timings.total_ms = t_end - t_start;
+  out.timings.total_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_start).count();
+  return okStatus();
+}
+
+GeometryFrameProcessor::FrameWindow GeometryFrameProcessor::frameWindow(const GeometryFrameInput& input,
+                                                                        const GroundPlane& plane) const {
   const double res = config_.resolution_m;
   const Eigen::Vector3f cp = input.T_odom_base.translation();
-  const Eigen::Vector3f cam = input.T_odom_camera.translation();
   const grid::CellIndex cp_cell = grid::cellOf(cp.x(), cp.y(), res);
-  const grid::CellIndex origin{cp_cell.ix - n / 2, cp_cell.iy - n / 2};
-  const double x0 = origin.ix * res;
-  const double y0 = origin.iy * res;
-  const float inv_res = static_cast<float>(1.0 / res);
-  const float inv_layer = static_cast<float>(1.0 / config_.voxel.height_m);
+  FrameWindow w;
+  w.origin = {cp_cell.ix - window_ / 2, cp_cell.iy - window_ / 2};
+  w.x0 = w.origin.ix * res;
+  w.y0 = w.origin.iy * res;
+  w.inv_res = static_cast<float>(1.0 / res);
+  w.inv_layer = static_cast<float>(1.0 / config_.voxel.height_m);
   // Layer ground_layer_ is centred on the plane's height under the control point.
-  const float z_bottom = plane.heightAt(cp.x(), cp.y()) -
-                         static_cast<float>((ground_layer_ + 0.5) * config_.voxel.height_m);
+  w.z_bottom = plane.heightAt(cp.x(), cp.y()) - static_cast<float>((ground_layer_ + 0.5) * config_.voxel.height_m);
+  return w;
+}
 
-  // Window-local coordinates: small numbers, so float keeps mm precision far from the odom origin.
-  const auto localU = [&](float x) { return static_cast<float>((x - x0) * inv_res); };
-  const auto localV = [&](float y) { return static_cast<float>((y - y0) * inv_res); };
-  const auto localLayer = [&](float z) { return (z - z_bottom) * inv_layer; };
-
+void GeometryFrameProcessor::clearWindow(const FrameWindow& w, const Eigen::Vector3f& cp) {
+  const int n = window_;
   std::fill(count_.begin(), count_.end(), 0u);
   std::fill(passes_.begin(), passes_.end(), 0u);
   std::fill(top_layer_.begin(), top_layer_.end(), -std::numeric_limits<float>::infinity());
@@ -143,15 +171,18 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   const double extent2 = config_.grid_extent_m * config_.grid_extent_m;
   for (int iy = 0; iy < n; ++iy) {
     for (int ix = 0; ix < n; ++ix) {
-      const Eigen::Vector2d c = grid::cellCenter({origin.ix + ix, origin.iy + iy}, res);
+      const Eigen::Vector2d c = grid::cellCenter({w.origin.ix + ix, w.origin.iy + iy}, config_.resolution_m);
       const double dx = c.x() - cp.x();
       const double dy = c.y() - cp.y();
       in_grid_[static_cast<std::size_t>(iy * n + ix)] = dx * dx + dy * dy <= extent2 ? 1 : 0;
     }
   }
+}
 
-  // 1. Range checks and binning.
-  FrameCounters& counters = out.counters;
+void GeometryFrameProcessor::binPoints(const GeometryFrameInput& input, const FrameWindow& w, CellBox& occupied,
+                                       FrameCounters& counters) {
+  const int n = window_;
+  const Eigen::Vector3f cam = input.T_odom_camera.translation();
   counters.points_in = static_cast<std::uint32_t>(input.points_odom.size());
   const float max_range2 = static_cast<float>(config_.max_point_range_m * config_.max_point_range_m);
   const float size = static_cast<float>(n);
@@ -159,7 +190,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   // Box of the cells that got points: only their columns are reported, so
   // rays are clipped to it (the empty stretch in front of the camera and
   // beyond the grid's edge is not walked).
-  CellBox occupied{n, n, 0, 0};
+  occupied = CellBox{n, n, 0, 0};
   for (std::size_t i = 0; i < input.points_odom.size(); ++i) {
     const Eigen::Vector3f& p = input.points_odom[i];
     if (!finite(p)) {
@@ -171,8 +202,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
       ++counters.beyond_range;
       continue;
     }
-    TracePoint tp{localU(p.x()), localV(p.y()), localLayer(p.z()), std::sqrt(range2), -1,
-                  static_cast<std::uint32_t>(i)};
+    TracePoint tp{w.u(p.x()), w.v(p.y()), w.layer(p.z()), std::sqrt(range2), -1, static_cast<std::uint32_t>(i)};
     if (tp.u >= 0.0f && tp.u < size && tp.v >= 0.0f && tp.v < size) {
       const int ix = static_cast<int>(tp.u);
       const int iy = static_cast<int>(tp.v);
@@ -191,29 +221,33 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
     trace_.push_back(tp);
   }
   // A ray must pass this far below a cell's top to count (kBelowCellTop).
-  const float margin_layers = static_cast<float>(config_.pass_margin_m) * inv_layer;
+  const float margin_layers = static_cast<float>(config_.pass_margin_m) * w.inv_layer;
   for (float& t : top_layer_) t -= margin_layers;
+}
+
+void GeometryFrameProcessor::groupPointsByCell(const GeometryFrameInput& input, FrameCounters& counters) {
   // Counting sort: each cell's points contiguous, in input order.
   offset_[0] = 0;
   for (std::size_t c = 0; c < count_.size(); ++c) offset_[c + 1] = offset_[c] + count_[c];
   counters.points_binned = offset_.back();
   binned_.resize(offset_.back());
-  {
-    std::uint32_t* cursor = passes_.data();  // zero here; reused as the scatter cursor, then cleared
-    for (const TracePoint& tp : trace_) {
-      if (tp.cell < 0) continue;
-      const auto c = static_cast<std::size_t>(tp.cell);
-      binned_[offset_[c] + cursor[c]++] = BinnedPoint{input.points_odom[tp.index], tp.range_m};
-    }
-    std::fill(passes_.begin(), passes_.end(), 0u);
+  std::uint32_t* cursor = passes_.data();  // zero here; reused as the scatter cursor, then cleared
+  for (const TracePoint& tp : trace_) {
+    if (tp.cell < 0) continue;
+    const auto c = static_cast<std::size_t>(tp.cell);
+    binned_[offset_[c] + cursor[c]++] = BinnedPoint{input.points_odom[tp.index], tp.range_m};
   }
-  const double t_binned = threadCpuMs();
+  std::fill(passes_.begin(), passes_.end(), 0u);
+}
 
-  // 2. Ray traces: one 2-D traversal per point gives both the cells' pass-throughs
-  // and the voxel columns' passes (the ray's height range within each column).
-  const float cam_u = localU(cam.x());
-  const float cam_v = localV(cam.y());
-  const float cam_layer = localLayer(cam.z());
+void GeometryFrameProcessor::traceRays(const FrameWindow& w, const CellBox& occupied, const Eigen::Vector3f& cam) {
+  // One 2-D traversal per point gives both the cells' pass-throughs and the
+  // voxel columns' passes (the ray's height range within each column).
+  const int n = window_;
+  const int layers = layers_;
+  const float cam_u = w.u(cam.x());
+  const float cam_v = w.v(cam.y());
+  const float cam_layer = w.layer(cam.z());
   const float layers_f = static_cast<float>(layers);
   const bool infinite_columns = config_.pass_through == PassThroughRule::kInfiniteColumn;
   const std::size_t diff_stride = static_cast<std::size_t>(layers + 1);
@@ -222,7 +256,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   const float* top = top_layer_.data();
   std::uint32_t* hits = hits_.data();
   std::int32_t* diff = pass_diff_.data();
-  for (const TracePoint& tp : offset_.back() > 0 ? std::span<const TracePoint>(trace_) : std::span<const TracePoint>()) {
+  for (const TracePoint& tp : trace_) {
     const float dz = tp.layer - cam_layer;
     traverseCells(cam_u, cam_v, tp.u, tp.v, occupied, [&](int ix, int iy, float t_in, float t_out, bool at_point) {
       const std::size_t c = static_cast<std::size_t>(iy * n + ix);
@@ -244,34 +278,27 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
       }
     });
   }
-  const double t_traced = threadCpuMs();
+}
 
-  // 3. Features of every cell with points.
+void GeometryFrameProcessor::addCellRecords(const GeometryFrameInput& input, const FrameWindow& w,
+                                            const GroundPlane& plane, std::vector<CellRecord>& cells) {
+  const int n = window_;
   for (int c = 0; c < n * n; ++c) {
     if (count_[static_cast<std::size_t>(c)] == 0) continue;
-    CellRecord& record = out.cells.emplace_back();
-    record.cell = {origin.ix + c % n, origin.iy + c / n};
+    CellRecord& record = cells.emplace_back();
+    record.cell = {w.origin.ix + c % n, w.origin.iy + c / n};
     computeCellFeatures(c, plane, record);
-    record.confidence =
-        static_cast<float>(cellConfidence(grid::cellCenter(record.cell, res), input.T_odom_camera, config_.confidence));
+    record.confidence = static_cast<float>(
+        cellConfidence(grid::cellCenter(record.cell, config_.resolution_m), input.T_odom_camera, config_.confidence));
   }
-  const double t_features = threadCpuMs();
-  std::size_t r = 0;
-  for (int c = 0; c < n * n; ++c) {
-    if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, out.cells[r++]);
-  }
-  const double t_voxel = threadCpuMs();
-  if (config_.negative_obstacle.enabled) findNegativeObstacles(plane, cam.head<2>(), out.cells, counters);
-  const double t_end = threadCpuMs();
+}
 
-  out.timings.bin_ms = t_binned - t_start;
-  out.timings.trace_ms = t_traced - t_binned;
-  out.timings.cell_features_ms = t_features - t_traced;
-  out.timings.voxel_features_ms = t_voxel - t_features;
-  out.timings.negative_obstacles_ms = t_end - t_voxel;
-  out.timings.total_ms = t_end - t_start;
-  out.timings.total_wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - wall_start).count();
-  return okStatus();
+void GeometryFrameProcessor::addVoxelFeatures(std::vector<CellRecord>& cells) {
+  // The records are in window order, one per cell with points.
+  std::size_t r = 0;
+  for (int c = 0; c < window_ * window_; ++c) {
+    if (count_[static_cast<std::size_t>(c)] != 0) computeVoxelFeatures(c, cells[r++]);
+  }
 }
 
 void GeometryFrameProcessor::computeCellFeatures(int cell, const GroundPlane& plane, CellRecord& record) {

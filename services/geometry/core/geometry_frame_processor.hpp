@@ -30,6 +30,8 @@
 
 namespace farsight::geometry {
 
+struct CellBox;  // ray_trace.hpp
+
 struct GeometryFrameInput {
   std::span<const Eigen::Vector3f> points_odom;  // [m]; colour is not needed
   // The head's (left) optical frame in odom at the frame's time: its origin
@@ -111,7 +113,31 @@ class GeometryFrameProcessor {
     float range_m;
   };
 
+  // Where one frame's window lies: window cell (0, 0)'s global index and
+  // lower corner, and the conversions to window-local units (small numbers,
+  // so float keeps mm precision far from the odom origin).
+  struct FrameWindow {
+    grid::CellIndex origin;
+    double x0 = 0.0, y0 = 0.0;  // [m] in odom
+    float inv_res = 1.0f, inv_layer = 1.0f;
+    float z_bottom = 0.0f;  // bottom of the voxel columns [m] in odom
+    float u(float x) const { return static_cast<float>((x - x0) * inv_res); }  // [cells]
+    float v(float y) const { return static_cast<float>((y - y0) * inv_res); }
+    float layer(float z) const { return (z - z_bottom) * inv_layer; }  // [voxel layers]
+  };
+
+  // process()'s steps, in order.
   GroundPlane resolvePlane(const GeometryFrameInput& input, GeometryFrameOutput& out);
+  FrameWindow frameWindow(const GeometryFrameInput& input, const GroundPlane& plane) const;
+  void clearWindow(const FrameWindow& w, const Eigen::Vector3f& cp);  // accumulators, and in_grid_ around cp
+  // Range checks and binning into count_, top_layer_ and trace_; occupied:
+  // the box of the cells that got points.
+  void binPoints(const GeometryFrameInput& input, const FrameWindow& w, CellBox& occupied, FrameCounters& counters);
+  void groupPointsByCell(const GeometryFrameInput& input, FrameCounters& counters);  // binned_ through offset_
+  void traceRays(const FrameWindow& w, const CellBox& occupied, const Eigen::Vector3f& cam);  // passes_, hits_, pass_diff_
+  void addCellRecords(const GeometryFrameInput& input, const FrameWindow& w, const GroundPlane& plane,
+                      std::vector<CellRecord>& cells);
+  void addVoxelFeatures(std::vector<CellRecord>& cells);
   void computeCellFeatures(int cell, const GroundPlane& plane, CellRecord& record);
   void computeVoxelFeatures(int cell, CellRecord& record);
   // Floors of every cell, then each cell's step down from its neighbours

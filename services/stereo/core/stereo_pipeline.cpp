@@ -367,6 +367,18 @@ struct StereoPipeline::Impl {
   cv::Mat padded_left, padded_right, padded_disp16;
   cv::Mat disp16, right16, filled_mask, where, hi, lo, range16, scratch16, wm_src, wm_bins;
   std::array<cv::Mat, 8> nearest;
+
+  // compute()'s steps after prepareImages, in order. They work in place on
+  // disp16 (OpenCV's 1/16 px fixed point, kInvalid16 where there is none).
+  // (Re)creates the matchers and the WLS filter when the search range or the
+  // channel count changed.
+  void ensureMatchers(const StereoPipelineConfig& config, int min_disparity, int num_disparities);
+  void matchLeft(const StereoPipelineConfig& config, int min_disparity, int num_disparities);
+  // Invalidates left disparities the right view's match does not confirm.
+  void checkLeftRight(const StereoPipelineConfig& config, std::int16_t invalid_below);
+  void fillHoles(const StereoPipelineConfig& config, int min_disparity, std::int16_t invalid_below);
+  // want_filled_mask: filled_mask holds the pixels the hole fill wrote.
+  void filterMedian(const StereoPipelineConfig& config, int min_disparity, int num_disparities, bool want_filled_mask);
 };
 
 StereoPipeline::StereoPipeline(const StereoPipelineConfig& config)
@@ -409,151 +421,116 @@ cv::Mat toFloatDisparity(const cv::Mat& disp16, int min_disparity) {
 
 }  // namespace
 
-Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Mat& right,
-                                               const StereoCalibration& calibration) {
-  const auto t_start = Clock::now();
-  DisparityImage result;
-  if (auto st = calibration.validate(); !st) return st.error();
-  Impl& impl = *impl_;
-  cv::Mat& match_left = impl.match_left;
-  cv::Mat& match_right = impl.match_right;
-  cv::Mat& guide_left = impl.guide_left;
-  cv::Mat& guide_right = impl.guide_right;
-  if (auto st = prepareImages(left, right, config_.sgbm.use_colour, match_left, match_right, guide_left, guide_right);
-      !st) {
-    return st.error();
+void StereoPipeline::Impl::ensureMatchers(const StereoPipelineConfig& config, int min_disparity_px,
+                                          int num_disparities_px) {
+  if (left_matcher && min_disparity == min_disparity_px && num_disparities == num_disparities_px &&
+      channels == match_left.channels()) {
+    return;
   }
-  const int num_disparities = sgbmNumDisparities(calibration);
-  if (left.cols <= num_disparities) {
-    return makeError("stereo input: image width " + std::to_string(left.cols) + " px must exceed the " +
-                     std::to_string(num_disparities) + " disparity levels searched");
-  }
-  const int min_disparity = calibration.min_disparity_px;
-  const bool need_right = config_.lr_check.enabled;
-  if (!impl.left_matcher || impl.min_disparity != min_disparity || impl.num_disparities != num_disparities ||
-      impl.channels != match_left.channels()) {
-    impl.left_matcher = makeSgbm(config_.sgbm, min_disparity, num_disparities, match_left.channels());
-    impl.right_matcher = cv::ximgproc::createRightMatcher(impl.left_matcher);
-    // Not createDisparityWLSFilter(matcher): it silently turns off the
-    // matcher's speckle filter and disp12 check, changing the raw output.
-    impl.wls = cv::ximgproc::createDisparityWLSFilterGeneric(need_right);
-    impl.wls->setDepthDiscontinuityRadius(static_cast<int>(std::ceil(0.33 * config_.sgbm.block_size)));
-    impl.wls->setLRCthresh(24);
-    impl.wls->setLambda(config_.hole_fill.wls_lambda);
-    impl.wls->setSigmaColor(config_.hole_fill.wls_sigma_color);
-    impl.min_disparity = min_disparity;
-    impl.num_disparities = num_disparities;
-    impl.channels = match_left.channels();
-  }
-  result.timings.prepare_ms = msSince(t_start);
+  left_matcher = makeSgbm(config.sgbm, min_disparity_px, num_disparities_px, match_left.channels());
+  right_matcher = cv::ximgproc::createRightMatcher(left_matcher);
+  // Not createDisparityWLSFilter(matcher): it silently turns off the
+  // matcher's speckle filter and disp12 check, changing the raw output.
+  wls = cv::ximgproc::createDisparityWLSFilterGeneric(config.lr_check.enabled);
+  wls->setDepthDiscontinuityRadius(static_cast<int>(std::ceil(0.33 * config.sgbm.block_size)));
+  wls->setLRCthresh(24);
+  wls->setLambda(config.hole_fill.wls_lambda);
+  wls->setSigmaColor(config.hole_fill.wls_sigma_color);
+  min_disparity = min_disparity_px;
+  num_disparities = num_disparities_px;
+  channels = match_left.channels();
+}
 
-  auto t = Clock::now();
-  cv::Mat& disp16 = impl.disp16;
-  if (config_.sgbm.recover_left_border) {
-    // OpenCV's SGBM leaves the leftmost max-disparity columns empty, though
-    // most of them do have a match (x - d >= 0 for small d). Padding both
-    // images on the left by that width (edge replicated) lets the matcher
-    // reach them; the padding's own columns are cropped off again.
-    const int pad = num_disparities + std::max(0, min_disparity);
-    cv::copyMakeBorder(match_left, impl.padded_left, 0, 0, pad, 0, cv::BORDER_REPLICATE);
-    cv::copyMakeBorder(match_right, impl.padded_right, 0, 0, pad, 0, cv::BORDER_REPLICATE);
-    impl.left_matcher->compute(impl.padded_left, impl.padded_right, impl.padded_disp16);
-    impl.padded_disp16(cv::Rect(pad, 0, match_left.cols, match_left.rows)).copyTo(disp16);
-  } else {
-    impl.left_matcher->compute(match_left, match_right, disp16);
+void StereoPipeline::Impl::matchLeft(const StereoPipelineConfig& config, int min_disparity_px, int num_disparities_px) {
+  if (!config.sgbm.recover_left_border) {
+    left_matcher->compute(match_left, match_right, disp16);
+    return;
   }
-  result.timings.sgbm_ms = msSince(t);
-  const auto invalid_below = static_cast<std::int16_t>(min_disparity * 16);
+  // OpenCV's SGBM leaves the leftmost max-disparity columns empty, though
+  // most of them do have a match (x - d >= 0 for small d). Padding both
+  // images on the left by that width (edge replicated) lets the matcher
+  // reach them; the padding's own columns are cropped off again.
+  const int pad = num_disparities_px + std::max(0, min_disparity_px);
+  cv::copyMakeBorder(match_left, padded_left, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(match_right, padded_right, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  left_matcher->compute(padded_left, padded_right, padded_disp16);
+  padded_disp16(cv::Rect(pad, 0, match_left.cols, match_left.rows)).copyTo(disp16);
+}
 
-  cv::Mat& right16 = impl.right16;
-  if (need_right) {
-    t = Clock::now();
-    // The right matcher returns negated disparities of the right view.
-    impl.right_matcher->compute(match_right, match_left, right16);
-    const int max_diff16 = static_cast<int>(std::lround(config_.lr_check.max_diff_px * 16.0));
-    for (int y = 0; y < disp16.rows; ++y) {
-      auto* dl = disp16.ptr<std::int16_t>(y);
-      const auto* dr = right16.ptr<std::int16_t>(y);
-      for (int x = 0; x < disp16.cols; ++x) {
-        if (dl[x] < invalid_below) continue;
-        const int xr = x - (dl[x] + 8) / 16;
-        const int d_right = xr >= 0 ? -dr[xr] : std::numeric_limits<int>::min() / 2;
-        if (xr < 0 || d_right < invalid_below || std::abs(d_right - dl[x]) > max_diff16) dl[x] = kInvalid16;
-      }
+void StereoPipeline::Impl::checkLeftRight(const StereoPipelineConfig& config, std::int16_t invalid_below) {
+  // The right matcher returns negated disparities of the right view.
+  right_matcher->compute(match_right, match_left, right16);
+  const int max_diff16 = static_cast<int>(std::lround(config.lr_check.max_diff_px * 16.0));
+  for (int y = 0; y < disp16.rows; ++y) {
+    auto* dl = disp16.ptr<std::int16_t>(y);
+    const auto* dr = right16.ptr<std::int16_t>(y);
+    for (int x = 0; x < disp16.cols; ++x) {
+      if (dl[x] < invalid_below) continue;
+      const int xr = x - (dl[x] + 8) / 16;
+      const int d_right = xr >= 0 ? -dr[xr] : std::numeric_limits<int>::min() / 2;
+      if (xr < 0 || d_right < invalid_below || std::abs(d_right - dl[x]) > max_diff16) dl[x] = kInvalid16;
     }
-    result.timings.lr_check_ms = msSince(t);
   }
+}
 
-  if (config_.speckle.enabled) {
-    t = Clock::now();
-    cv::filterSpeckles(disp16, kInvalid16, config_.speckle.max_size_px,
-                       config_.speckle.max_diff_px * 16.0);
-    result.timings.speckle_ms = msSince(t);
-  }
-
-  cv::Mat& filled_mask = impl.filled_mask;  // pixels the hole fill will write
-  const bool want_filled_mask = (config_.median.method == MedianMethod::kWeighted && config_.median.only_filled) ||
-                                config_.median.method == MedianMethod::kSparseWeighted;
-  cv::compare(disp16, invalid_below, result.measured_mask, cv::CMP_GE);
-  if (want_filled_mask) cv::bitwise_not(result.measured_mask, filled_mask);
-  t = Clock::now();
-  switch (config_.hole_fill.method) {
+void StereoPipeline::Impl::fillHoles(const StereoPipelineConfig& config, int min_disparity_px,
+                                     std::int16_t invalid_below) {
+  switch (config.hole_fill.method) {
     case HoleFillMethod::kNone:
       break;
     case HoleFillMethod::kBackground:
       fillBackground(disp16, invalid_below);
       break;
     case HoleFillMethod::kDirectional:
-      fillDirectional(disp16, invalid_below, config_.hole_fill.rank, config_.hole_fill.occlusion_slack_px,
-                      impl.nearest);
+      fillDirectional(disp16, invalid_below, config.hole_fill.rank, config.hole_fill.occlusion_slack_px, nearest);
       break;
     case HoleFillMethod::kWls: {
       cv::Mat filtered;
       cv::Mat masked = disp16.clone();
-      masked.setTo(static_cast<std::int16_t>((min_disparity - 1) * 16), disp16 < invalid_below);
-      if (need_right) {
-        impl.wls->filter(masked, guide_left, filtered, right16, cv::Rect(), guide_right);
+      masked.setTo(static_cast<std::int16_t>((min_disparity_px - 1) * 16), disp16 < invalid_below);
+      if (config.lr_check.enabled) {
+        wls->filter(masked, guide_left, filtered, right16, cv::Rect(), guide_right);
       } else {
-        impl.wls->filter(masked, guide_left, filtered);
+        wls->filter(masked, guide_left, filtered);
       }
       disp16 = filtered;
       break;
     }
   }
-  result.timings.hole_fill_ms = msSince(t);
+}
 
-  t = Clock::now();
-  switch (config_.median.method) {
+void StereoPipeline::Impl::filterMedian(const StereoPipelineConfig& config, int min_disparity_px,
+                                        int num_disparities_px, bool want_filled_mask) {
+  const auto& m = config.median;
+  switch (m.method) {
     case MedianMethod::kNone:
       break;
     case MedianMethod::kMedian: {
-      cv::medianBlur(disp16, impl.scratch16, 2 * config_.median.radius_px + 1);
-      std::swap(disp16, impl.scratch16);
+      cv::medianBlur(disp16, scratch16, 2 * m.radius_px + 1);
+      std::swap(disp16, scratch16);
       break;
     }
     case MedianMethod::kSparseWeighted: {
-      cv::Mat& where = impl.where;
+      // Only where the disparity jumps (or was filled), widened by dilate_px.
       const cv::Mat kernel = cv::Mat::ones(3, 3, CV_8U);
-      cv::dilate(disp16, impl.hi, kernel);
-      cv::erode(disp16, impl.lo, kernel);
-      cv::subtract(impl.hi, impl.lo, impl.range16, cv::noArray(), CV_32S);
-      cv::compare(impl.range16, 16.0 * config_.median.edge_threshold_px, where, cv::CMP_GT);
+      cv::dilate(disp16, hi, kernel);
+      cv::erode(disp16, lo, kernel);
+      cv::subtract(hi, lo, range16, cv::noArray(), CV_32S);
+      cv::compare(range16, 16.0 * m.edge_threshold_px, where, cv::CMP_GT);
       cv::bitwise_or(where, filled_mask, where);
-      if (config_.median.dilate_px > 0) {
-        const int k = 2 * config_.median.dilate_px + 1;
-        cv::dilate(where, impl.scratch16, cv::Mat::ones(k, k, CV_8U));
-        std::swap(where, impl.scratch16);
+      if (m.dilate_px > 0) {
+        const int k = 2 * m.dilate_px + 1;
+        cv::dilate(where, scratch16, cv::Mat::ones(k, k, CV_8U));
+        std::swap(where, scratch16);
       }
-      sparseWeightedMedian(disp16, guide_left, where, config_.median.radius_px, config_.median.window_step_px,
-                           config_.median.sigma, num_disparities, min_disparity, filled_mask,
-                           static_cast<float>(config_.median.filled_weight), impl.wm_src, impl.wm_bins);
+      sparseWeightedMedian(disp16, guide_left, where, m.radius_px, m.window_step_px, m.sigma, num_disparities_px,
+                           min_disparity_px, filled_mask, static_cast<float>(m.filled_weight), wm_src, wm_bins);
       break;
     }
     case MedianMethod::kWeighted: {
       cv::Mat src32, out32;
       disp16.convertTo(src32, CV_32F);
-      cv::ximgproc::weightedMedianFilter(guide_left, src32, out32, config_.median.radius_px, config_.median.sigma,
-                                         cv::ximgproc::WMF_EXP);
+      cv::ximgproc::weightedMedianFilter(guide_left, src32, out32, m.radius_px, m.sigma, cv::ximgproc::WMF_EXP);
       cv::Mat out16;
       out32.convertTo(out16, CV_16S);
       if (want_filled_mask) {
@@ -564,9 +541,59 @@ Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Ma
       break;
     }
   }
+}
+
+Result<DisparityImage> StereoPipeline::compute(const cv::Mat& left, const cv::Mat& right,
+                                               const StereoCalibration& calibration) {
+  const auto t_start = Clock::now();
+  DisparityImage result;
+  if (auto st = calibration.validate(); !st) return st.error();
+  Impl& impl = *impl_;
+  if (auto st = prepareImages(left, right, config_.sgbm.use_colour, impl.match_left, impl.match_right,
+                              impl.guide_left, impl.guide_right);
+      !st) {
+    return st.error();
+  }
+  const int num_disparities = sgbmNumDisparities(calibration);
+  if (left.cols <= num_disparities) {
+    return makeError("stereo input: image width " + std::to_string(left.cols) + " px must exceed the " +
+                     std::to_string(num_disparities) + " disparity levels searched");
+  }
+  const int min_disparity = calibration.min_disparity_px;
+  impl.ensureMatchers(config_, min_disparity, num_disparities);
+  result.timings.prepare_ms = msSince(t_start);
+
+  auto t = Clock::now();
+  impl.matchLeft(config_, min_disparity, num_disparities);
+  result.timings.sgbm_ms = msSince(t);
+  const auto invalid_below = static_cast<std::int16_t>(min_disparity * 16);
+
+  if (config_.lr_check.enabled) {
+    t = Clock::now();
+    impl.checkLeftRight(config_, invalid_below);
+    result.timings.lr_check_ms = msSince(t);
+  }
+
+  if (config_.speckle.enabled) {
+    t = Clock::now();
+    cv::filterSpeckles(impl.disp16, kInvalid16, config_.speckle.max_size_px, config_.speckle.max_diff_px * 16.0);
+    result.timings.speckle_ms = msSince(t);
+  }
+
+  // filled_mask: the pixels the hole fill will write.
+  const bool want_filled_mask = (config_.median.method == MedianMethod::kWeighted && config_.median.only_filled) ||
+                                config_.median.method == MedianMethod::kSparseWeighted;
+  cv::compare(impl.disp16, invalid_below, result.measured_mask, cv::CMP_GE);
+  if (want_filled_mask) cv::bitwise_not(result.measured_mask, impl.filled_mask);
+  t = Clock::now();
+  impl.fillHoles(config_, min_disparity, invalid_below);
+  result.timings.hole_fill_ms = msSince(t);
+
+  t = Clock::now();
+  impl.filterMedian(config_, min_disparity, num_disparities, want_filled_mask);
   result.timings.median_ms = msSince(t);
 
-  result.disparity_px = toFloatDisparity(disp16, min_disparity);
+  result.disparity_px = toFloatDisparity(impl.disp16, min_disparity);
   result.timings.total_ms = msSince(t_start);
   return result;
 }

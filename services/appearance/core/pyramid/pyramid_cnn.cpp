@@ -194,55 +194,123 @@ CnnEvaluation evaluatePyramidCnn(const CnnWeights& weights, const PatchDataset& 
   return evaluateRows(weights, samples, rows);
 }
 
-Result<CnnTrainingResult> trainPyramidCnn(const PatchDataset& data, const CnnTrainingConfig& config) {
-  if (Status s = config.validate(); !s) return s.error();
-  const CnnArchitecture& a = config.arch;
+namespace {
+
+Status validateTrainingData(const PatchDataset& data, const CnnArchitecture& a) {
   if (data.rows != a.input_rows || data.cols != a.input_cols || data.patches.cols() != a.input_rows * a.input_cols * 3) {
     return makeError("cnn_training: patches are not input_rows x input_cols x 3");
   }
   if (static_cast<std::size_t>(data.size()) != data.obstacle.size()) return makeError("cnn_training: one label per patch");
   if (!data.patches.allFinite()) return makeError("cnn_training: patches not finite");
+  return okStatus();
+}
 
-  std::mt19937 rng(config.seed);
+// A shuffled test_fraction of the rows is held out; the rest split by class.
+void splitSamples(const PatchDataset& data, double test_fraction, std::mt19937& rng, std::vector<Eigen::Index>& test,
+                  std::vector<Eigen::Index>& pos, std::vector<Eigen::Index>& neg) {
   std::vector<Eigen::Index> all(static_cast<std::size_t>(data.size()));
   std::iota(all.begin(), all.end(), Eigen::Index{0});
   std::shuffle(all.begin(), all.end(), rng);
-  const auto n_test = static_cast<std::size_t>(config.test_fraction * static_cast<double>(all.size()));
-  std::vector<Eigen::Index> test(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n_test));
-  std::vector<Eigen::Index> pos, neg;
+  const auto n_test = static_cast<std::size_t>(test_fraction * static_cast<double>(all.size()));
+  test.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(n_test));
   for (std::size_t i = n_test; i < all.size(); ++i) {
     (data.obstacle[static_cast<std::size_t>(all[i])] ? pos : neg).push_back(all[i]);
   }
+}
+
+// Balanced epoch: the smaller class is cycled (N §IV-C keeps a constant ratio).
+std::vector<Eigen::Index> balancedEpochOrder(std::vector<Eigen::Index>& pos, std::vector<Eigen::Index>& neg,
+                                             std::mt19937& rng) {
+  const std::size_t per_class = std::max(pos.size(), neg.size());
+  std::shuffle(pos.begin(), pos.end(), rng);
+  std::shuffle(neg.begin(), neg.end(), rng);
+  std::vector<Eigen::Index> order;
+  order.reserve(2 * per_class);
+  for (std::size_t i = 0; i < per_class; ++i) {
+    order.push_back(pos[i % pos.size()]);
+    order.push_back(neg[i % neg.size()]);
+  }
+  std::shuffle(order.begin(), order.end(), rng);
+  return order;
+}
+
+// The gradient at S0's output (d_s0) back through the mean pooling and C0's
+// tanh, for a batch of b patches: d_h0 per C0 output row.
+void backThroughPoolAndC0(const CnnArchitecture& a, const Forward& fw, const FeatureMatrix& d_s0, int b,
+                          FeatureMatrix& d_h0) {
+  const int r0 = a.c0Rows(), c0 = a.c0Cols(), pool = a.s0_pool, sk = a.c1_kernel, maps = a.c0_maps;
+  d_h0.resize(fw.h0.rows(), fw.h0.cols());
+  const float inv = 1.0f / static_cast<float>(pool * pool);
+  for (int p = 0; p < b; ++p) {
+    for (int r = 0; r < r0; ++r) {
+      for (int c = 0; c < c0; ++c) {
+        const Eigen::Index row = (static_cast<Eigen::Index>(p) * r0 + r) * c0 + c;
+        const int i = r / pool, j = c / pool;
+        const float* src = d_s0.row(p).data() + (i * sk + j) * maps;
+        for (int m = 0; m < maps; ++m) {
+          const float h = fw.h0(row, m);
+          d_h0(row, m) = src[m] * inv * (1.0f - h * h);
+        }
+      }
+    }
+  }
+}
+
+// SGD with momentum; weight decay on the weights, not the biases.
+struct Momentum {
+  FeatureMatrix v0, v1;
+  Eigen::VectorXf vb0, vb1, vo;
+
+  explicit Momentum(const CnnWeights& w, const CnnArchitecture& a)
+      : v0(FeatureMatrix::Zero(w.c0_weights.rows(), w.c0_weights.cols())),
+        v1(FeatureMatrix::Zero(w.c1_weights.rows(), w.c1_weights.cols())),
+        vb0(Eigen::VectorXf::Zero(a.c0_maps)),
+        vb1(Eigen::VectorXf::Zero(a.c1_maps)),
+        vo(Eigen::VectorXf::Zero(a.featureDim() + 1)) {}
+
+  void step(CnnWeights& w, const FeatureMatrix& g0, const Eigen::VectorXf& gb0, const FeatureMatrix& g1,
+            const Eigen::VectorXf& gb1, const Eigen::VectorXf& g_out, int dim, float lr, float mom, float decay) {
+    v0 = mom * v0 - lr * (g0 + decay * w.c0_weights);
+    v1 = mom * v1 - lr * (g1 + decay * w.c1_weights);
+    vb0 = mom * vb0 - lr * gb0;
+    vb1 = mom * vb1 - lr * gb1;
+    Eigen::VectorXf go = g_out;
+    go.head(dim) += decay * w.output_weights.head(dim);
+    vo = mom * vo - lr * go;
+    w.c0_weights += v0;
+    w.c1_weights += v1;
+    w.c0_bias += vb0;
+    w.c1_bias += vb1;
+    w.output_weights += vo;
+  }
+};
+
+}  // namespace
+
+Result<CnnTrainingResult> trainPyramidCnn(const PatchDataset& data, const CnnTrainingConfig& config) {
+  if (Status s = config.validate(); !s) return s.error();
+  const CnnArchitecture& a = config.arch;
+  if (Status s = validateTrainingData(data, a); !s) return s.error();
+
+  std::mt19937 rng(config.seed);
+  std::vector<Eigen::Index> test, pos, neg;
+  splitSamples(data, config.test_fraction, rng, test, pos, neg);
   if (pos.size() < 2 || neg.size() < 2) return makeError("cnn_training: need at least 2 training samples of each class");
 
   CnnTrainingResult result;
   CnnWeights& w = result.weights;
   w = initialCnnWeights(a, config.seed);
   const int dim = a.featureDim();
-  // Momentum buffers.
-  FeatureMatrix v0 = FeatureMatrix::Zero(w.c0_weights.rows(), w.c0_weights.cols());
-  FeatureMatrix v1 = FeatureMatrix::Zero(w.c1_weights.rows(), w.c1_weights.cols());
-  Eigen::VectorXf vb0 = Eigen::VectorXf::Zero(a.c0_maps), vb1 = Eigen::VectorXf::Zero(a.c1_maps);
-  Eigen::VectorXf vo = Eigen::VectorXf::Zero(dim + 1);
+  Momentum momentum(w, a);
   const float lr = static_cast<float>(config.learning_rate);
   const float mom = static_cast<float>(config.momentum);
   const float decay = static_cast<float>(config.weight_decay);
 
   Forward fw;
   FeatureMatrix d_f, d_s0, d_h0;
-  const std::size_t per_class = std::max(pos.size(), neg.size());
   double last_loss = 0.0;
   for (int epoch = 0; epoch < config.epochs; ++epoch) {
-    // Balanced epoch: the smaller class is cycled (N §IV-C keeps a constant ratio).
-    std::shuffle(pos.begin(), pos.end(), rng);
-    std::shuffle(neg.begin(), neg.end(), rng);
-    std::vector<Eigen::Index> order;
-    order.reserve(2 * per_class);
-    for (std::size_t i = 0; i < per_class; ++i) {
-      order.push_back(pos[i % pos.size()]);
-      order.push_back(neg[i % neg.size()]);
-    }
-    std::shuffle(order.begin(), order.end(), rng);
+    const std::vector<Eigen::Index> order = balancedEpochOrder(pos, neg, rng);
     double loss_sum = 0.0;
     for (std::size_t s = 0; s < order.size(); s += static_cast<std::size_t>(config.batch_size)) {
       std::vector<Eigen::Index> batch(order.begin() + static_cast<std::ptrdiff_t>(s),
@@ -266,38 +334,10 @@ Result<CnnTrainingResult> trainPyramidCnn(const PatchDataset& data, const CnnTra
       const FeatureMatrix g1 = d_f.transpose() * fw.s0;
       const Eigen::VectorXf gb1 = d_f.colwise().sum().transpose();
       d_s0.noalias() = d_f * w.c1_weights;
-      // Back through the mean pooling and C0's tanh.
-      const int r0 = a.c0Rows(), c0 = a.c0Cols(), pool = a.s0_pool, sk = a.c1_kernel, maps = a.c0_maps;
-      d_h0.resize(fw.h0.rows(), fw.h0.cols());
-      const float inv = 1.0f / static_cast<float>(pool * pool);
-      for (int p = 0; p < b; ++p) {
-        for (int r = 0; r < r0; ++r) {
-          for (int c = 0; c < c0; ++c) {
-            const Eigen::Index row = (static_cast<Eigen::Index>(p) * r0 + r) * c0 + c;
-            const int i = r / pool, j = c / pool;
-            const float* src = d_s0.row(p).data() + (i * sk + j) * maps;
-            for (int m = 0; m < maps; ++m) {
-              const float h = fw.h0(row, m);
-              d_h0(row, m) = src[m] * inv * (1.0f - h * h);
-            }
-          }
-        }
-      }
+      backThroughPoolAndC0(a, fw, d_s0, b, d_h0);
       const FeatureMatrix g0 = d_h0.transpose() * fw.x_col;
       const Eigen::VectorXf gb0 = d_h0.colwise().sum().transpose();
-      // SGD with momentum; weight decay on the weights, not the biases.
-      v0 = mom * v0 - lr * (g0 + decay * w.c0_weights);
-      v1 = mom * v1 - lr * (g1 + decay * w.c1_weights);
-      vb0 = mom * vb0 - lr * gb0;
-      vb1 = mom * vb1 - lr * gb1;
-      Eigen::VectorXf go = g_out;
-      go.head(dim) += decay * w.output_weights.head(dim);
-      vo = mom * vo - lr * go;
-      w.c0_weights += v0;
-      w.c1_weights += v1;
-      w.c0_bias += vb0;
-      w.c1_bias += vb1;
-      w.output_weights += vo;
+      momentum.step(w, g0, gb0, g1, gb1, g_out, dim, lr, mom, decay);
     }
     last_loss = loss_sum / static_cast<double>(order.size());
   }

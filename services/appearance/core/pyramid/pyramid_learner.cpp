@@ -298,11 +298,32 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
   if ((!frame.label_cost.empty() && !has_labels) || (!frame.points_camera.empty() && !has_points)) {
     ++stats_.frames_bad_supervision;
   }
+  integrateSupervision(frame, st, has_labels, has_points);
+  const WindowLabels labels = labelWindows(st, has_labels);
+  stats_.labelled_windows += static_cast<std::uint64_t>(labels.count);
+  stats_.ms_label = msSince(t_label);
+
+  const auto t_prop = Clock::now();
+  pushAndPropagateLabels(frame, st, labels);
+  storeUnlabelledViews(frame, st, labels, frame_id);
+  stats_.ms_propagate = msSince(t_prop);
+
+  const auto t_train = Clock::now();
+  train();
+  stats_.ms_train = msSince(t_train);
+  stats_.buffer_traversable = buffers_->size(false);
+  stats_.buffer_obstacle = buffers_->size(true);
+  stats_.stored_views = memory_->size();
+  stats_.dropped_views = memory_->dropped();
+}
+
+void PyramidLearner::integrateSupervision(const AppearanceFrame& frame, const FrameState& st, bool has_labels,
+                                          bool has_points) {
   // Supervision is counted at the working resolution: masks are area-averaged
   // down (so sparse labels, as from a lidar, keep their weight) and summed
   // over each window's footprint with integral images.
-  const PyramidGeometry& g = *st.geometry;
-  const cv::Size work_size(g.camera().width, g.camera().height);
+  const cv::Size input_size(st.input_cols, st.input_rows);
+  const cv::Size work_size(st.geometry->camera().width, st.geometry->camera().height);
   const auto toWork = [&work_size, &input_size](const cv::Mat& in, cv::Mat& out) {
     if (work_size == input_size) {
       in.copyTo(out);
@@ -310,8 +331,6 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
       cv::resize(in, out, work_size, 0, 0, cv::INTER_AREA);
     }
   };
-  // Input pixels per working pixel.
-  const double pixel_area = static_cast<double>(input_size.area()) / static_cast<double>(work_size.area());
   // Members, not locals: per-frame megabyte allocations page-fault every frame.
   cv::Mat& labelled_int = scratch_mats_[0];
   cv::Mat& obstacle_int = scratch_mats_[1];
@@ -350,72 +369,91 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
     toWork(full2, tmp);
     cv::integral(tmp, depth_count_int, CV_64F);
   }
+}
 
+PyramidLearner::WindowLabels PyramidLearner::labelWindows(const FrameState& st, bool has_labels) const {
   const Pyramid& p = st.pyramid;
+  WindowLabels labels;
+  labels.label.assign(p.windows.size(), -1);
+  labels.occluded.assign(p.windows.size(), 0);
+  if (!has_labels) return labels;
+  const cv::Mat& labelled_int = scratch_mats_[0];
+  const cv::Mat& obstacle_int = scratch_mats_[1];
+  const cv::Mat& depth_int = scratch_mats_[2];
+  const cv::Mat& depth_count_int = scratch_mats_[3];
+  const PyramidGeometry& g = *st.geometry;
+  const cv::Size input_size(st.input_cols, st.input_rows);
+  const cv::Size work_size(g.camera().width, g.camera().height);
+  // Input pixels per working pixel.
+  const double pixel_area = static_cast<double>(input_size.area()) / static_cast<double>(work_size.area());
   const double half_step = std::sqrt(config_.pyramid.scale_ratio);
   const int max_x = work_size.width - 1;
   const int max_y = work_size.height - 1;
-  // Per window: -1 unlabelled, 0 traversable, 1 obstacle; occluded flag.
-  std::vector<std::int8_t> label(p.windows.size(), -1);
-  std::vector<std::uint8_t> occluded(p.windows.size(), 0);
-  int labelled_count = 0;
-  if (has_labels) {
-    for (std::size_t i = 0; i < p.windows.size(); ++i) {
-      const PyramidWindow& w = p.windows[i];
-      if (!w.valid) continue;
-      const BandGeometry& band = p.bands[static_cast<std::size_t>(w.band)];
-      // Footprint: the image area nearest this window's footline point.
-      const double hw = 0.5 * config_.window_stride_px / band.scale;
-      const double dv_far = g.footlineLevelledRow(band.distance_m * half_step) - band.footline_v_levelled;
-      const double dv_near = g.footlineLevelledRow(band.distance_m / half_step) - band.footline_v_levelled;
-      const int x0 = std::clamp(static_cast<int>(std::lround(w.pixel.x() - hw)), 0, max_x);
-      const int x1 = std::clamp(static_cast<int>(std::lround(w.pixel.x() + hw)), x0, max_x);
-      const int y0 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_far)), 0, max_y);
-      const int y1 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_near)), y0, max_y);
-      const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
-      const double n_lab = rectSum<double>(labelled_int, x0, y0, x1, y1);
-      if (n_lab * pixel_area < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
-      const double n_obs = rectSum<double>(obstacle_int, x0, y0, x1, y1);
-      label[i] = n_obs >= config_.obstacle_fraction * n_lab ? 1 : 0;
-      ++labelled_count;
-      if (!depth_int.empty()) {
-        const double n_z = rectSum<double>(depth_count_int, x0, y0, x1, y1);
-        if (n_z > 1e-9) {
-          const double mean_z = rectSum<double>(depth_int, x0, y0, x1, y1) / n_z;
-          occluded[i] = mean_z < config_.occlusion_depth_ratio * band.depth_m ? 1 : 0;
-        }
+  for (std::size_t i = 0; i < p.windows.size(); ++i) {
+    const PyramidWindow& w = p.windows[i];
+    if (!w.valid) continue;
+    const BandGeometry& band = p.bands[static_cast<std::size_t>(w.band)];
+    // Footprint: the image area nearest this window's footline point.
+    const double hw = 0.5 * config_.window_stride_px / band.scale;
+    const double dv_far = g.footlineLevelledRow(band.distance_m * half_step) - band.footline_v_levelled;
+    const double dv_near = g.footlineLevelledRow(band.distance_m / half_step) - band.footline_v_levelled;
+    const int x0 = std::clamp(static_cast<int>(std::lround(w.pixel.x() - hw)), 0, max_x);
+    const int x1 = std::clamp(static_cast<int>(std::lround(w.pixel.x() + hw)), x0, max_x);
+    const int y0 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_far)), 0, max_y);
+    const int y1 = std::clamp(static_cast<int>(std::lround(w.pixel.y() + dv_near)), y0, max_y);
+    const double area = static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
+    const double n_lab = rectSum<double>(labelled_int, x0, y0, x1, y1);
+    if (n_lab * pixel_area < config_.min_label_pixels || n_lab < config_.min_label_fraction * area) continue;
+    const double n_obs = rectSum<double>(obstacle_int, x0, y0, x1, y1);
+    labels.label[i] = n_obs >= config_.obstacle_fraction * n_lab ? 1 : 0;
+    ++labels.count;
+    if (!depth_int.empty()) {
+      const double n_z = rectSum<double>(depth_count_int, x0, y0, x1, y1);
+      if (n_z > 1e-9) {
+        const double mean_z = rectSum<double>(depth_int, x0, y0, x1, y1) / n_z;
+        labels.occluded[i] = mean_z < config_.occlusion_depth_ratio * band.depth_m ? 1 : 0;
       }
     }
   }
-  stats_.labelled_windows += static_cast<std::uint64_t>(labelled_count);
-  stats_.ms_label = msSince(t_label);
+  return labels;
+}
 
-  const auto t_prop = Clock::now();
+void PyramidLearner::pushAndPropagateLabels(const AppearanceFrame& frame, const FrameState& st,
+                                            const WindowLabels& labels) {
+  const Pyramid& p = st.pyramid;
   const Eigen::Isometry3f T = frame.T_odom_camera.cast<float>();
   const auto radius = static_cast<float>(config_.propagation_radius_m);
   for (std::size_t i = 0; i < p.windows.size(); ++i) {
-    if (label[i] < 0) continue;
-    const bool obstacle = label[i] == 1;
+    const std::int8_t label = labels.label[i];
+    if (label < 0) continue;
+    const bool obstacle = label == 1;
     buffers_->push(obstacle, st.features.row(static_cast<Eigen::Index>(i)).data());
-    if (!config_.propagate_labels || occluded[i]) continue;
+    if (!config_.propagate_labels || labels.occluded[i]) continue;
     const Eigen::Vector2f xy = (T * p.windows[i].ground_camera).head<2>();
     if (!xy.allFinite()) continue;
     // N §IV-C step 3: every earlier view of this place gets the stereo label.
     memory_->query(xy, radius, [&](std::uint32_t slot, StoredView& view) {
-      if (view.label == label[i]) return;
-      view.label = label[i];
+      if (view.label == label) return;
+      view.label = label;
       memory_->features(slot, scratch_.data());
       buffers_->push(obstacle, scratch_.data());
       ++stats_.propagated_samples;
     });
   }
+}
+
+void PyramidLearner::storeUnlabelledViews(const AppearanceFrame& frame, const FrameState& st,
+                                          const WindowLabels& labels, std::uint32_t frame_id) {
   // N §IV-A step 1: this frame's unlabelled views go into the quad-tree, at
   // most one per place (half the query radius) and pyramid scale, so a place
   // keeps a view from each distance it was seen at.
+  const Pyramid& p = st.pyramid;
+  const Eigen::Isometry3f T = frame.T_odom_camera.cast<float>();
+  const auto radius = static_cast<float>(config_.propagation_radius_m);
   const float same_scale = static_cast<float>(std::log(config_.pyramid.scale_ratio) * 0.5);
   for (std::size_t i = 0; i < p.windows.size(); ++i) {
     const PyramidWindow& w = p.windows[i];
-    if (!w.valid || label[i] >= 0) continue;
+    if (!w.valid || labels.label[i] >= 0) continue;
     const Eigen::Vector2f xy = (T * w.ground_camera).head<2>();
     if (!xy.allFinite()) continue;
     const auto range = static_cast<float>(p.bands[static_cast<std::size_t>(w.band)].distance_m);
@@ -425,15 +463,6 @@ void PyramidLearner::learn(const AppearanceFrame& frame) {
     });
     if (!seen) memory_->add(xy, range, frame_id, st.features.row(static_cast<Eigen::Index>(i)).data());
   }
-  stats_.ms_propagate = msSince(t_prop);
-
-  const auto t_train = Clock::now();
-  train();
-  stats_.ms_train = msSince(t_train);
-  stats_.buffer_traversable = buffers_->size(false);
-  stats_.buffer_obstacle = buffers_->size(true);
-  stats_.stored_views = memory_->size();
-  stats_.dropped_views = memory_->dropped();
 }
 
 void PyramidLearner::train() {

@@ -192,6 +192,24 @@ class PyramidLearner final : public AppearanceLearner {
   void computeFeatures(FrameState& st);
   void collectRbfPatches(const FrameState& st);
   void ensureClassifier(int dim);
+  // learn()'s steps, in order.
+  // Per window: label -1 unlabelled, 0 traversable, 1 obstacle; occluded 1
+  // where the labelled points lie well in front of the window's ground (its
+  // label is not propagated to earlier views).
+  struct WindowLabels {
+    std::vector<std::int8_t> label;
+    std::vector<std::uint8_t> occluded;
+    int count = 0;  // labelled windows
+  };
+  // The label and depth masks as integral images at the working resolution
+  // (scratch_mats_[0..3]).
+  void integrateSupervision(const AppearanceFrame& frame, const FrameState& st, bool has_labels, bool has_points);
+  WindowLabels labelWindows(const FrameState& st, bool has_labels) const;
+  // Labelled windows into the buffers; with propagate_labels, their label to
+  // the stored views of the same place too (N §IV-C).
+  void pushAndPropagateLabels(const AppearanceFrame& frame, const FrameState& st, const WindowLabels& labels);
+  void storeUnlabelledViews(const AppearanceFrame& frame, const FrameState& st, const WindowLabels& labels,
+                            std::uint32_t frame_id);  // N §IV-A
   void train();
   WindowLayout layout() const;
 

@@ -52,29 +52,28 @@ void squaredDistances(const FeatureMatrix& X, const FeatureMatrix& C, const Eige
 
 }  // namespace
 
-Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const RbfConfig& config) {
-  if (Status s = config.validate(); !s) return s.error();
-  const int dim = config.window_rows * config.window_cols * 3;
-  if (all_patches.cols() != dim) return makeError("rbf.train: patches must have window_rows * window_cols * 3 columns");
-  if (all_patches.rows() < config.centre_count) return makeError("rbf.train: fewer patches than centres");
-  if (!all_patches.allFinite()) return makeError("rbf.train: patches not finite");
+namespace {
 
-  std::mt19937 rng(config.seed);
-  // Deterministic subsample (a seeded partial shuffle of the row indices).
+// Deterministic subsample of at most max_rows patches (a seeded partial
+// shuffle of the row indices).
+FeatureMatrix subsamplePatches(const FeatureMatrix& all_patches, Eigen::Index max_rows, std::mt19937& rng) {
   const Eigen::Index n_all = all_patches.rows();
-  const Eigen::Index n = std::min<Eigen::Index>(n_all, config.max_training_patches);
+  const Eigen::Index n = std::min<Eigen::Index>(n_all, max_rows);
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n_all));
   for (Eigen::Index i = 0; i < n_all; ++i) order[static_cast<std::size_t>(i)] = i;
   for (Eigen::Index i = 0; i < n; ++i) {
     std::uniform_int_distribution<Eigen::Index> pick(i, n_all - 1);
     std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(pick(rng))]);
   }
-  FeatureMatrix X(n, dim);
+  FeatureMatrix X(n, all_patches.cols());
   for (Eigen::Index i = 0; i < n; ++i) X.row(i) = all_patches.row(order[static_cast<std::size_t>(i)]);
+  return X;
+}
 
-  const int k = config.centre_count;
-  FeatureMatrix C(k, dim);
-  // K-means++ seeding: each next centre drawn with probability ~ D(x)^2.
+// K-means++ seeding: each next centre drawn with probability ~ D(x)^2.
+FeatureMatrix seedCentres(const FeatureMatrix& X, int k, std::mt19937& rng) {
+  const Eigen::Index n = X.rows();
+  FeatureMatrix C(k, X.cols());
   std::vector<double> nearest(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
   C.row(0) = X.row(std::uniform_int_distribution<Eigen::Index>(0, n - 1)(rng));
   for (int c = 1; c < k; ++c) {
@@ -99,11 +98,17 @@ Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const R
     }
     C.row(c) = X.row(chosen);
   }
+  return C;
+}
 
+// Lloyd iterations until no assignment changes (or `iterations`).
+void runKMeans(const FeatureMatrix& X, int iterations, FeatureMatrix& C) {
+  const Eigen::Index n = X.rows();
+  const int k = static_cast<int>(C.rows());
   std::vector<int> assign(static_cast<std::size_t>(n), 0);
   std::vector<double> best(static_cast<std::size_t>(n), 0.0);
   FeatureMatrix d2;
-  for (int it = 0; it < config.kmeans_iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const Eigen::VectorXf c_sq = C.rowwise().squaredNorm();
     squaredDistances(X, C, c_sq, d2);
     bool changed = false;
@@ -113,7 +118,7 @@ Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const R
       if (assign[static_cast<std::size_t>(i)] != static_cast<int>(j) || it == 0) changed = true;
       assign[static_cast<std::size_t>(i)] = static_cast<int>(j);
     }
-    FeatureMatrix sum = FeatureMatrix::Zero(k, dim);
+    FeatureMatrix sum = FeatureMatrix::Zero(k, X.cols());
     std::vector<int> count(static_cast<std::size_t>(k), 0);
     for (Eigen::Index i = 0; i < n; ++i) {
       sum.row(assign[static_cast<std::size_t>(i)]) += X.row(i);
@@ -133,7 +138,13 @@ Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const R
     }
     if (!changed) break;
   }
-  // Spread of each cluster around its final centre.
+}
+
+// Each centre's beta: 1 / the spread of its cluster around it.
+std::vector<float> clusterBetas(const FeatureMatrix& X, const FeatureMatrix& C) {
+  const Eigen::Index n = X.rows();
+  const int k = static_cast<int>(C.rows());
+  FeatureMatrix d2;
   const Eigen::VectorXf c_sq = C.rowwise().squaredNorm();
   squaredDistances(X, C, c_sq, d2);
   std::vector<double> spread(static_cast<std::size_t>(k), 0.0);
@@ -154,6 +165,23 @@ Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const R
     const double s2 = count[ci] > 1 ? spread[ci] / count[ci] : floor_spread;
     betas[ci] = static_cast<float>(1.0 / std::max(s2, 0.1 * floor_spread));
   }
+  return betas;
+}
+
+}  // namespace
+
+Result<RbfFeatures> RbfFeatures::train(const FeatureMatrix& all_patches, const RbfConfig& config) {
+  if (Status s = config.validate(); !s) return s.error();
+  const int dim = config.window_rows * config.window_cols * 3;
+  if (all_patches.cols() != dim) return makeError("rbf.train: patches must have window_rows * window_cols * 3 columns");
+  if (all_patches.rows() < config.centre_count) return makeError("rbf.train: fewer patches than centres");
+  if (!all_patches.allFinite()) return makeError("rbf.train: patches not finite");
+
+  std::mt19937 rng(config.seed);
+  const FeatureMatrix X = subsamplePatches(all_patches, config.max_training_patches, rng);
+  FeatureMatrix C = seedCentres(X, config.centre_count, rng);
+  runKMeans(X, config.kmeans_iterations, C);
+  std::vector<float> betas = clusterBetas(X, C);
   return create(config.window_rows, config.window_cols, std::move(C), std::move(betas));
 }
 
