@@ -28,7 +28,7 @@ farsight_add_executable(farsight
     appearance_sim_frames.cpp
     local_system.cpp
   DEPS farsight::runtime farsight::sim_test_scoring farsight::convert farsight::sim_core farsight::stereo_core farsight::offline_labelling farsight::offline_geometry_eval farsight::offline_hand_labels farsight::geometry_dds
-    farsight::map_core farsight::appearance_core farsight::map_plan_check farsight::planner_dds opencv_imgcodecs opencv_imgproc)
+    farsight::map_core farsight::appearance_core farsight::map_plan_check farsight::planner_core opencv_imgcodecs opencv_imgproc)
 target_compile_definitions(farsight PRIVATE FARSIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo starts these; build them with the tool.
 add_dependencies(farsight farsight-sim farsight-stereo farsight-geometry farsight-appearance farsight-map

@@ -17,7 +17,7 @@
 #include "services/map/core/map_config.hpp"
 #include "services/map/core/map_export.hpp"
 #include "services/map/core/snapshot_store.hpp"
-#include "services/planner/dds/planner_service.hpp"
+#include "services/planner/core/planner_service_config.hpp"
 #include "tools/farsight/plan_on_map.hpp"
 #include "tools/farsight/commands.hpp"
 

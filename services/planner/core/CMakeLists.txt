@@ -1,5 +1,6 @@
 # farsight::planner_core: cost grid, A*, D* Lite, pure-pursuit path follower
-# and the navigator that joins them. Pure: Eigen only, no DDS header.
+# and the navigator that joins them, and the service's config (read with
+# farsight::config). Pure: Eigen and YAML, no DDS header.
 farsight_add_library(planner_core
   SOURCES
     planning_grid.cpp
@@ -9,8 +10,9 @@ farsight_add_library(planner_core
     dstar_lite_planner.cpp
     path_follower.cpp
     navigator.cpp
+    planner_service_config.cpp
   PUBLIC_DEPS
-    farsight::core farsight::grid Eigen3::Eigen)
+    farsight::core farsight::config farsight::grid Eigen3::Eigen)
 
 # A* and D* Lite replanning times on a large grid (key=value output).
 farsight_add_executable(farsight-bench-planner

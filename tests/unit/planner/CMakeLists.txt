@@ -7,11 +7,12 @@ farsight_add_test(planner_core_test
     dstar_lite_test.cpp
     path_follower_test.cpp
     navigator_test.cpp
+    planner_service_config_test.cpp
   DEPS farsight::planner_core
   LABELS unit
   TIMEOUT 120)
 
-# The DDS adapter's conversions and config, without a participant.
+# The DDS adapter's conversions, without a participant.
 farsight_add_test(planner_dds_test
   SOURCES planner_messages_test.cpp
   DEPS farsight::planner_dds
