@@ -11,6 +11,7 @@ farsight_add_library(geometry_core
     voxel_classifier.cpp
     lethal_threshold.cpp
     cell_classifier.cpp
+    cell_costing.cpp
   PUBLIC_DEPS
     farsight::core farsight::grid farsight::config farsight::learn Eigen3::Eigen opencv_core opencv_ml)
 target_compile_definitions(farsight_geometry_core PRIVATE

@@ -10,18 +10,10 @@
 
 #include "common/bus/messages.hpp"
 #include "common/convert/cost_grid.hpp"
+#include "services/geometry/core/cell_costing.hpp"  // ClassifiedCell
 #include "services/geometry/core/cell_record.hpp"
 
 namespace farsight::geometry {
-
-// A classified cell: the core's record plus what the classifier and the
-// lethal threshold said about it.
-struct ClassifiedCell {
-  CellRecord record;
-  std::array<float, 4> activations{};  // low, intermediate, high, lethal
-  std::uint8_t cost = 0;               // H scale
-  bool lethal = false;
-};
 
 // Storage the CellFeatures message borrows (keep it alive until written).
 struct CellFeaturesStorage {

@@ -152,16 +152,8 @@ void GeometryService::classifyPending(Head& head) {
   if (head.plane) input.ground_plane_odom = planeInOdom(*head.plane, cloud.T_odom_base);
   if (Status s = processor_->process(input, frame_); !s) throw std::runtime_error(s.error().message);
 
-  if (Status s = classifier_->classify(frame_.cells, classes_); !s) throw std::runtime_error("classifier: " + s.error().message);
-  classified_.resize(frame_.cells.size());
-  for (std::size_t i = 0; i < frame_.cells.size(); ++i) {
-    ClassifiedCell& c = classified_[i];
-    c.record = frame_.cells[i];
-    c.activations = classes_[i].activations;
-    // A ditch's floor looks like flat ground to the classifier (GeometryConfig::negative_obstacle).
-    c.cost = c.record.negative_obstacle ? std::uint8_t{255} : classes_[i].cost;
-    lethal_->observe(stamp_s, c.record.cell, c.cost, c.record.confidence);
-    c.lethal = lethal_->isLethal(c.cost);
+  if (Status s = classifyCells(frame_.cells, stamp_s, *classifier_, *lethal_, classes_, classified_); !s) {
+    throw std::runtime_error("classifier: " + s.error().message);
   }
   // One message per head frame, even with no cells: the map counts frames.
   const std::string source = instance_ + ":" + head.name;

@@ -9,6 +9,7 @@ farsight_add_test(geometry_core_test
     voxel_classifier_test.cpp
     lethal_threshold_test.cpp
     cell_classifier_test.cpp
+    cell_costing_test.cpp
   DEPS farsight::geometry_core
   LABELS unit
   TIMEOUT 120)
