@@ -16,6 +16,8 @@ farsight_add_library(map_core
     snapshot_store.cpp
     map_export.cpp
     map_config.cpp
+    frame_barrier.cpp
+    publish_window.cpp
   PUBLIC_DEPS
     farsight::core farsight::config farsight::files farsight::grid farsight::map_proto Eigen3::Eigen octomap
   PRIVATE_DEPS

@@ -11,13 +11,10 @@
 #include "common/convert/point_cloud.hpp"
 #include "common/convert/pose.hpp"
 #include "common/runtime/clock.hpp"
+#include "services/map/core/publish_window.hpp"
 
 namespace farsight::map {
 namespace {
-
-// Frames held at most in lock-step; beyond, the oldest is applied as it is
-// (a frame source that stopped must not make the map hold every input).
-constexpr std::size_t kMaxPendingFrames = 50;
 
 const std::string kMapFrame = "map";
 
@@ -97,6 +94,8 @@ Status MapService::activate(runtime::ServiceContext& context) {
     octree_.emplace(std::move(*octree));
     spdlog::info("starting with an empty map (no snapshot in {})", config_.core.snapshots.directory);
   }
+
+  barrier_ = FrameBarrier(config_.frame_sources);
 
   auto& p = context.participant();
   const bus::QosOptions state{bus::QosProfile::kState};
@@ -210,64 +209,18 @@ void MapService::onBumper(const msg::BumperEvent& m) {
 }
 
 void MapService::frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input) {
-  if (config_.frame_sources.empty()) {
-    if (input) apply(source, *input);
-    return;
+  FrameBarrier::Released released = barrier_.deliver(source, stamp_s, std::move(input));
+  if (released.given_up) {
+    spdlog::warn("frame {:.3f} s never completed (no input from {}); applying what it has", released.given_up->first,
+                 fmt::join(released.given_up->second, ", "));
   }
-  PendingFrame& frame = pending_frames_[stamp_s];
-  frame.delivered.insert(source);
-  if (input) frame.inputs.emplace_back(source, std::move(*input));
-  if (pending_frames_.size() > kMaxPendingFrames) {
-    // A listed source has stopped (or never started): apply what the oldest
-    // frame holds rather than hold every input from now on.
-    auto oldest = pending_frames_.begin();
-    std::vector<std::string> missing;
-    for (const auto& s : config_.frame_sources) {
-      if (oldest->second.delivered.count(s) == 0) missing.push_back(s);
-    }
-    spdlog::warn("frame {:.3f} s never completed (no input from {}); applying what it has", oldest->first,
-                 fmt::join(missing, ", "));
-    applyFrame(oldest->second);
-    pending_frames_.erase(oldest);
-  }
-  const bool complete = std::all_of(config_.frame_sources.begin(), config_.frame_sources.end(),
-                                    [&](const std::string& s) { return frame.delivered.count(s) > 0; });
-  if (!complete) return;
-  // Everything up to this stamp is done (a frame a source never delivered is
-  // given up, but what it did deliver is applied): frame by frame, each
-  // frame's inputs in frame_sources order, whatever order they arrived in.
-  const auto last = pending_frames_.upper_bound(stamp_s);
-  for (auto it = pending_frames_.begin(); it != last; ++it) applyFrame(it->second);
-  pending_frames_.erase(pending_frames_.begin(), last);
-  publish(stamp_s);
-}
-
-void MapService::applyFrame(PendingFrame& frame) {
-  const auto rank = [this](const std::string& s) {
-    return std::find(config_.frame_sources.begin(), config_.frame_sources.end(), s) - config_.frame_sources.begin();
-  };
-  std::stable_sort(frame.inputs.begin(), frame.inputs.end(),
-                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
-  for (const auto& [from, layer_input] : frame.inputs) apply(from, layer_input);
+  for (const auto& [from, layer_input] : released.inputs) apply(from, layer_input);
+  if (released.completed) publish(stamp_s);
 }
 
 void MapService::publish(double stamp_s) {
   layers_->update(stamp_s);
-  CellBounds window;
-  if (config_.window_m > 0.0) {
-    const double r = config_.window_m / 2.0;
-    const double res = config_.core.layers.resolution_m;
-    window = CellBounds::of(grid::cellOf(robot_xy_.x() - r, robot_xy_.y() - r, res),
-                            static_cast<std::int32_t>(std::ceil(config_.window_m / res)),
-                            static_cast<std::int32_t>(std::ceil(config_.window_m / res)));
-  } else {
-    // Every known cell, and the ground around the robot even before it is
-    // seen (stereo starts a metre ahead): a planner must find the robot on the map.
-    window = layers_->knownBounds();
-    const double res = config_.core.layers.resolution_m;
-    window.include(grid::cellOf(robot_xy_.x() - 2.0, robot_xy_.y() - 2.0, res));
-    window.include(grid::cellOf(robot_xy_.x() + 2.0, robot_xy_.y() + 2.0, res));
-  }
+  const CellBounds window = publishWindow(*layers_, robot_xy_, config_.window_m);
   const msg::Time stamp = runtime::toTime(stamp_s);
   const Eigen::Vector2d origin = window.empty() ? robot_xy_ : layers_->windowOrigin(window);
   const auto res = static_cast<float>(config_.core.layers.resolution_m);

@@ -33,19 +33,16 @@
 //   publish_rate_hz: 2           costmap / map / tiles rate when frame_sources is empty
 //   octomap_rate_hz: 0.5         rt/octomap_binary rate
 //   window_m: 0                  publish a window this wide around the robot (0: all known cells)
-#include <map>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
-#include <utility>
-#include <variant>
 #include <vector>
 
 #include "common/bus/reader.hpp"
 #include "common/bus/writer.hpp"
 #include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
+#include "services/map/core/frame_barrier.hpp"
 #include "services/map/core/global_map.hpp"
 #include "services/map/core/layered_map.hpp"
 #include "services/map/core/map_config.hpp"
@@ -78,17 +75,11 @@ class MapService final : public runtime::Service {
   void onAppearance(const msg::CostGrid& m);
   void onPoints(const std::string& head, const msg::PointCloud2& m);
   void onBumper(const msg::BumperEvent& m);
-  // A layer's input from one source: geometry cells or an appearance grid.
-  using LayerInput = std::variant<GeometryFrame, CostPatch>;
-  struct PendingFrame {
-    std::set<std::string> delivered;                          // sources, with or without an input
-    std::vector<std::pair<std::string, LayerInput>> inputs;  // in arrival order
-  };
-  // Counts `source` as delivered for stamp_s, with its input if any; applies
-  // it at once without frame_sources, else when the frame is complete.
+  // Counts `source` as delivered for stamp_s, with its input if any, and
+  // applies what the frame barrier releases (at once without frame_sources);
+  // publishes when a frame completed.
   void frameInput(const std::string& source, double stamp_s, std::optional<LayerInput> input = std::nullopt);
   void apply(const std::string& source, const LayerInput& input);  // errors are logged with the source
-  void applyFrame(PendingFrame& frame);                             // its inputs, in frame_sources order
   void publish(double stamp_s);
   void publishOctomap(double stamp_s);
   void snapshotIfDue(double stamp_s);
@@ -99,7 +90,7 @@ class MapService final : public runtime::Service {
   std::optional<SnapshotStore> snapshots_;
   double latest_stamp_s_ = 0.0;
   Eigen::Vector2d robot_xy_ = Eigen::Vector2d::Zero();
-  std::map<double, PendingFrame> pending_frames_;  // by stamp
+  FrameBarrier barrier_;  // over frame_sources
 
   std::unique_ptr<bus::Reader<msg::CellFeatures>> cells_reader_;
   std::unique_ptr<bus::Reader<msg::CostGrid>> appearance_reader_;

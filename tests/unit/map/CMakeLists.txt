@@ -10,6 +10,7 @@ farsight_add_test(farsight-test-map-core
     snapshot_test.cpp
     export_test.cpp
     map_config_test.cpp
+    frame_barrier_test.cpp
   DEPS farsight::map_core opencv_core opencv_imgcodecs yaml-cpp
   LABELS unit
   TIMEOUT 120)
