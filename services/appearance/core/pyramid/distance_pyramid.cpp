@@ -10,7 +10,55 @@ namespace farsight::appearance::pyramid {
 
 namespace {
 constexpr int kMaxPyramidLevels = 6;
+
+// Grey-world gains that bring the mean colour of the ground (below the
+// horizon, 2 px margin) to `target`; false when no pixel is ground.
+bool groundGains(const cv::Mat& image_bgr, const PyramidGeometry& geometry, double target, cv::Scalar& gain) {
+  const PinholeCamera& cam = geometry.camera();
+  const double horizon = geometry.horizonLevelledRow() + 2.0;
+  const Eigen::Vector2d& m = geometry.downNormal();
+  double sum[3] = {0, 0, 0};
+  std::int64_t n = 0;
+  for (int r = 0; r < image_bgr.rows; ++r) {
+    const cv::Vec3b* row = image_bgr.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < image_bgr.cols; ++c) {
+      if (m.x() * (c - cam.cx) + m.y() * (r - cam.cy) <= horizon) continue;
+      for (int ch = 0; ch < 3; ++ch) sum[ch] += row[c][ch];
+      ++n;
+    }
+  }
+  if (n == 0) return false;
+  for (int ch = 0; ch < 3; ++ch) {
+    gain[ch] = std::clamp(target * static_cast<double>(n) / std::max(1.0, sum[ch]), 0.25, 4.0);
+  }
+  return true;
 }
+
+// Band b's windows, every layout.stride columns; valid where the footline
+// point lies in the image and on the ground.
+void addBandWindows(const BandGeometry& band, int b, const PyramidGeometry& geometry, const PyramidConfig& config,
+                    const WindowLayout& layout, double pad, Pyramid& out) {
+  const PinholeCamera& cam = geometry.camera();
+  const double u_max = cam.width - 0.5;
+  const double v_max = cam.height - 0.5;
+  for (int col0 = 0; col0 + layout.cols <= band.width; col0 += layout.stride) {
+    PyramidWindow w;
+    w.band = b;
+    w.col0 = col0;
+    const Eigen::Vector2d p = band.imagePoint(col0 + pad, config.footline_row);
+    w.pixel = p.cast<float>();
+    Eigen::Vector3d ground;
+    if (p.x() >= -0.5 && p.x() < u_max && p.y() >= -0.5 && p.y() < v_max && geometry.groundPointOfPixel(p, ground)) {
+      w.valid = true;
+      w.ground_camera = ground.cast<float>();
+      ++out.valid_windows;
+    }
+    out.windows.push_back(w);
+  }
+  out.band_window_begin.push_back(static_cast<int>(out.windows.size()));
+}
+
+}  // namespace
 
 Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& geometry, const PyramidConfig& config,
                              const WindowLayout& layout, Pyramid& out) {
@@ -39,32 +87,12 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
   // Levels above 0 keep their buffers between frames (pyrDown reuses them).
   if (levels_.empty()) levels_.resize(1);
   levels_[0] = image_bgr;
-  if (config.ground_mean_target > 0.0) {
-    // Grey-world gains over the ground (below the horizon, 2 px margin).
-    const double horizon = geometry.horizonLevelledRow() + 2.0;
-    const Eigen::Vector2d& m = geometry.downNormal();
-    double sum[3] = {0, 0, 0};
-    std::int64_t n = 0;
-    for (int r = 0; r < image_bgr.rows; ++r) {
-      const cv::Vec3b* row = image_bgr.ptr<cv::Vec3b>(r);
-      for (int c = 0; c < image_bgr.cols; ++c) {
-        if (m.x() * (c - cam.cx) + m.y() * (r - cam.cy) <= horizon) continue;
-        for (int ch = 0; ch < 3; ++ch) sum[ch] += row[c][ch];
-        ++n;
-      }
-    }
-    if (n > 0) {
-      cv::Scalar gain;
-      for (int ch = 0; ch < 3; ++ch) {
-        gain[ch] = std::clamp(config.ground_mean_target * static_cast<double>(n) / std::max(1.0, sum[ch]), 0.25, 4.0);
-      }
-      cv::multiply(image_bgr, gain, normalised_);
-      levels_[0] = normalised_;
-    }
+  cv::Scalar gain;
+  if (config.ground_mean_target > 0.0 && groundGains(image_bgr, geometry, config.ground_mean_target, gain)) {
+    cv::multiply(image_bgr, gain, normalised_);
+    levels_[0] = normalised_;
   }
   int built = 0;
-  const double u_max = cam.width - 0.5;
-  const double v_max = cam.height - 0.5;
   for (std::size_t b = 0; b < out.bands.size(); ++b) {
     const BandGeometry& band = out.bands[b];
     out.band_of_scale[static_cast<std::size_t>(band.index)] = static_cast<int>(b);
@@ -93,23 +121,7 @@ Status PyramidBuilder::build(const cv::Mat& image_bgr, const PyramidGeometry& ge
         cv::GaussianBlur(out.images[b], out.images[b], cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
       }
     }
-
-    for (int col0 = 0; col0 + layout.cols <= band.width; col0 += layout.stride) {
-      PyramidWindow w;
-      w.band = static_cast<int>(b);
-      w.col0 = col0;
-      const Eigen::Vector2d p = band.imagePoint(col0 + pad, config.footline_row);
-      w.pixel = p.cast<float>();
-      Eigen::Vector3d ground;
-      if (p.x() >= -0.5 && p.x() < u_max && p.y() >= -0.5 && p.y() < v_max &&
-          geometry.groundPointOfPixel(p, ground)) {
-        w.valid = true;
-        w.ground_camera = ground.cast<float>();
-        ++out.valid_windows;
-      }
-      out.windows.push_back(w);
-    }
-    out.band_window_begin.push_back(static_cast<int>(out.windows.size()));
+    addBandWindows(band, static_cast<int>(b), geometry, config, layout, pad, out);
   }
   return okStatus();
 }
