@@ -181,7 +181,8 @@ double refineCrossing(Gap&& gap, double lo, double hi, double glo, double ghi) {
 
 }  // namespace
 
-double World::pyramidCellMax(const MaxLevel& lv, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t,
+// inline: marchTerrain calls it in its innermost loop (defined and used only here).
+inline double World::pyramidCellMax(const MaxLevel& lv, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t,
                              double t_out, double inv_dx, double inv_dy, double& t_cell) const {
   // The cell is looked up just after t, so a ray on a cell border is in the
   // cell it enters.
