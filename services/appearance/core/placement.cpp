@@ -120,126 +120,167 @@ struct HighGroup {
   double distance_m = -1.0;  // where the group stands (horizontal distance), < 0: unknown
 };
 
+// Places one frame's predicted pixels column by column (placePixels' steps).
+class ColumnPlacer {
+ public:
+  ColumnPlacer(const AppearanceFrame& frame, const cv::Mat& cost, const cv::Mat& ranged, const PlacementConfig& config,
+               cv::Mat& placed)
+      : frame_(frame),
+        cost_(cost),
+        ranged_(ranged),
+        config_(config),
+        placed_(placed),
+        pts_(frame.points_camera),
+        has_points_(ranged.size() == cost.size()),
+        // A pixel placed higher above the ground than the robot needs to pass is
+        // overhead (a canopy over a track): nothing the robot meets, so no cell.
+        clip_overhead_(frame.ground.valid && config.overhead_clearance_m > 0.0),
+        bound_feet_(config.max_foot_beyond_points_px > 0.0 && pts_.size() == cost.size() && pts_.type() == CV_32FC3),
+        focal_baseline_(frame.camera.fx * frame.stereo_baseline_m) {}
+
+  void placeColumn(int c) {
+    findHighGroups(c);
+    for (HighGroup& g : groups_) locate(c, g);
+    placePixelsOf(c);
+  }
+
+ private:
+  // Distance from the camera parallel to the ground plane.
+  double horizontal(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d& up = frame_.ground.normal;
+    return (p - up.dot(p) * up).norm();
+  }
+  Eigen::Vector3d pointOf(int r, int c) const {
+    const cv::Vec3f q = pts_.at<cv::Vec3f>(r, c);
+    return Eigen::Vector3d(q[0], q[1], q[2]);
+  }
+  bool isHigh(std::uint8_t k) const { return k != kNoPrediction && k >= config_.high_cost; }
+  void put(int r, int c, const Eigen::Vector3d& p) {
+    if (clip_overhead_ && frame_.ground.heightOf(p) > config_.overhead_clearance_m) return;
+    placed_.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+  }
+  // A foot farther than the group's own stereo points allow is not its foot
+  // (PlacementConfig::max_foot_beyond_points_px): the allowance is the
+  // points' range error for that many pixels of disparity, at least
+  // max_face_spread_m (the spread of points on one face).
+  double footMargin(double points_m) const {
+    const double range_error_m =
+        focal_baseline_ > 0.0 ? points_m * points_m * config_.max_foot_beyond_points_px / focal_baseline_ : 0.0;
+    return std::max(config_.max_face_spread_m, range_error_m);
+  }
+
+  // Pass 1a, bottom-up as the trimming scans: the column's groups of high
+  // costs (gaps of at most max_gap_px other pixels).
+  void findHighGroups(int c) {
+    groups_.clear();
+    int gap = 0;
+    bool in_group = false;
+    for (int r = cost_.rows - 1; r >= 0; --r) {
+      if (isHigh(cost_.at<std::uint8_t>(r, c))) {
+        if (!in_group) groups_.push_back({r, r, -1.0});
+        in_group = true;
+        gap = 0;
+        groups_.back().last_row = r;
+      } else if (in_group && ++gap > config_.max_gap_px) {
+        in_group = false;
+      }
+    }
+  }
+
+  // Pass 1b: where a group stands: the median horizontal distance of the
+  // ranged high pixels in its rows within face_window_px columns either side
+  // (an edge column alone may hold only the ground's depths), else the
+  // ground intersection of its lowest pixel that meets the ground (its foot),
+  // unless that foot lies beyond what its unranged points allow.
+  void locate(int c, HighGroup& g) {
+    distances_.clear();
+    far_distances_.clear();
+    double foot_m = -1.0;
+    for (int r = g.first_row; r >= g.last_row; --r) {
+      for (int cc = std::max(0, c - config_.face_window_px); cc <= std::min(cost_.cols - 1, c + config_.face_window_px); ++cc) {
+        if (!isHigh(cost_.at<std::uint8_t>(r, cc))) continue;
+        if (has_points_ && ranged_.at<std::uint8_t>(r, cc) != 0) {
+          distances_.push_back(horizontal(pointOf(r, cc)));
+          continue;
+        }
+        if (bound_feet_ && finite(pts_.at<cv::Vec3f>(r, cc))) far_distances_.push_back(horizontal(pointOf(r, cc)));
+        if (foot_m < 0.0 && cc == c) {
+          if (auto p = intersectGround(frame_.camera, frame_.ground, c, r, config_.min_depression_deg)) foot_m = horizontal(*p);
+        }
+      }
+    }
+    if (!distances_.empty()) {
+      g.distance_m = median(distances_);
+      return;
+    }
+    g.distance_m = foot_m;
+    if (foot_m >= 0.0 && !far_distances_.empty()) {
+      const double points_m = median(far_distances_);
+      if (foot_m > points_m + footMargin(points_m)) g.distance_m = points_m;
+    }
+  }
+
+  // Pass 2: every predicted pixel's position.
+  void placePixelsOf(int c) {
+    std::size_t next_group = 0;
+    for (int r = cost_.rows - 1; r >= 0; --r) {
+      const std::uint8_t k = cost_.at<std::uint8_t>(r, c);
+      if (k == kNoPrediction) continue;
+      while (next_group < groups_.size() && groups_[next_group].last_row > r) ++next_group;
+      const bool high = k >= config_.high_cost;
+      // Rows just below a group: the verdict there is blurred (foot_margin_px).
+      if (!high && next_group < groups_.size() && groups_[next_group].first_row < r &&
+          r - groups_[next_group].first_row <= config_.foot_margin_px) {
+        continue;
+      }
+      const HighGroup* group =
+          high && next_group < groups_.size() && groups_[next_group].first_row >= r ? &groups_[next_group] : nullptr;
+      placePixel(r, c, group);
+    }
+  }
+
+  void placePixel(int r, int c, const HighGroup* group) {
+    const bool has_point = has_points_ && ranged_.at<std::uint8_t>(r, c) != 0;
+    const bool upright = config_.upright_obstacles && group != nullptr && group->distance_m >= 0.0;
+    if (has_point) {
+      const Eigen::Vector3d q = pointOf(r, c);
+      // A high pixel's point far from where its group stands is not on the
+      // obstacle's face: stereo gives an obstacle's edge pixels the depth
+      // of the ground beside or behind it, which would smear the obstacle
+      // along the ray.
+      if (!upright || std::abs(horizontal(q) - group->distance_m) <= config_.max_face_spread_m) {
+        put(r, c, q);
+        return;
+      }
+    }
+    if (upright) {
+      const Eigen::Vector3d ray = frame_.camera.ray(c, r);
+      const double h = horizontal(ray);
+      if (h > 0.0) put(r, c, ray * (group->distance_m / h));
+    } else if (auto p = intersectGround(frame_.camera, frame_.ground, c, r, config_.min_depression_deg)) {
+      put(r, c, *p);
+    }
+  }
+
+  const AppearanceFrame& frame_;
+  const cv::Mat& cost_;
+  const cv::Mat& ranged_;
+  const PlacementConfig& config_;
+  cv::Mat& placed_;
+  const cv::Mat& pts_;
+  const bool has_points_, clip_overhead_, bound_feet_;
+  const double focal_baseline_;
+  std::vector<HighGroup> groups_;
+  std::vector<double> distances_, far_distances_;
+};
+
 // placePixels with the frame's rangeMask already made (rasteriseCosts needs it for the trimming too).
 cv::Mat placeWithRangeMask(const AppearanceFrame& frame, const cv::Mat& cost, const cv::Mat& ranged,
                            const PlacementConfig& config) {
   cv::Mat placed(cost.size(), CV_32FC3, cv::Scalar(kNaN, kNaN, kNaN));
   if (cost.type() != CV_8UC1) return placed;
-  const cv::Mat& pts = frame.points_camera;
-  const bool has_points = ranged.size() == cost.size();
-  const Eigen::Vector3d& up = frame.ground.normal;
-  // Distance from the camera parallel to the ground plane.
-  const auto horizontal = [&up](const Eigen::Vector3d& p) { return (p - up.dot(p) * up).norm(); };
-  const auto point_of = [&pts](int r, int c) {
-    const cv::Vec3f q = pts.at<cv::Vec3f>(r, c);
-    return Eigen::Vector3d(q[0], q[1], q[2]);
-  };
-  // A pixel placed higher above the ground than the robot needs to pass is
-  // overhead (a canopy over a track): nothing the robot meets, so no cell.
-  const bool clip_overhead = frame.ground.valid && config.overhead_clearance_m > 0.0;
-  const auto put = [&](int r, int c, const Eigen::Vector3d& p) {
-    if (clip_overhead && frame.ground.heightOf(p) > config.overhead_clearance_m) return;
-    placed.at<cv::Vec3f>(r, c) = cv::Vec3f(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
-  };
-  // A foot farther than the group's own stereo points allow is not its foot
-  // (PlacementConfig::max_foot_beyond_points_px): the allowance is the
-  // points' range error for that many pixels of disparity, at least
-  // max_face_spread_m (the spread of points on one face).
-  const bool bound_feet = config.max_foot_beyond_points_px > 0.0 && pts.size() == cost.size() && pts.type() == CV_32FC3;
-  const double focal_baseline = frame.camera.fx * frame.stereo_baseline_m;
-  const auto footMargin = [&](double points_m) {
-    const double range_error_m =
-        focal_baseline > 0.0 ? points_m * points_m * config.max_foot_beyond_points_px / focal_baseline : 0.0;
-    return std::max(config.max_face_spread_m, range_error_m);
-  };
-  std::vector<HighGroup> groups;
-  std::vector<double> distances, far_distances;
-  for (int c = 0; c < cost.cols; ++c) {
-    // Pass 1, bottom-up as the trimming scans: the column's groups of high
-    // costs (gaps of at most max_gap_px other pixels) and where each stands:
-    // the median horizontal distance of the ranged high pixels in its rows
-    // within face_window_px columns either side (an edge column alone may
-    // hold only the ground's depths), else the ground intersection of its
-    // lowest pixel that meets the ground (its foot).
-    groups.clear();
-    int gap = 0;
-    bool in_group = false;
-    for (int r = cost.rows - 1; r >= 0; --r) {
-      const std::uint8_t k = cost.at<std::uint8_t>(r, c);
-      const bool high = k != kNoPrediction && k >= config.high_cost;
-      if (high) {
-        if (!in_group) groups.push_back({r, r, -1.0});
-        in_group = true;
-        gap = 0;
-        groups.back().last_row = r;
-      } else if (in_group && ++gap > config.max_gap_px) {
-        in_group = false;
-      }
-    }
-    for (HighGroup& g : groups) {
-      distances.clear();
-      far_distances.clear();
-      double foot_m = -1.0;
-      for (int r = g.first_row; r >= g.last_row; --r) {
-        for (int cc = std::max(0, c - config.face_window_px); cc <= std::min(cost.cols - 1, c + config.face_window_px); ++cc) {
-          const std::uint8_t k = cost.at<std::uint8_t>(r, cc);
-          if (k == kNoPrediction || k < config.high_cost) continue;
-          if (has_points && ranged.at<std::uint8_t>(r, cc) != 0) {
-            distances.push_back(horizontal(point_of(r, cc)));
-            continue;
-          }
-          if (bound_feet && finite(pts.at<cv::Vec3f>(r, cc))) far_distances.push_back(horizontal(point_of(r, cc)));
-          if (foot_m < 0.0 && cc == c) {
-            if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) foot_m = horizontal(*p);
-          }
-        }
-      }
-      if (!distances.empty()) {
-        g.distance_m = median(distances);
-      } else {
-        g.distance_m = foot_m;
-        if (foot_m >= 0.0 && !far_distances.empty()) {
-          const double points_m = median(far_distances);
-          if (foot_m > points_m + footMargin(points_m)) g.distance_m = points_m;
-        }
-      }
-    }
-    // Pass 2: every predicted pixel's position.
-    std::size_t next_group = 0;
-    for (int r = cost.rows - 1; r >= 0; --r) {
-      const std::uint8_t k = cost.at<std::uint8_t>(r, c);
-      if (k == kNoPrediction) continue;
-      while (next_group < groups.size() && groups[next_group].last_row > r) ++next_group;
-      const bool high = k >= config.high_cost;
-      // Rows just below a group: the verdict there is blurred (foot_margin_px).
-      if (!high && next_group < groups.size() && groups[next_group].first_row < r &&
-          r - groups[next_group].first_row <= config.foot_margin_px) {
-        continue;
-      }
-      const HighGroup* group =
-          high && next_group < groups.size() && groups[next_group].first_row >= r ? &groups[next_group] : nullptr;
-      const bool has_point = has_points && ranged.at<std::uint8_t>(r, c) != 0;
-      const bool upright = config.upright_obstacles && group != nullptr && group->distance_m >= 0.0;
-      if (has_point) {
-        const Eigen::Vector3d q = point_of(r, c);
-        // A high pixel's point far from where its group stands is not on the
-        // obstacle's face: stereo gives an obstacle's edge pixels the depth
-        // of the ground beside or behind it, which would smear the obstacle
-        // along the ray.
-        if (!upright || std::abs(horizontal(q) - group->distance_m) <= config.max_face_spread_m) {
-          put(r, c, q);
-          continue;
-        }
-      }
-      if (upright) {
-        const Eigen::Vector3d ray = frame.camera.ray(c, r);
-        const double h = horizontal(ray);
-        if (h > 0.0) put(r, c, ray * (group->distance_m / h));
-      } else if (auto p = intersectGround(frame.camera, frame.ground, c, r, config.min_depression_deg)) {
-        put(r, c, *p);
-      }
-    }
-  }
+  ColumnPlacer placer(frame, cost, ranged, config, placed);
+  for (int c = 0; c < cost.cols; ++c) placer.placeColumn(c);
   return placed;
 }
 
