@@ -45,7 +45,7 @@ farsight_add_executable(farsight-bench-stereo
 # pass-through rules side by side, J's RBF-SVM next to its look-up table.
 farsight_add_executable(farsight-bench-geometry
   SOURCES geometry_bench.cpp
-  DEPS farsight::geometry_core farsight::sim_core farsight::stereo_core opencv_imgproc CLI11::CLI11)
+  DEPS farsight::geometry_core farsight::offline_pipeline opencv_imgproc CLI11::CLI11)
 
 # GlobalMap insertion next to OcTree::insertPointCloud; one frame's fusion.
 farsight_add_executable(farsight-bench-map

@@ -39,8 +39,11 @@
 #include "services/sim/core/scenario.hpp"
 #include "services/sim/core/simulator.hpp"
 #include "services/stereo/core/stereo_head.hpp"
+#include "tools/offline/sim_stereo_run.hpp"
 
 namespace {
+
+constexpr double kNearestDepthM = 0.8;  // the stereo search covers depths from here
 
 using namespace farsight;
 
@@ -74,17 +77,6 @@ struct LabelledCells {
   std::vector<geometry::VoxelFeatures> features;
   std::vector<std::uint8_t> non_traversable;
 };
-
-stereo::StereoCalibration calibrationOf(const sim::CameraModel& camera) {
-  stereo::StereoCalibration c;
-  c.fx_px = camera.fx;
-  c.fy_px = camera.fy;
-  c.cx_px = camera.cx;
-  c.cy_px = camera.cy;
-  c.baseline_m = camera.baseline_m;
-  c.max_disparity_px = static_cast<int>(std::ceil(camera.fx * camera.baseline_m / 0.8));  // 0.8 m nearest depth
-  return c;
-}
 
 // Trains on the even frames' cells, tests on the odd ones; prints the
 // per-frame classification time of the SVM and of its table, their
@@ -193,7 +185,7 @@ int main(int argc, char** argv) {
       cv::cvtColor(sf.left, left_bgr, cv::COLOR_RGB2BGR);
       cv::cvtColor(sf.right, right_bgr, cv::COLOR_RGB2BGR);
       const double c0 = threadCpuMs();
-      auto result = heads[static_cast<std::size_t>(h)].process(left_bgr, right_bgr, calibrationOf(sf.camera),
+      auto result = heads[static_cast<std::size_t>(h)].process(left_bgr, right_bgr, offline::calibrationOf(sf.camera, kNearestDepthM),
                                                                sf.camera.T_base_camera.cast<float>(), sf.stamp_s);
       stereo_ms.push_back(threadCpuMs() - c0);
       if (!result) {

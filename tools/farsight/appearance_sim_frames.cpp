@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tools/farsight/pixel_truth.hpp"
+#include "tools/offline/sim_stereo_run.hpp"
 
 namespace farsight::cli {
 
@@ -138,13 +139,7 @@ Result<SimFrame> SimFrameSource::next() {
   input.T_odom_base = simulator_.odometry().T_odom_base;
   input.T_base_camera = cam.T_base_camera;
 
-  stereo::StereoCalibration calib;
-  calib.fx_px = cam.fx;
-  calib.fy_px = cam.fy;
-  calib.cx_px = cam.cx;
-  calib.cy_px = cam.cy;
-  calib.baseline_m = cam.baseline_m;
-  calib.max_disparity_px = static_cast<int>(std::ceil(cam.fx * cam.baseline_m / 0.8));  // nearest depth 0.8 m
+  const stereo::StereoCalibration calib = offline::calibrationOf(cam, 0.8);  // nearest depth 0.8 m
   auto result = head_.process(input.image_bgr, right_bgr, calib, cam.T_base_camera.cast<float>(), input.stamp_s);
   if (!result) return makeError("stereo: " + result.error().message);
   input.disparity_px = result->disparity.disparity_px;
