@@ -12,7 +12,7 @@
 //
 // Exit codes: 0 clean shutdown, 1 runtime failure, 2 bad command line or configuration.
 
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <atomic>
 #include <string>

@@ -15,7 +15,7 @@
 // may not.) Throughput runs use keep-all history and write batching, as
 // ddsperf's do.
 
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 #include <signal.h>
 
 #include <algorithm>

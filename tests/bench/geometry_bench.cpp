@@ -17,10 +17,7 @@
 //
 // usage: farsight-bench-geometry [--scenario NAME] [--frames N] [--reps N] [--width W --height H]
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp), not in this file's code.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <algorithm>
 #include <cmath>

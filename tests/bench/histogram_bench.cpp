@@ -30,8 +30,7 @@
 #include <string>
 #include <vector>
 
-#pragma GCC diagnostic ignored "-Wnull-dereference"  // CLI11 false positive (GCC 12)
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 #include <opencv2/core/utility.hpp>
 
 #include "common/learn/model_io.hpp"

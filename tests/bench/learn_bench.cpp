@@ -11,10 +11,7 @@
 // single-threaded by default (--threads).
 //   farsight-bench-learn [--data FILE] [--hidden 10] [--reps 50] [--threads 1] [--frame 1500]
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp), not in this file's code.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <algorithm>
 #include <chrono>

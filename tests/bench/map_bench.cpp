@@ -10,10 +10,7 @@
 //
 // usage: farsight-bench-map [--reps N] [--resolution M] [--max-range M] [--pitch-deg D]
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp), not in this file's code.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <time.h>
 

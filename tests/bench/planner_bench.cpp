@@ -4,8 +4,7 @@
 //
 //   farsight-bench-planner [--size 500] [--seed 1] [--replans 20] ...
 
-#pragma GCC diagnostic ignored "-Wnull-dereference"  // CLI11 under GCC 12 (false positive)
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -24,8 +24,7 @@
 #include <string>
 #include <vector>
 
-#pragma GCC diagnostic ignored "-Wnull-dereference"  // CLI11 false positive (GCC 12)
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 #include <Eigen/Eigenvalues>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>

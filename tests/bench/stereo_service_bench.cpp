@@ -7,10 +7,7 @@
 //
 // usage: farsight-bench-stereo-service [--reps N] [--scenario NAME]
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp), not in this file's code.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>

@@ -271,7 +271,7 @@ class AppearanceProcessTest : public ::testing::Test {
     geometry::CellFeaturesStorage storage;
     const msg::CellFeatures cells = geometry::toMsg(nearCells(), kResolutionM, Eigen::Isometry3d::Identity(),
                                                     runtime::toTime(stamp_s), "geometry:left", storage);
-    in.cells = appearance::geometryCellsFromMsg(cells);
+    in.cells = appearance::supervisionCellsFromMsg(cells);
     in.cell_resolution_m = cells.resolution_m;
     return in;
   }

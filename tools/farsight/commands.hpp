@@ -3,11 +3,7 @@
 // cmd_<name>.cpp and adds itself to the parent CLI11 app; main.cpp only calls
 // these functions, so a new subcommand never edits another one's file.
 
-// GCC 12 reports a false -Wnull-dereference inside CLI11's inlined string
-// splitting (CLI/StringTools.hpp); it is not our code. Every subcommand file
-// includes this header, so the one suppression covers them all.
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 
 namespace farsight::cli {
 

@@ -26,8 +26,7 @@
 #include <string>
 #include <vector>
 
-#pragma GCC diagnostic ignored "-Wnull-dereference"  // CLI11 false positive (GCC 12)
-#include <CLI/CLI.hpp>
+#include "common/core/cli11.hpp"
 #include <opencv2/core/utility.hpp>
 
 #include "services/appearance/core/pyramid/distance_pyramid.hpp"

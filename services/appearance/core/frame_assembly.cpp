@@ -46,8 +46,8 @@ CameraGroundPlane groundInCamera(const std::optional<BaseGroundPlane>& ground_ba
 // label_cost and cell_features of every point within the near range whose
 // odom cell the geometry classifier reported.
 void labelFromCells(const StereoFrameInput& in, double near_range_m, AppearanceFrame& frame) {
-  std::unordered_map<grid::CellIndex, const GeometryCell*, grid::CellIndexHash> by_index;
-  for (const GeometryCell& c : in.cells) by_index.emplace(c.index, &c);
+  std::unordered_map<grid::CellIndex, const SupervisionCell*, grid::CellIndexHash> by_index;
+  for (const SupervisionCell& c : in.cells) by_index.emplace(c.index, &c);
   frame.label_cost = cv::Mat::zeros(frame.image_bgr.size(), CV_8U);
   frame.cell_features.create(frame.image_bgr.size(), CV_32FC(8));  // continuous; cv::Scalar has only 4 channels for setTo
   std::fill_n(frame.cell_features.ptr<float>(), frame.cell_features.total() * 8, kNaN);
@@ -129,7 +129,7 @@ Status saveStereoFrameInput(const StereoFrameInput& in, const std::string& path)
     // The cells as one matrix, a row per cell: ix, iy, cost, features[8].
     cv::Mat cells(static_cast<int>(in.cells.size()), 11, CV_64F);
     for (int i = 0; i < cells.rows; ++i) {
-      const GeometryCell& c = in.cells[static_cast<std::size_t>(i)];
+      const SupervisionCell& c = in.cells[static_cast<std::size_t>(i)];
       auto* row = cells.ptr<double>(i);
       row[0] = c.index.ix;
       row[1] = c.index.iy;
@@ -192,7 +192,7 @@ Result<StereoFrameInput> loadStereoFrameInput(const std::string& path) {
     }
     for (int i = 0; i < cells.rows; ++i) {
       const auto* row = cells.ptr<double>(i);
-      GeometryCell c;
+      SupervisionCell c;
       c.index = {static_cast<int>(row[0]), static_cast<int>(row[1])};
       c.cost = static_cast<std::uint8_t>(std::clamp(row[2], 0.0, 255.0));
       for (int j = 0; j < 8; ++j) c.features[static_cast<std::size_t>(j)] = static_cast<float>(row[3 + j]);

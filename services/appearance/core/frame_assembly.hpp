@@ -27,10 +27,11 @@
 
 namespace farsight::appearance {
 
-// One cell of the geometry classifier's grid (odom-aligned; farsight-geometry's
-// CellFeatures): its cost on H's scale and H's eight features (order as
-// geometry::kFeatureNames: height variation, slope, ...).
-struct GeometryCell {
+// One cell of the geometry classifier's grid as the appearance learners'
+// supervision (odom-aligned; farsight-geometry's CellFeatures): its cost on
+// H's scale and H's eight features (order as geometry::kFeatureNames: height
+// variation, slope, ...).
+struct SupervisionCell {
   grid::CellIndex index;
   std::uint8_t cost = 0;
   std::array<float, 8> features{};
@@ -52,7 +53,7 @@ struct StereoFrameInput {
   Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();    // the pose estimate at stamp_s
   Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();  // tf_static: base_link -> left optical
   std::optional<BaseGroundPlane> ground_base;  // none until stereo fitted one
-  std::vector<GeometryCell> cells;             // the geometry classifier's cells of this frame
+  std::vector<SupervisionCell> cells;          // the geometry classifier's cells of this frame
   double cell_resolution_m = 0.2;
 };
 

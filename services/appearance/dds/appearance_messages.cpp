@@ -7,12 +7,12 @@
 
 namespace farsight::appearance {
 
-std::vector<GeometryCell> geometryCellsFromMsg(const msg::CellFeatures& m) {
+std::vector<SupervisionCell> supervisionCellsFromMsg(const msg::CellFeatures& m) {
   const auto cells = bus::view(m.cells);
-  std::vector<GeometryCell> out;
+  std::vector<SupervisionCell> out;
   out.reserve(cells.size());
   for (const msg::Cell& c : cells) {
-    GeometryCell g;
+    SupervisionCell g;
     g.index = grid::CellIndex{c.ix, c.iy};
     g.cost = c.cost;
     std::copy(std::begin(c.features), std::end(c.features), g.features.begin());

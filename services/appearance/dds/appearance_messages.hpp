@@ -12,7 +12,7 @@
 namespace farsight::appearance {
 
 // The geometry classifier's cells: index, cost and H's eight features.
-std::vector<GeometryCell> geometryCellsFromMsg(const msg::CellFeatures& m);
+std::vector<SupervisionCell> supervisionCellsFromMsg(const msg::CellFeatures& m);
 
 // Stereo's ground plane in base_link; none when the message says it is not valid.
 std::optional<BaseGroundPlane> groundPlaneFromMsg(const msg::GroundPlane& m);

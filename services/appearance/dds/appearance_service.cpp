@@ -102,7 +102,7 @@ Status AppearanceService::activate(runtime::ServiceContext& context) {
   }
   d.subscribe(*cells_reader_, [this](const msg::CellFeatures& m) {
     HeadInput& in = input(runtime::toSeconds(m.header.stamp), headOfCellSource(std::string(bus::view(m.source))));
-    in.cells = geometryCellsFromMsg(m);
+    in.cells = supervisionCellsFromMsg(m);
     in.cell_resolution_m = m.resolution_m;
     tryProcess();
   });

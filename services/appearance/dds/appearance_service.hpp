@@ -54,7 +54,7 @@ class AppearanceService final : public runtime::Service {
     std::optional<cv::Mat> bgr;
     std::optional<cv::Mat> disparity;  // CV_32F
     double focal_px = 0.0, baseline_m = 0.0;  // the disparity's f and t
-    std::optional<std::vector<GeometryCell>> cells;
+    std::optional<std::vector<SupervisionCell>> cells;
     double cell_resolution_m = 0.2;
     bool complete() const { return bgr && disparity && cells; }
   };

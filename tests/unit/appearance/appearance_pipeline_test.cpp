@@ -38,7 +38,7 @@ AppearanceFrame labelledFlatGround() {
   StereoFrameInput in = test::flatGround();
   for (int ix = -100; ix <= 100; ++ix) {
     for (int iy = -60; iy <= 60; ++iy) {
-      GeometryCell c;
+      SupervisionCell c;
       c.index = grid::cellOf(10.0 + 0.5 * ix, -4.0 + 0.5 * iy, in.cell_resolution_m);
       c.cost = 25;
       in.cells.push_back(c);

@@ -42,7 +42,7 @@ inline StereoFrameInput flatGround() {
   in.cell_resolution_m = 0.5;
   // A cell of cost 200 under the ground 5 m ahead of the robot, and one 20 m ahead.
   for (const double ahead_m : {5.0, 20.0}) {
-    GeometryCell c;
+    SupervisionCell c;
     c.index = grid::cellOf(10.0 + ahead_m, -4.0, in.cell_resolution_m);
     c.cost = 200;
     for (int j = 0; j < 8; ++j) c.features[static_cast<std::size_t>(j)] = 0.5F * static_cast<float>(j);
