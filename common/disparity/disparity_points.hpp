@@ -25,6 +25,12 @@ inline bool depthFromDisparity(T disparity_px, T doffs_px, T min_disparity_px, T
   return true;
 }
 
+// The inverse: the disparity [px] at which a point at depth_m appears,
+// f b / z - doffs (e.g. the search range that reaches a nearest depth).
+inline double disparityAtDepth(double focal_px, double baseline_m, double depth_m, double doffs_px = 0.0) {
+  return focal_px * baseline_m / depth_m - doffs_px;
+}
+
 // A rectified left camera and its pair's baseline [px, m].
 struct DisparityCamera {
   double fx_px = 0.0, fy_px = 0.0, cx_px = 0.0, cy_px = 0.0;

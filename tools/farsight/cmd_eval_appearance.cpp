@@ -8,6 +8,7 @@
 // (NearRangeGeometry), as farsight-geometry would give them.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -16,8 +17,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <chrono>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>

@@ -1,9 +1,12 @@
 #include "tools/offline/sim_stereo_run.hpp"
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/disparity/disparity_points.hpp"
 
 namespace farsight::offline {
 
@@ -28,7 +31,7 @@ stereo::StereoCalibration calibrationOf(const sim::CameraModel& camera, double m
   c.baseline_m = camera.baseline_m;
   c.doffs_px = 0.0;  // the simulator renders a parallel rectified pair
   c.min_disparity_px = 0;
-  c.max_disparity_px = static_cast<int>(std::ceil(c.fx_px * c.baseline_m / min_depth_m));
+  c.max_disparity_px = static_cast<int>(std::ceil(disparity::disparityAtDepth(c.fx_px, c.baseline_m, min_depth_m)));
   return c;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/bus/sequence.hpp"
+#include "common/disparity/disparity_points.hpp"
 
 namespace farsight::stereo {
 
@@ -26,7 +27,7 @@ Result<StereoCalibration> calibrationFromCameras(const convert::RectifiedCamera&
   }
   c.doffs_px = right.cx - left.cx;
   c.min_disparity_px = 0;
-  c.max_disparity_px = static_cast<int>(std::ceil(c.fx_px * c.baseline_m / min_depth_m - c.doffs_px));
+  c.max_disparity_px = static_cast<int>(std::ceil(disparity::disparityAtDepth(c.fx_px, c.baseline_m, min_depth_m, c.doffs_px)));
   if (Status s = c.validate(); !s) return s.error();
   return c;
 }
