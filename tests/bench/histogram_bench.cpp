@@ -174,16 +174,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   cv::setNumThreads(0);
 
-  auto scenario = sim::loadScenarioByNameOrPath(scenario_name);
-  if (!scenario) {
-    std::cerr << scenario.error().message << "\n";
-    return 2;
-  }
-  train::TrainingFrameConfig fc;
-  fc.near_range_m = near_range;
-  fc.width = width;
-  fc.height = width * 3 / 4;
-  auto source = train::TrainingFrameRenderer::create(*scenario, fc);
+  auto source = train::TrainingFrameRenderer::create(scenario_name, near_range, width);
   if (!source) {
     std::cerr << source.error().message << "\n";
     return 2;
@@ -218,9 +209,9 @@ int main(int argc, char** argv) {
   }
   in.model = std::make_shared<const learn::MlpModel>(std::move(*model));
 
-  benchmark::AddCustomContext("scenario", scenario->name);
+  benchmark::AddCustomContext("scenario", scenario_name);
   benchmark::AddCustomContext("frames", std::to_string(in.frames.size()));
-  benchmark::AddCustomContext("size", std::to_string(fc.width) + "x" + std::to_string(fc.height));
+  benchmark::AddCustomContext("size", std::to_string(source->camera().width) + "x" + std::to_string(source->camera().height));
   benchmark::AddCustomContext("labelled_px_per_frame", std::to_string(in.samples.size() / in.frames.size()));
   benchmark::AddCustomContext("h_update_target_samples_per_s", "20000000 (issue #7)");
   benchmark::AddCustomContext("h_paper_samples_per_s", "600000 (H II.B)");

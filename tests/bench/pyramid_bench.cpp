@@ -269,16 +269,7 @@ int main(int argc, char** argv) {
     std::cout << "dataset=" << orfd_dir << "\nframes=" << seq.size() << "\nwidth=" << seq.front().camera.width
               << "\nheight=" << seq.front().camera.height << "\nnear_range_m=" << near_range << "\n";
   } else {
-    auto scenario = sim::loadScenarioByNameOrPath(scenario_name);
-    if (!scenario) {
-      std::cerr << scenario.error().message << "\n";
-      return 2;
-    }
-    train::TrainingFrameConfig fc;
-    fc.near_range_m = near_range;
-    fc.width = width;
-    fc.height = width * 3 / 4;
-    auto source = train::TrainingFrameRenderer::create(*scenario, fc);
+    auto source = train::TrainingFrameRenderer::create(scenario_name, near_range, width);
     if (!source) {
       std::cerr << source.error().message << "\n";
       return 2;
@@ -292,8 +283,8 @@ int main(int argc, char** argv) {
       st.cost.setTo(0, st.cls == static_cast<std::uint8_t>(sim::SemanticClass::Canopy));
       truths.push_back({st.cost, st.range_m});
     }
-    std::cout << "scenario=" << scenario->name << "\nframes=" << seq.size() << "\nwidth=" << fc.width
-              << "\nheight=" << fc.height << "\nnear_range_m=" << near_range << "\ndrive_m="
+    std::cout << "scenario=" << scenario_name << "\nframes=" << seq.size() << "\nwidth=" << source->camera().width
+              << "\nheight=" << source->camera().height << "\nnear_range_m=" << near_range << "\ndrive_m="
               << std::hypot(poses.back().x_m - poses.front().x_m, poses.back().y_m - poses.front().y_m)
               << "\nrender_ms_per_frame="
               << std::chrono::duration<double, std::milli>(Clock::now() - t_render).count() / seq.size() << "\n";

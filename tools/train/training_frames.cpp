@@ -7,6 +7,17 @@
 
 namespace farsight::train {
 
+Result<TrainingFrameRenderer> TrainingFrameRenderer::create(const std::string& scenario_name_or_path, double near_range_m,
+                                                           int width) {
+  auto scenario = sim::loadScenarioByNameOrPath(scenario_name_or_path);
+  if (!scenario) return scenario.error();
+  TrainingFrameConfig config;
+  config.near_range_m = near_range_m;
+  config.width = width;
+  config.height = width * 3 / 4;
+  return create(*scenario, config);
+}
+
 Result<TrainingFrameRenderer> TrainingFrameRenderer::create(const sim::Scenario& scenario, const TrainingFrameConfig& config) {
   auto world = sim::World::build(scenario);
   if (!world) return world.error();

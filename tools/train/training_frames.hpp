@@ -54,6 +54,9 @@ struct TrainingFrameTruth {
 class TrainingFrameRenderer {
  public:
   static Result<TrainingFrameRenderer> create(const sim::Scenario& scenario, const TrainingFrameConfig& config);
+  // A bundled scenario's name or a scenario YAML, frames width x 3/4 width
+  // with labels to near_range_m (the benchmarks' form). Errors name the scenario.
+  static Result<TrainingFrameRenderer> create(const std::string& scenario_name_or_path, double near_range_m, int width);
 
   // Frame of the head mounted on a robot at planar pose (x, y, yaw) [m, rad]
   // standing on the terrain, at sim time stamp_s (sets the lighting).
