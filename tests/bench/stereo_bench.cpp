@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
           const double bare_ms = timeMs([&] { bare_matchers[i]->compute(f.left, f.right, bare_disparity); });
           bare_all.push_back(bare_ms);
           auto out = pipeline->compute(f.left, f.right, f.calibration);
-          const StageTimings& t = out->timings;
+          const StereoStageTimings& t = out->timings;
           ratios.push_back(t.total_ms / bare_ms);
           stages["total"].push_back(t.total_ms);
           stages["prepare"].push_back(t.prepare_ms);

@@ -321,7 +321,7 @@ class AppearanceProcessTest : public ::testing::Test {
     }, seconds(10));
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   std::string dir_;
   Scene scene_;
   cv::Mat disparity_;

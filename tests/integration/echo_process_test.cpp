@@ -46,7 +46,7 @@ class EchoProcessTest : public ::testing::Test {
     if (HasFailure()) std::cerr << "farsight-echo log:\n" << echo_->log();
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "echo_process_test"}};
   std::unique_ptr<test::ChildProcess> echo_;
 };

@@ -132,7 +132,7 @@ class GeometryProcessTest : public ::testing::Test {
     return last;
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   std::string dir_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "geometry_process_test"}};
   const bus::QosOptions state_{bus::QosProfile::kState};

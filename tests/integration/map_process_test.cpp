@@ -133,7 +133,7 @@ class MapProcessTest : public ::testing::Test {
     return true;
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "map_process_test"}};
   bus::Writer<msg::PoseStamped> pose_{participant_, topics::kPose, bus::QosOptions{bus::QosProfile::kSensor, 16}};
   bus::Writer<msg::CellFeatures> cells_{participant_, topics::kGeometryCells, bus::QosOptions{bus::QosProfile::kSensor, 16}};

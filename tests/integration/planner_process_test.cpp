@@ -102,7 +102,7 @@ class PlannerProcessTest : public ::testing::Test {
     }, timeout);
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "planner_process_test"}};
   const bus::QosOptions state_{bus::QosProfile::kState};
   bus::Writer<msg::Costmap> costmap_{participant_, topics::kGlobalCostmap, state_};

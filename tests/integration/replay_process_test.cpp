@@ -36,7 +36,7 @@ class ReplayProcessTest : public ::testing::Test {
   }
   std::vector<std::string> domainArgs() const { return {"--domain", std::to_string(domain_.id())}; }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "replay_process_test"}};
   std::unique_ptr<test::ChildProcess> replay_, stereo_;
 };

@@ -37,7 +37,7 @@ class SimProcessTest : public ::testing::Test {
     sim_ = std::make_unique<test::ChildProcess>(test::binaryPath("farsight-sim"), args);
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "sim_process_test"}};
   std::unique_ptr<test::ChildProcess> sim_;
 };

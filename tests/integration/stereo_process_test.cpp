@@ -53,7 +53,7 @@ class StereoProcessTest : public ::testing::Test {
     return *processes_[name];
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   bus::Participant participant_{bus::ParticipantOptions{domain_.id(), "stereo_process_test"}};
   std::map<std::string, std::unique_ptr<test::ChildProcess>> processes_;
 };

@@ -16,13 +16,13 @@ void ensureLoopbackConfig() {
 
 }  // namespace
 
-bus::DomainLease DomainLease::claim() {
+bus::DomainLease TestDomain::claim() {
   ensureLoopbackConfig();
   auto lease = bus::DomainLease::claim();
   if (!lease) throw std::runtime_error(lease.error().message);
   return std::move(*lease);
 }
 
-DomainLease::DomainLease() : lease_(claim()) {}
+TestDomain::TestDomain() : lease_(claim()) {}
 
 }  // namespace farsight::test

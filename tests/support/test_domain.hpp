@@ -1,5 +1,5 @@
 #pragma once
-// DomainLease for tests: bus::DomainLease (an id no other FarSight process
+// TestDomain: bus::DomainLease (an id no other FarSight process
 // on this machine holds, so tests can run in parallel without hearing each
 // other), and CYCLONEDDS_URI pointed at the loopback config if the
 // environment did not set one.
@@ -10,9 +10,9 @@
 
 namespace farsight::test {
 
-class DomainLease {
+class TestDomain {
  public:
-  DomainLease();  // throws when every id is held
+  TestDomain();  // throws when every id is held
   dds_domainid_t id() const { return lease_.id(); }
 
  private:

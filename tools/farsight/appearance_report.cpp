@@ -32,7 +32,7 @@ void scorePlaced(LearnerScore& s, const AppearanceFrame& frame, const cv::Mat& c
   auto cells = appearance::rasteriseCosts(frame, cost, placement);
   if (!cells) fail(s.label + ": placement: " + cells.error().message);
   std::vector<appearance::PlacedCell> placed;
-  for (const appearance::CostCell& c : *cells) placed.push_back({c.index, c.cost, false});
+  for (const appearance::RasterCell& c : *cells) placed.push_back({c.index, c.cost, false});
   scorePlaced(s, placed, sim_frame, placement.cell_size_m);
 }
 

@@ -115,11 +115,11 @@ Result<bool> AppearancePipeline::farFieldTrusted(const std::string& head, const 
 Result<std::vector<PlacedCell>> AppearancePipeline::placeCells(const AppearanceFrame& frame, const cv::Mat& cost) {
   auto placed = rasteriseCosts(frame, cost, config_.placement);
   if (!placed) return makeError("placement: " + placed.error().message);
-  const std::vector<CostCell> fused =
+  const std::vector<RasterCell> fused =
       fusion_.fuse(std::move(*placed), frame.T_odom_camera.translation().head<2>(), config_.placement.cell_size_m, frame.stamp_s);
   std::vector<PlacedCell> cells;
   cells.reserve(fused.size());
-  for (const CostCell& c : fused) {
+  for (const RasterCell& c : fused) {
     const bool lethal = lethal_threshold_ > 0.0 && c.cost >= lethal_threshold_;
     // Cost 255 is lethal on H's scale wherever it is read (the map does): a
     // cell not flagged lethal tops out at 254.

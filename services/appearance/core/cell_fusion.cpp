@@ -19,10 +19,10 @@ void CellFusionConfig::read(const config::ConfigReader& f) {
   f.readInRange("forget_after_s", forget_after_s, 0.1, 1e6);
 }
 
-std::vector<CostCell> CellFusion::fuse(std::vector<CostCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
+std::vector<RasterCell> CellFusion::fuse(std::vector<RasterCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
                                        double stamp_s) {
   if (!config_.enabled) return cells;
-  for (CostCell& c : cells) {
+  for (RasterCell& c : cells) {
     const double r = (grid::cellCenter(c.index, cell_size_m) - camera_xy).norm();
     const double w = r <= config_.reference_range_m ? 1.0 : std::pow(config_.reference_range_m / r, 2);
     Fused& f = cells_[c.index];

@@ -66,7 +66,7 @@ class CellFusion {
   // with their fused costs (rounded, 1-255). With fusion disabled, returns
   // them unchanged. Taken by value: a caller that moves its cells in pays
   // no copy.
-  std::vector<CostCell> fuse(std::vector<CostCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
+  std::vector<RasterCell> fuse(std::vector<RasterCell> cells, const Eigen::Vector2d& camera_xy, double cell_size_m,
                              double stamp_s);
 
   std::size_t size() const { return cells_.size(); }  // cells held

@@ -290,7 +290,7 @@ cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const Pla
   return placeWithRangeMask(frame, cost, rangeMask(frame, config.max_point_range_m), config);
 }
 
-Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
+Result<std::vector<RasterCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
                                              const PlacementConfig& config) {
   if (Status s = config.validate(); !s) return s.error();
   if (cost.type() != CV_8UC1 || cost.size() != frame.image_bgr.size()) {
@@ -339,13 +339,13 @@ Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const
       }
     }
   }
-  std::vector<CostCell> out;
+  std::vector<RasterCell> out;
   out.reserve(cells.size());
   for (const auto& [index, a] : cells) {
     const double value = config.aggregate == PlacementConfig::Aggregate::kMax ? a.max : std::round(a.sum / a.count);
     out.push_back({index, static_cast<std::uint8_t>(std::clamp(value, 1.0, 255.0)), a.count});
   }
-  std::sort(out.begin(), out.end(), [](const CostCell& a, const CostCell& b) {
+  std::sort(out.begin(), out.end(), [](const RasterCell& a, const RasterCell& b) {
     return grid::rowMajorLess(a.index, b.index);
   });
   return out;

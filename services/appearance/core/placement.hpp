@@ -161,7 +161,7 @@ cv::Mat rangeMask(const AppearanceFrame& frame, double max_point_range_m);
 // group's horizontal distance; else the ground intersection.
 cv::Mat placePixels(const AppearanceFrame& frame, const cv::Mat& cost, const PlacementConfig& config);
 
-struct CostCell {
+struct RasterCell {
   grid::CellIndex index;  // odom-aligned, resolution config.cell_size_m
   std::uint8_t cost = 0;  // H scale, 1-255
   int count = 0;          // samples in the cell: pixels, and the depth behind high ones (obstacle_depth_m)
@@ -170,7 +170,7 @@ struct CostCell {
 // Steps 1-4 for one frame. Cells are sorted by (iy, ix). Errors: a cost image
 // that is not CV_8U of the frame's size, or an invalid config; a frame
 // without a ground plane places only its ranged pixels.
-Result<std::vector<CostCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
+Result<std::vector<RasterCell>> rasteriseCosts(const AppearanceFrame& frame, const cv::Mat& cost,
                                              const PlacementConfig& config);
 
 }  // namespace farsight::appearance

@@ -111,7 +111,7 @@ Status GeometryFrameProcessor::process(const GeometryFrameInput& input, Geometry
   if (!input.T_odom_base.matrix().allFinite()) return makeError("T_odom_base: not finite");
   out.cells.clear();
   out.counters = FrameCounters{};
-  out.timings = StageTimings{};
+  out.timings = GeometryStageTimings{};
   out.plane_odom = resolvePlane(input, out);
   const GroundPlane& plane = out.plane_odom;
   const FrameWindow window = frameWindow(input, plane);

@@ -63,7 +63,7 @@ struct FrameCounters {
 
 // Stage costs in CPU time of the calling thread [ms] (comparable on a busy
 // machine), and the whole call's wall time (its latency).
-struct StageTimings {
+struct GeometryStageTimings {
   double bin_ms = 0.0;             // range checks, binning, per-cell point lists
   double trace_ms = 0.0;           // 2-D cell and 3-D voxel ray traces
   double cell_features_ms = 0.0;   // the eight H features (RANSAC slope included) and confidence
@@ -80,7 +80,7 @@ struct GeometryFrameOutput {
   FrameCounters counters;
   PlaneSource plane_source = PlaneSource::kGiven;
   GroundPlane plane_odom;  // the plane the features used
-  StageTimings timings;
+  GeometryStageTimings timings;
 };
 
 class GeometryFrameProcessor {

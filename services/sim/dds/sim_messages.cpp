@@ -62,7 +62,7 @@ msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, 
 
 VelocityCommand fromMsg(const msg::Twist& twist) { return VelocityCommand{twist.linear.x, twist.angular.z}; }
 
-msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage) {
+msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, TruthGridStorage& storage) {
   storage.layer = "ground_truth";
   storage.source = "sim";
   storage.frame = kMapFrame;

@@ -33,10 +33,10 @@ VelocityCommand fromMsg(const msg::Twist& twist);
 // The ground-truth cost grid as a CostGrid tile aligned to the resolution
 // (origin_ix = round(origin_x / resolution)); every cell is known, lethal
 // cells flagged. The message borrows `storage`.
-struct CostGridStorage {
+struct TruthGridStorage {
   std::vector<std::uint8_t> cost, flags;
   std::string layer, source, frame;
 };
-msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, CostGridStorage& storage);
+msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, TruthGridStorage& storage);
 
 }  // namespace farsight::sim

@@ -221,7 +221,7 @@ void SimService::publishGroundTruth() {
   // Centre on a cell corner so the tile's origin falls on the grid.
   const Eigen::Vector2d center(std::round(T.translation().x() / res) * res, std::round(T.translation().y() / res) * res);
   const CostGrid grid = sim_->groundTruthCostGrid(center, config_.ground_truth_extent_m, res);
-  CostGridStorage storage;
+  TruthGridStorage storage;
   ground_truth_writer_->publish(toMsg(grid, sim_->simTime(), storage));
 }
 

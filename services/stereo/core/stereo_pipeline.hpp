@@ -126,7 +126,7 @@ struct StereoPipelineConfig {
 };
 
 // Per-stage wall time of the last compute() call [ms].
-struct StageTimings {
+struct StereoStageTimings {
   double prepare_ms = 0.0;
   double sgbm_ms = 0.0;
   double lr_check_ms = 0.0;
@@ -142,7 +142,7 @@ struct DisparityImage {
   // checks, 0 where the value comes from hole filling (or there is none).
   // Pass it to disparityToPointClouds to build clouds from measurements only.
   cv::Mat measured_mask;
-  StageTimings timings;
+  StereoStageTimings timings;
 };
 
 // Not thread safe: one instance per thread (it caches the OpenCV matchers).

@@ -17,7 +17,7 @@ CellFusionConfig enabled() {
   return config;
 }
 
-std::vector<CostCell> oneCell(std::uint8_t cost, grid::CellIndex index = {50, 0}) { return {{index, cost, 1}}; }
+std::vector<RasterCell> oneCell(std::uint8_t cost, grid::CellIndex index = {50, 0}) { return {{index, cost, 1}}; }
 
 TEST(CellFusion, ScatterIsOutvotedAndNearViewsWeighMore) {
   CellFusion fusion(enabled());  // reference 10 m, max weight 10, high from 128

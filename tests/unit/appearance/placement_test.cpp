@@ -296,7 +296,7 @@ TEST(Placement, OverheadPixelsAreDropped) {
     auto cells = rasteriseCosts(f, cost, config);
     EXPECT_TRUE(cells.ok());
     int high = 0;
-    for (const CostCell& c : *cells) {
+    for (const RasterCell& c : *cells) {
       const double y = (c.index.iy + 0.5) * config.cell_size_m;
       if (c.cost >= config.high_cost && std::abs(y - y_odom) < 0.5) ++high;
     }

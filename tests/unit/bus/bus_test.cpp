@@ -30,7 +30,7 @@ using test::waitUntil;
 
 class BusTest : public ::testing::Test {
  protected:
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   Participant participant_{ParticipantOptions{domain_.id(), "bus_test"}};
 };
 

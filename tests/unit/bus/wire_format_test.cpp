@@ -76,7 +76,7 @@ class WireFormatTest : public ::testing::Test {
     return out;
   }
 
-  test::DomainLease domain_;
+  test::TestDomain domain_;
   Participant participant_{ParticipantOptions{domain_.id(), "wire_format_test"}};
 };
 

@@ -54,7 +54,7 @@ TEST(Clock, SecondsRoundTripThroughRosTime) {
 }
 
 TEST(HealthPublisher, ReportsStateAndPerTopicCounters) {
-  test::DomainLease domain;
+  test::TestDomain domain;
   bus::Participant participant(bus::ParticipantOptions{domain.id(), "health_test"});
   Lifecycle lifecycle;
   ASSERT_TRUE(lifecycle.transition(LifecycleState::kActive, "ready"));
@@ -99,7 +99,7 @@ TEST(HealthPublisher, ReportsStateAndPerTopicCounters) {
 
 // A failed write reaches the health report: its count and last reason per topic.
 TEST(HealthPublisher, ReportsFailedWrites) {
-  test::DomainLease domain;
+  test::TestDomain domain;
   bus::Participant participant(bus::ParticipantOptions{domain.id(), "health_write_failure_test"});
   Lifecycle lifecycle;
   ASSERT_TRUE(lifecycle.transition(LifecycleState::kActive));
