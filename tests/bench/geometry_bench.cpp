@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
       }
       frames.push_back(std::move(frame));
     }
-    for (int k = 0; k < 50; ++k) simulator->step(0.01, sim::VelocityCommand{0.8, 0.15});
+    for (int k = 0; k < 50; ++k) simulator->step(0.01, sim::DriveCommand{0.8, 0.15});
   }
 
   struct Variant {

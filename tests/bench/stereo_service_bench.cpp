@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     std::vector<sim::StereoFrame> frames;
     for (int i = 0; i < 4; ++i) {
       frames.push_back(simulator->renderHead(0));
-      for (int k = 0; k < 50; ++k) simulator->step(0.01, sim::VelocityCommand{1.0, 0.1});
+      for (int k = 0; k < 50; ++k) simulator->step(0.01, sim::DriveCommand{1.0, 0.1});
     }
     auto head = stereo::StereoHead::create([] {
       stereo::StereoCoreConfig c;

@@ -88,7 +88,7 @@ void SimFrameSource::drive() {
     double err = std::atan2(to_goal.y(), to_goal.x()) - std::atan2(heading.y(), heading.x());
     err = std::remainder(err, 2.0 * std::numbers::pi);
     const double speed = to_goal.norm() > 2.0 ? options_.speed_mps : 0.0;
-    simulator_.step(dt_s, sim::VelocityCommand{speed, std::clamp(1.5 * err, -0.8, 0.8)});
+    simulator_.step(dt_s, sim::DriveCommand{speed, std::clamp(1.5 * err, -0.8, 0.8)});
   }
 }
 

@@ -53,7 +53,7 @@ class Wanderer {
  public:
   Wanderer(const sim::Scenario& scenario, std::uint32_t seed) : scenario_(scenario), rng_(seed) { pickWaypoint(); }
 
-  sim::VelocityCommand command(const sim::World& world, const sim::RobotState& s, bool bumped) {
+  sim::DriveCommand command(const sim::World& world, const sim::RobotState& s, bool bumped) {
     if (bumped) reverse_s_ = 1.0;
     if (reverse_s_ > 0.0) return {-0.4, 0.6};
     const Eigen::Vector2d p(s.x_m, s.y_m);
@@ -150,7 +150,7 @@ Status forEachSimCell(const SimLabelConfig& config, const SimCellVisitor& visit,
         if (progress) progress({name, t, config.seconds_per_scenario, visited});
       }
       const bool bumped = !run->simulator().takeBumperEvents().empty();
-      const sim::VelocityCommand cmd = driver.command(run->simulator().world(), run->simulator().robotState(), bumped);
+      const sim::DriveCommand cmd = driver.command(run->simulator().world(), run->simulator().robotState(), bumped);
       run->simulator().step(kDt, cmd);
       driver.advance(kDt);
     }

@@ -73,7 +73,7 @@ Result<const HeadObservation*> SimStereoRun::observe(int head_index) {
   return &o;
 }
 
-void SimStereoRun::drive(double seconds, const sim::VelocityCommand& cmd, double dt_s) {
+void SimStereoRun::drive(double seconds, const sim::DriveCommand& cmd, double dt_s) {
   for (double t = 0.0; t < seconds - 1e-9; t += dt_s) simulator_.step(dt_s, cmd);
 }
 

@@ -50,7 +50,7 @@ class SimStereoRun {
   // a frame the stereo core rejects.
   Result<const HeadObservation*> observe(int head_index);
   // Advances the simulator by `seconds` under `cmd` in steps of dt_s.
-  void drive(double seconds, const sim::VelocityCommand& cmd, double dt_s = 0.01);
+  void drive(double seconds, const sim::DriveCommand& cmd, double dt_s = 0.01);
 
   sim::Simulator& simulator() { return simulator_; }
   const sim::Simulator& simulator() const { return simulator_; }

@@ -109,7 +109,7 @@ int Robot::firstContact(double x, double y, double yaw, double inflate_m, int& p
   return -1;
 }
 
-void Robot::step(double dt_s, const VelocityCommand& cmd_in, double stamp_s, std::vector<BumperEvent>& events) {
+void Robot::step(double dt_s, const DriveCommand& cmd_in, double stamp_s, std::vector<BumperEvent>& events) {
   if (!(dt_s > 0.0)) return;
   const double v_cmd = std::clamp(cmd_in.linear_mps, -config_.max_linear_mps, config_.max_linear_mps);
   const double w_cmd = std::clamp(cmd_in.angular_rps, -config_.max_angular_rps, config_.max_angular_rps);

@@ -19,7 +19,7 @@
 namespace farsight::sim {
 
 // geometry_msgs/Twist subset the robot obeys: forward speed and yaw rate.
-struct VelocityCommand {
+struct DriveCommand {
   double linear_mps = 0.0;
   double angular_rps = 0.0;
 };
@@ -67,7 +67,7 @@ class Robot {
 
   // Advances by dt_s under `cmd` (clamped to the limits); new bumper events
   // are appended to `events` stamped at sim time stamp_s + dt_s.
-  void step(double dt_s, const VelocityCommand& cmd, double stamp_s, std::vector<BumperEvent>& events);
+  void step(double dt_s, const DriveCommand& cmd, double stamp_s, std::vector<BumperEvent>& events);
 
   const RobotState& state() const { return state_; }
   Eigen::Isometry3d T_map_base() const;

@@ -36,7 +36,7 @@ Result<Simulator> Simulator::create(const Scenario& scenario, const SimConfig& c
   return Simulator(*world, config);
 }
 
-void Simulator::step(double dt_s, const VelocityCommand& cmd) {
+void Simulator::step(double dt_s, const DriveCommand& cmd) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
   robot_.step(dt_s, cmd, time_s_, bumper_events_);
   time_s_ += dt_s;

@@ -45,7 +45,7 @@ class Simulator {
   static Result<Simulator> create(const Scenario& scenario, const SimConfig& config = {});
 
   // Advances sim time by dt_s (> 0) under cmd (held for the whole step).
-  void step(double dt_s, const VelocityCommand& cmd);
+  void step(double dt_s, const DriveCommand& cmd);
 
   int headCount() const { return static_cast<int>(cameras_.size()); }
   const CameraModel& camera(int head_index) const { return cameras_.at(static_cast<std::size_t>(head_index)); }

@@ -60,7 +60,7 @@ msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, 
   return m;
 }
 
-VelocityCommand fromMsg(const msg::Twist& twist) { return VelocityCommand{twist.linear.x, twist.angular.z}; }
+DriveCommand fromMsg(const msg::Twist& twist) { return DriveCommand{twist.linear.x, twist.angular.z}; }
 
 msg::CostGrid toMsg(const CostGrid& grid, double stamp_s, TruthGridStorage& storage) {
   storage.layer = "ground_truth";

@@ -28,7 +28,7 @@ msg::Imu toMsg(const ImuSample& imu, const std::string& base_frame);
 msg::PoseStamped toMsg(const PoseStamped& pose, const std::string& map_frame);
 // robot_pose: the odometry pose when the bumper fired.
 msg::BumperEvent toMsg(const BumperEvent& event, const Odometry& odom_at_event, const std::string& base_frame);
-VelocityCommand fromMsg(const msg::Twist& twist);
+DriveCommand fromMsg(const msg::Twist& twist);
 
 // The ground-truth cost grid as a CostGrid tile aligned to the resolution
 // (origin_ix = round(origin_x / resolution)); every cell is known, lethal

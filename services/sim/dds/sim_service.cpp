@@ -187,7 +187,7 @@ void SimService::advanceTo(double target_time_s) {
 void SimService::stepPhysics() {
   const bool fresh = config_.stepped || sim_->simTime() - last_cmd_time_s_ <= config_.cmd_timeout_s;
   // Like a real base controller: no recent command, no motion.
-  sim_->step(config_.physics_dt_s, fresh ? cmd_ : VelocityCommand{});
+  sim_->step(config_.physics_dt_s, fresh ? cmd_ : DriveCommand{});
   for (const BumperEvent& event : sim_->takeBumperEvents()) {
     spdlog::info("bumper hit at ({:.2f}, {:.2f}) in map", event.contact_map.x(), event.contact_map.y());
     bumper_writer_->publish(toMsg(event, sim_->odometry(), kBaseFrame));

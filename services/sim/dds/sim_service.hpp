@@ -86,7 +86,7 @@ class SimService : public runtime::Service {
   std::unique_ptr<bus::Reader<msg::Twist>> cmd_reader_;
   std::unique_ptr<bus::Reader<msg::SimStep>> step_reader_;
 
-  VelocityCommand cmd_{};
+  DriveCommand cmd_{};
   double last_cmd_time_s_ = -1e9;
   double next_frame_s_ = 0, next_odom_s_ = 0, next_imu_s_ = 0, next_truth_s_ = 0;
   std::uint64_t frame_step_ = 0;

@@ -95,7 +95,7 @@ TEST_P(GroundPlaneOnSimFrames, MatchesTheTruePlaneWithinOneDegreeAndTwoCentimetr
       EXPECT_LT(std::abs(e.offset_m), 0.02) << "pose " << pose << " head " << head;
       ++frames;
     }
-    run->drive(2.0, sim::VelocityCommand{0.8, 0.3});
+    run->drive(2.0, sim::DriveCommand{0.8, 0.3});
   }
   EXPECT_EQ(frames, 3 * run->headCount());
 }
