@@ -9,6 +9,7 @@
 #   convert  - bus messages of shared ROS types <-> cv::Mat / Eigen, for services' dds/ adapters
 #   robot_frames - the pose estimate and tf_static from the bus (services placing data in map)
 #   learn    - MLP + SCG, baseline classifiers, cross-validation, saliency, model/data-set files (no DDS)
+#   mcap     - MCAP recording files: writer and reader (zstd chunks, indexes, summary); no DDS
 farsight_add_library(core INTERFACE)
 target_include_directories(farsight_core INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
@@ -22,3 +23,4 @@ add_subdirectory(files)
 add_subdirectory(convert)
 add_subdirectory(robot_frames)
 add_subdirectory(learn)
+add_subdirectory(mcap)
