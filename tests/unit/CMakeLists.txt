@@ -3,6 +3,7 @@
 add_subdirectory(bus)
 add_subdirectory(runtime)
 add_subdirectory(convert)
+add_subdirectory(mcap)
 add_subdirectory(spatial)
 add_subdirectory(sim)
 add_subdirectory(stereo)
