@@ -17,6 +17,8 @@ PRESET ?= $(if $(filter true,$(CI)),ci,default)
 BUILD_DIR := build/$(PRESET)
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS ?= $(shell nproc)
+# The independent MCAP reader (@mcap/core, npm) the MCAP cross-check test runs.
+MCAP_JS := tests/mcap_js
 
 .PHONY: deps build test test-debug demo bench models eval-held-out clean
 
@@ -30,6 +32,18 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
 	else \
 	  echo "make deps: all $(words $(DEB_PACKAGES)) Debian packages present"; \
+	fi
+	@if [ ! -d $(MCAP_JS)/node_modules ] || [ $(MCAP_JS)/package-lock.json -nt $(MCAP_JS)/node_modules ]; then \
+	  if command -v npm >/dev/null 2>&1 && \
+	     npm ci --prefix $(MCAP_JS) --no-audit --no-fund --loglevel=error --fetch-retries=1 --fetch-timeout=30000; then \
+	    touch $(MCAP_JS)/node_modules; \
+	    echo "make deps: npm modules for the MCAP cross-check installed in $(MCAP_JS)"; \
+	  else \
+	    rm -rf $(MCAP_JS)/node_modules; \
+	    echo "make deps: warning: npm missing or the registry unreachable; $(MCAP_JS) not installed, its test will skip"; \
+	  fi; \
+	else \
+	  echo "make deps: npm modules in $(MCAP_JS) up to date"; \
 	fi
 
 $(BUILD_DIR)/build.ninja:

@@ -71,3 +71,11 @@ farsight_add_test(sim_test_process_tests
   LABELS integration
   TIMEOUT 180)
 add_dependencies(sim_test_process_tests farsight farsight-sim farsight-stereo farsight-geometry farsight-map farsight-planner)
+
+# An MCAP file from farsight::mcap read by @mcap/core (npm, tests/mcap_js, `make deps`).
+farsight_add_test(mcap_js_tests
+  SOURCES mcap_js_test.cpp
+  DEPS farsight::mcap
+  LABELS integration
+  TIMEOUT 120)
+target_compile_definitions(mcap_js_tests PRIVATE FARSIGHT_MCAP_JS_DIR="${PROJECT_SOURCE_DIR}/tests/mcap_js")
