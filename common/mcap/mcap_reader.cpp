@@ -95,8 +95,20 @@ Result<LoadedChunk> decodeChunk(std::vector<std::uint8_t> record, std::uint64_t 
     out.owned = std::move(record);
     out.records = std::span<const std::uint8_t>(out.owned.data() + begin, payload.size());
   } else if (compression == "zstd") {
+    // The frame states its size: check it before allocating what a corrupt header claims.
+    const unsigned long long frame_size = ZSTD_getFrameContentSize(payload.data(), payload.size());
+    if (frame_size == ZSTD_CONTENTSIZE_ERROR) return makeError(at + ": records are not a zstd frame");
+    if (frame_size != ZSTD_CONTENTSIZE_UNKNOWN && frame_size != uncompressed_size) {
+      return makeError(at + ": zstd frame holds " + std::to_string(frame_size) + " bytes, header says " +
+                       std::to_string(uncompressed_size));
+    }
     out.owned.resize(static_cast<std::size_t>(uncompressed_size));
-    const std::size_t n = ZSTD_decompress(out.owned.data(), out.owned.size(), payload.data(), payload.size());
+    // One context per thread: creating one per chunk costs more than small chunks take to decode.
+    thread_local const std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> dctx(ZSTD_createDCtx(),
+                                                                                    ZSTD_freeDCtx);
+    if (!dctx) return makeError(at + ": cannot allocate a zstd context");
+    const std::size_t n =
+        ZSTD_decompressDCtx(dctx.get(), out.owned.data(), out.owned.size(), payload.data(), payload.size());
     if (ZSTD_isError(n)) return makeError(at + ": zstd decompression failed: " + ZSTD_getErrorName(n));
     if (n != uncompressed_size) {
       return makeError(at + ": decompressed to " + std::to_string(n) + " bytes, header says " +

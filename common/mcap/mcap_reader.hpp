@@ -80,7 +80,8 @@ class McapReader {
   const std::map<std::uint16_t, Channel>& channels() const { return channels_; }
   // Message counts per channel and the log-time span; from the summary or the scan.
   const Statistics& statistics() const { return stats_; }
-  // Every chunk in file order, with its compressed and uncompressed sizes.
+  // Every chunk in file order, with its compressed and uncompressed sizes. In a
+  // scanned file message_index_offsets names the chunk's channels, offsets 0.
   const std::vector<ChunkIndex>& chunks() const { return chunks_; }
   const ReadReport& report() const { return report_; }
 

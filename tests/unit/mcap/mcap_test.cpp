@@ -439,6 +439,53 @@ TEST(McapTruncated, ReadsUpToTheLastCompleteChunkAndReportsTheRest) {
   EXPECT_NE(bad.error().message.find("Header"), std::string::npos) << bad.error().message;
 }
 
+// Every cut point of a small file: open() either fails with a message or
+// yields a prefix of what was written; never a crash.
+TEST(McapTruncated, EveryCutPointGivesAPrefixOrAnError) {
+  const auto path = tempPath("small.mcap");
+  const auto written = writeFixture(path, Compression::kZstd, 120, 512);
+  const Bytes full = readFile(path);
+  std::size_t previous = 0;
+  for (std::size_t size = 0; size <= full.size(); size += 19) {
+    const auto cut = truncatedCopy(full, size, "small_cut.mcap");
+    auto r = McapReader::open(cut.string());
+    if (!r.ok()) {
+      EXPECT_FALSE(r.error().message.empty());
+      EXPECT_LT(size, 8U + 9 + 8 + 8 + 13 + 1) << "only a cut inside the magic or Header fails: " << r.error().message;
+      continue;
+    }
+    auto got = (*r)->readMessages(query(ReadOrder::kFile));
+    ASSERT_TRUE(got.ok()) << "cut at " << size << ": " << got.error().message;
+    ASSERT_LE(got->size(), written.size());
+    expectSame(*got, std::vector<Written>(written.begin(), written.begin() + static_cast<long>(got->size())));
+    EXPECT_GE(got->size(), previous) << "cut at " << size;
+    previous = got->size();
+  }
+  EXPECT_EQ(previous, written.size());
+}
+
+// Flipped bytes anywhere: an error or messages, never a crash.
+TEST(McapCorrupt, FlippedBytesNeverCrash) {
+  const auto path = tempPath("flip_src.mcap");
+  writeFixture(path, Compression::kZstd, 120, 512);
+  const Bytes full = readFile(path);
+  for (std::size_t at = 0; at < full.size(); at += 17) {
+    Bytes b = full;
+    b[at] ^= 0xA5;
+    const auto p = tempPath("flip.mcap");
+    writeFile(p, b);
+    auto r = McapReader::open(p.string());
+    if (!r.ok()) {
+      EXPECT_FALSE(r.error().message.empty());
+      continue;
+    }
+    auto got = (*r)->readMessages();
+    if (!got.ok()) {
+      EXPECT_FALSE(got.error().message.empty());
+    }
+  }
+}
+
 TEST(McapCorrupt, ChunkCrcMismatchIsAnErrorNamingTheChunk) {
   const auto path = tempPath("crc.mcap");
   writeFixture(path, Compression::kNone, 500);
