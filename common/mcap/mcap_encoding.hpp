@@ -33,7 +33,7 @@ class ByteWriter {
   void string(std::string_view s);  // uint32 length + bytes
   void stringMap(const std::map<std::string, std::string>& m);
   void u16u64Map(const std::map<std::uint16_t, std::uint64_t>& m);
-  // Starts a record: opcode and a length placeholder; returns the position to close.
+  // Starts a record: its opcode and a zero length that endRecord() fills in; returns the position to pass it.
   std::size_t beginRecord(Opcode op);
   void endRecord(std::size_t begin);  // fills in the content length
   std::size_t size() const { return out_.size(); }

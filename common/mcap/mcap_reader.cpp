@@ -482,7 +482,7 @@ Status McapReader::forEachMessage(const ReadOptions& options,
   if (wanted.empty()) return okStatus();
 
   // The segments a query needs, from their time ranges and channel sets.
-  std::vector<const Segment*> todo;
+  std::vector<const Segment*> selected;
   for (const auto& s : segments_) {
     if (!s.has_messages) continue;
     if (s.end_time < options.start_time_ns || s.start_time > options.end_time_ns) continue;
@@ -490,19 +490,19 @@ Status McapReader::forEachMessage(const ReadOptions& options,
         std::none_of(s.channels.begin(), s.channels.end(), [&](std::uint16_t id) { return wanted.count(id) > 0; })) {
       continue;
     }
-    todo.push_back(&s);
+    selected.push_back(&s);
   }
 
   struct Item {
     std::uint64_t log_time;
-    std::size_t segment;  // position in todo (file order)
+    std::size_t segment;  // position in selected (file order)
     std::size_t record;   // offset within the segment
     ParsedMessage msg;
     std::shared_ptr<const LoadedChunk> owner;
   };
   // Loads one segment's matching messages, in record order.
   auto load = [&](std::size_t i, std::vector<Item>& out) -> Status {
-    const Segment& seg = *todo[i];
+    const Segment& seg = *selected[i];
     auto bytes = readAt(seg.offset, seg.length);
     if (!bytes.ok()) return bytes.error();
     std::shared_ptr<LoadedChunk> chunk;
@@ -538,7 +538,7 @@ Status McapReader::forEachMessage(const ReadOptions& options,
   };
 
   if (options.order == ReadOrder::kFile) {
-    for (std::size_t i = 0; i < todo.size(); ++i) {
+    for (std::size_t i = 0; i < selected.size(); ++i) {
       std::vector<Item> items;
       if (auto s = load(i, items); !s.ok()) return s;
       for (const auto& it : items) {
@@ -550,10 +550,10 @@ Status McapReader::forEachMessage(const ReadOptions& options,
 
   // Log-time order: a k-way merge that opens a chunk only once the earliest
   // pending message is no earlier than the chunk's start time.
-  std::vector<std::size_t> by_start(todo.size());
+  std::vector<std::size_t> by_start(selected.size());
   for (std::size_t i = 0; i < by_start.size(); ++i) by_start[i] = i;
   std::stable_sort(by_start.begin(), by_start.end(),
-                   [&](std::size_t a, std::size_t b) { return todo[a]->start_time < todo[b]->start_time; });
+                   [&](std::size_t a, std::size_t b) { return selected[a]->start_time < selected[b]->start_time; });
   auto later = [](const Item& a, const Item& b) {
     if (a.log_time != b.log_time) return a.log_time > b.log_time;
     if (a.segment != b.segment) return a.segment > b.segment;
@@ -562,7 +562,7 @@ Status McapReader::forEachMessage(const ReadOptions& options,
   std::priority_queue<Item, std::vector<Item>, decltype(later)> heap(later);
   std::size_t next = 0;
   while (next < by_start.size() || !heap.empty()) {
-    while (next < by_start.size() && (heap.empty() || todo[by_start[next]]->start_time <= heap.top().log_time)) {
+    while (next < by_start.size() && (heap.empty() || selected[by_start[next]]->start_time <= heap.top().log_time)) {
       std::vector<Item> items;
       if (auto s = load(by_start[next], items); !s.ok()) return s;
       for (auto& it : items) heap.push(std::move(it));

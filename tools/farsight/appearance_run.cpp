@@ -6,6 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "services/appearance/core/appearance_service_config.hpp"
 #include "services/appearance/core/combined_learner.hpp"
 #include "services/appearance/core/frame_io.hpp"
 #include "services/appearance/core/ground_fit.hpp"
@@ -19,16 +20,11 @@ namespace farsight::cli {
 namespace fs = std::filesystem;
 
 appearance::AppearancePipelineConfig readPipelineConfig(const config::ConfigReader& config, double near_range_m) {
-  appearance::AppearancePipelineConfig c;
-  c.read(config);
-  // The service's adapter and runtime keys: a service file is accepted as it is.
-  std::vector<std::string> heads;
-  std::string record_frames_dir;
-  int max_pending_frames = 0, health_period_ms = 0;
-  config.read("heads", heads);
-  config.read("record_frames_dir", record_frames_dir);
-  config.read("max_pending_frames", max_pending_frames);
+  appearance::AppearanceServiceConfig service;  // the whole service file, so its adapter keys are known too
+  service.read(config);
+  int health_period_ms = 0;  // the runtime's key every service file may carry
   config.section("runtime").read("health_period_ms", health_period_ms);
+  appearance::AppearancePipelineConfig c = service.pipeline;
   if (near_range_m > 0.0) c.near_range_m = near_range_m;
   if (Status s = c.validate(); !s) fail(s.error().message);
   return c;

@@ -28,13 +28,12 @@ appearance::GroundFitConfig fitConfig(double near_range_m) {
   return c;
 }
 
-// n_b . x_b + d_b = 0 with x_b = R x_c + t  ->  (R^T n_b) . x_c + (n_b . t + d_b) = 0.
+// Stereo's plane in the optical frame; a plane that does not have the camera
+// above it, facing up, counts as none (the ground fit may then find one).
 appearance::CameraGroundPlane planeInCamera(const stereo::Plane& plane_base, const Eigen::Isometry3d& T_base_camera) {
-  const Eigen::Vector3d n_base = plane_base.normal_base.cast<double>();
-  appearance::CameraGroundPlane g;
-  g.normal = T_base_camera.linear().transpose() * n_base;
-  g.offset_m = n_base.dot(T_base_camera.translation()) + plane_base.offset_m;
-  g.valid = g.offset_m > 0.0 && g.normal.y() < 0.0;
+  appearance::CameraGroundPlane g = appearance::groundPlaneInCamera(
+      appearance::BaseGroundPlane{plane_base.normal_base.cast<double>(), plane_base.offset_m}, T_base_camera);
+  g.valid = g.valid && g.offset_m > 0.0 && g.normal.y() < 0.0;
   return g;
 }
 

@@ -28,6 +28,7 @@ farsight_add_library(appearance_core
     superpixel_smoothing.cpp
     frame_assembly.cpp
     appearance_pipeline.cpp
+    appearance_service_config.cpp
   PUBLIC_DEPS
     farsight::core farsight::disparity farsight::config farsight::grid farsight::learn farsight::geometry_core
     farsight::appearance_pyramid Eigen3::Eigen opencv_core

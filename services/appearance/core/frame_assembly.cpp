@@ -33,16 +33,6 @@ Status validateInput(const StereoFrameInput& in) {
   return okStatus();
 }
 
-// n_b . (R p_c + t) + d = (R^T n_b) . p_c + (n_b . t + d)
-CameraGroundPlane groundInCamera(const std::optional<BaseGroundPlane>& ground_base, const Eigen::Isometry3d& T_base_camera) {
-  CameraGroundPlane ground;
-  if (!ground_base) return ground;
-  ground.normal = T_base_camera.linear().transpose() * ground_base->normal;
-  ground.offset_m = ground_base->offset_m + ground_base->normal.dot(T_base_camera.translation());
-  ground.valid = ground.normal.allFinite() && std::isfinite(ground.offset_m);
-  return ground;
-}
-
 // label_cost and cell_features of every point within the near range whose
 // odom cell the geometry classifier reported.
 void labelFromCells(const StereoFrameInput& in, double near_range_m, AppearanceFrame& frame) {
@@ -71,6 +61,15 @@ void labelFromCells(const StereoFrameInput& in, double near_range_m, AppearanceF
 
 }  // namespace
 
+// n_b . (R p_c + t) + d = (R^T n_b) . p_c + (n_b . t + d)
+CameraGroundPlane groundPlaneInCamera(const BaseGroundPlane& ground_base, const Eigen::Isometry3d& T_base_camera) {
+  CameraGroundPlane ground;
+  ground.normal = T_base_camera.linear().transpose() * ground_base.normal;
+  ground.offset_m = ground_base.offset_m + ground_base.normal.dot(T_base_camera.translation());
+  ground.valid = ground.normal.allFinite() && std::isfinite(ground.offset_m);
+  return ground;
+}
+
 Result<AppearanceFrame> assembleStereoFrame(const StereoFrameInput& in, double near_range_m) {
   if (Status s = validateInput(in); !s) return s.error();
   disparity::DisparityCamera camera{in.camera.fx, in.camera.fy, in.camera.cx, in.camera.cy, in.baseline_m};
@@ -83,7 +82,7 @@ Result<AppearanceFrame> assembleStereoFrame(const StereoFrameInput& in, double n
   frame.camera = in.camera;
   frame.T_odom_camera = in.T_odom_base * in.T_base_camera;
   frame.stereo_baseline_m = in.baseline_m;
-  frame.ground = groundInCamera(in.ground_base, in.T_base_camera);
+  if (in.ground_base) frame.ground = groundPlaneInCamera(*in.ground_base, in.T_base_camera);
   frame.points_camera = std::move(*points);
   labelFromCells(in, near_range_m, frame);
   return frame;

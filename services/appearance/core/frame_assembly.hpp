@@ -57,6 +57,9 @@ struct StereoFrameInput {
   double cell_resolution_m = 0.2;
 };
 
+// A base_link plane in the camera's optical frame (valid when finite).
+CameraGroundPlane groundPlaneInCamera(const BaseGroundPlane& ground_base, const Eigen::Isometry3d& T_base_camera);
+
 // The input checked (sizes, types, finite numbers) and assembled: image,
 // camera, T_odom_camera, the ground plane in the camera frame (invalid when
 // none or not finite), points_camera, and label_cost / cell_features from

@@ -18,14 +18,6 @@
 
 namespace farsight::appearance {
 
-void AppearanceServiceConfig::read(const runtime::ConfigReader& c) {
-  c.read("heads", heads);
-  c.readInRange("max_pending_frames", max_pending_frames, 1, 1000);
-  c.read("record_frames_dir", record_frames_dir);
-  pipeline.read(c);
-  if (heads.empty()) c.fail("heads", "at least one head is needed");
-}
-
 void AppearanceService::configure(const runtime::ConfigReader& config) {
   config_.read(config);
   auto pipeline = AppearancePipeline::create(config_.pipeline, config.section(config_.pipeline.learner));

@@ -9,15 +9,7 @@
 // cost image and CostGrid. A withheld frame still gets its CostGrid, empty:
 // lock-step consumers (the map's frame_sources) count one grid per head frame.
 //
-// Config (YAML, every key optional): the pipeline's keys (learner,
-// near_range_m, placement, fusion, horizon_prior, lethal_from_geometry,
-// lethal_from_cost, max_near_false_alarm_pct, near_min_pixels, and the
-// learner's own section), and
-//   heads: [left, right]          the stereo heads to learn from and predict for
-//   max_pending_frames: 8         incomplete stamps kept waiting; the oldest is dropped beyond
-//   record_frames_dir: ""         when set, every head frame's input is also saved there as
-//                                 <head>_<stamp_ms>.yml.gz (frame_assembly.hpp), which
-//                                 `farsight predict appearance --frame` runs again
+// Config: AppearanceServiceConfig (appearance_service_config.hpp).
 #include <map>
 #include <memory>
 #include <optional>
@@ -30,18 +22,10 @@
 #include "common/robot_frames/robot_frames.hpp"
 #include "common/runtime/service.hpp"
 #include "services/appearance/core/appearance_pipeline.hpp"
+#include "services/appearance/core/appearance_service_config.hpp"
 #include "services/appearance/core/frame_assembly.hpp"
 
 namespace farsight::appearance {
-
-struct AppearanceServiceConfig {
-  std::vector<std::string> heads{"left", "right"};
-  int max_pending_frames = 8;
-  std::string record_frames_dir;  // empty: frames are not saved
-  AppearancePipelineConfig pipeline;
-
-  void read(const runtime::ConfigReader& reader);
-};
 
 class AppearanceService final : public runtime::Service {
  public:
